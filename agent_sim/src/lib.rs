@@ -1,0 +1,2 @@
+//! agent_sim: work in progress.
+#![deny(missing_docs)]

@@ -1,0 +1,2 @@
+//! calibration: work in progress.
+#![deny(missing_docs)]

@@ -1,0 +1,2 @@
+//! macro_model: work in progress.
+#![deny(missing_docs)]

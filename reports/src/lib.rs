@@ -1,0 +1,2 @@
+//! reports: work in progress.
+#![deny(missing_docs)]
