@@ -1,0 +1,224 @@
+//! A uniform grid over the arena's bounding square, rebuilt each step by a
+//! counting sort: linear in the number of points, no allocation once warm.
+
+/// Points bucketed by square cells of side `cell`.
+#[derive(Debug, Clone)]
+pub struct Grid {
+    cell: f64,
+    inv_cell: f64,
+    half_extent: f64,
+    dim: usize,
+    /// `start[c]..start[c+1]` indexes `ids` for cell c.
+    start: Vec<u32>,
+    ids: Vec<u32>,
+    /// Positions in cell order, beside `ids`, so a query reads them contiguously.
+    xs: Vec<f64>,
+    ys: Vec<f64>,
+    staged: Vec<(u32, u32)>,
+    staged_x: Vec<f64>,
+    staged_y: Vec<f64>,
+    fill: Vec<u32>,
+}
+
+impl Grid {
+    /// A grid covering [-half_extent, half_extent]^2 with cells of side `cell`.
+    pub fn new(half_extent: f64, cell: f64) -> Self {
+        let dim = ((2.0 * half_extent / cell).ceil() as usize).max(1);
+        Self {
+            cell,
+            inv_cell: 1.0 / cell,
+            half_extent,
+            dim,
+            start: vec![0; dim * dim + 1],
+            ids: Vec::new(),
+            xs: Vec::new(),
+            ys: Vec::new(),
+            staged: Vec::new(),
+            staged_x: Vec::new(),
+            staged_y: Vec::new(),
+            fill: vec![0; dim * dim + 1],
+        }
+    }
+
+    /// Side of a cell.
+    pub fn cell(&self) -> f64 {
+        self.cell
+    }
+
+    #[inline]
+    fn coord(&self, v: f64) -> usize {
+        let c = ((v + self.half_extent) * self.inv_cell).floor();
+        if c <= 0.0 {
+            0
+        } else {
+            (c as usize).min(self.dim - 1)
+        }
+    }
+
+    /// Empties the grid before a rebuild.
+    pub fn clear(&mut self) {
+        self.staged.clear();
+        self.staged_x.clear();
+        self.staged_y.clear();
+    }
+
+    /// Stages point `id` at (x, y); call [`Grid::finish`] after the last one.
+    #[inline]
+    pub fn push(&mut self, id: u32, x: f64, y: f64) {
+        let c = self.coord(y) * self.dim + self.coord(x);
+        self.staged.push((c as u32, id));
+        self.staged_x.push(x);
+        self.staged_y.push(y);
+    }
+
+    /// Sorts the staged points into their cells (stable: ids keep their
+    /// push order within a cell).
+    pub fn finish(&mut self) {
+        self.start.iter_mut().for_each(|s| *s = 0);
+        for &(c, _) in &self.staged {
+            self.start[c as usize + 1] += 1;
+        }
+        for c in 0..self.dim * self.dim {
+            self.start[c + 1] += self.start[c];
+        }
+        let n = self.staged.len();
+        self.ids.resize(n, 0);
+        self.xs.resize(n, 0.0);
+        self.ys.resize(n, 0.0);
+        self.fill.copy_from_slice(&self.start);
+        for (k, &(c, id)) in self.staged.iter().enumerate() {
+            let slot = self.fill[c as usize] as usize;
+            self.fill[c as usize] += 1;
+            self.ids[slot] = id;
+            self.xs[slot] = self.staged_x[k];
+            self.ys[slot] = self.staged_y[k];
+        }
+    }
+
+    /// Calls `f(id, dx, dy, dist2)` for every point within `radius` of
+    /// (x, y), where (dx, dy) is the point minus (x, y).
+    #[inline]
+    pub fn for_each_within(&self, x: f64, y: f64, radius: f64, mut f: impl FnMut(u32, f64, f64, f64)) {
+        let r2 = radius * radius;
+        let (x0, x1) = (self.coord(x - radius), self.coord(x + radius));
+        let (y0, y1) = (self.coord(y - radius), self.coord(y + radius));
+        for cy in y0..=y1 {
+            let row = cy * self.dim;
+            let a = self.start[row + x0] as usize;
+            let b = self.start[row + x1 + 1] as usize;
+            for k in a..b {
+                let dx = self.xs[k] - x;
+                let dy = self.ys[k] - y;
+                let d2 = dx * dx + dy * dy;
+                if d2 <= r2 {
+                    f(self.ids[k], dx, dy, d2);
+                }
+            }
+        }
+    }
+
+    /// The closest point within `radius` of (x, y) accepted by `keep`, as
+    /// (id, dx, dy, dist). Ties go to the smaller id.
+    pub fn nearest(
+        &self,
+        x: f64,
+        y: f64,
+        radius: f64,
+        mut keep: impl FnMut(u32) -> bool,
+    ) -> Option<(u32, f64, f64, f64)> {
+        let mut best: Option<(u32, f64, f64, f64)> = None;
+        let cx = self.coord(x) as isize;
+        let cy = self.coord(y) as isize;
+        let max_ring = (radius * self.inv_cell).ceil() as isize + 1;
+        let r2 = radius * radius;
+        let dim = self.dim as isize;
+        for ring in 0..=max_ring {
+            // Every point in ring k+1 or beyond is at least k cells away.
+            if let Some((_, _, _, d2)) = best {
+                let reach = (ring - 1).max(0) as f64 * self.cell;
+                if reach * reach > d2 {
+                    break;
+                }
+            }
+            let (ylo, yhi) = (cy - ring, cy + ring);
+            for gy in ylo.max(0)..=yhi.min(dim - 1) {
+                let edge_row = gy == ylo || gy == yhi;
+                let step = if edge_row { 1 } else { (2 * ring).max(1) };
+                let mut gx = cx - ring;
+                while gx <= cx + ring {
+                    if gx >= 0 && gx < dim {
+                        let c = (gy * dim + gx) as usize;
+                        for k in self.start[c] as usize..self.start[c + 1] as usize {
+                            let dx = self.xs[k] - x;
+                            let dy = self.ys[k] - y;
+                            let d2 = dx * dx + dy * dy;
+                            if d2 > r2 {
+                                continue;
+                            }
+                            let id = self.ids[k];
+                            let better = match best {
+                                None => true,
+                                Some((bid, _, _, bd2)) => d2 < bd2 || (d2 == bd2 && id < bid),
+                            };
+                            if better && keep(id) {
+                                best = Some((id, dx, dy, d2));
+                            }
+                        }
+                    }
+                    gx += step;
+                }
+            }
+        }
+        best.map(|(id, dx, dy, d2)| (id, dx, dy, d2.sqrt()))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use proptest::prelude::*;
+
+    fn build(points: &[(f64, f64)], cell: f64) -> Grid {
+        let mut g = Grid::new(10.0, cell);
+        g.clear();
+        for (i, &(x, y)) in points.iter().enumerate() {
+            g.push(i as u32, x, y);
+        }
+        g.finish();
+        g
+    }
+
+    proptest! {
+        #[test]
+        fn nearest_and_within_agree_with_brute_force(
+            points in proptest::collection::vec((-9.9f64..9.9, -9.9f64..9.9), 0..80),
+            qx in -9.9f64..9.9, qy in -9.9f64..9.9, radius in 0.1f64..6.0, cell in 0.3f64..3.0,
+        ) {
+            let g = build(&points, cell);
+            let mut brute: Vec<u32> = points.iter().enumerate()
+                .filter(|(_, p)| (p.0 - qx).powi(2) + (p.1 - qy).powi(2) <= radius * radius)
+                .map(|(i, _)| i as u32).collect();
+            let mut seen = Vec::new();
+            g.for_each_within(qx, qy, radius, |id, _, _, _| seen.push(id));
+            seen.sort();
+            brute.sort();
+            prop_assert_eq!(&seen, &brute);
+            let best = brute.iter().copied().min_by(|&a, &b| {
+                let da = (points[a as usize].0 - qx).powi(2) + (points[a as usize].1 - qy).powi(2);
+                let db = (points[b as usize].0 - qx).powi(2) + (points[b as usize].1 - qy).powi(2);
+                da.partial_cmp(&db).unwrap().then(a.cmp(&b))
+            });
+            prop_assert_eq!(g.nearest(qx, qy, radius, |_| true).map(|b| b.0), best);
+        }
+    }
+
+    #[test]
+    fn nearest_respects_the_filter() {
+        let g = build(&[(0.0, 0.0), (1.0, 0.0), (2.0, 0.0)], 1.0);
+        assert_eq!(g.nearest(0.1, 0.0, 5.0, |_| true).map(|b| b.0), Some(0));
+        assert_eq!(g.nearest(0.1, 0.0, 5.0, |id| id != 0).map(|b| b.0), Some(1));
+        assert_eq!(g.nearest(0.1, 0.0, 0.5, |id| id != 0), None);
+        let (_, dx, dy, d) = g.nearest(0.1, 0.0, 5.0, |id| id == 2).unwrap();
+        assert!((dx - 1.9).abs() < 1e-12 && dy == 0.0 && (d - 1.9).abs() < 1e-12);
+    }
+}

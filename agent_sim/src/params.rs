@@ -1,0 +1,410 @@
+//! Scenario parameters: plain serde structs whose defaults cite the paper,
+//! validated once into a [`CheckedScenario`].
+//!
+//! Every field is checked for finiteness and range, and the cross-field
+//! rules (nest < cache < harvest radius, theta_min <= theta_max, event steps
+//! inside the run) are checked together; an error names the field as
+//! `section.key` and says what is allowed.
+
+use crate::error::ConfigError;
+use crate::task::Task;
+use serde::{Deserialize, Serialize};
+
+/// Largest swarm or item count accepted. Ten million robots need about
+/// 1.5 GiB of state; the bound stops a typo (`robots = 1e12`) from
+/// exhausting memory before the run starts.
+pub const MAX_ENTITIES: u64 = 10_000_000;
+/// Largest number of steps accepted in one run.
+pub const MAX_STEPS: u64 = 100_000_000;
+/// Largest number of repeats accepted in one run.
+pub const MAX_REPEATS: u32 = 100_000;
+
+/// A whole experiment: the arena, the swarm, the task-allocation policy, the
+/// run length and timed events.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Scenario {
+    /// Name written to `summary.json` (a preset's name, or the file stem).
+    pub name: String,
+    /// Arena geometry (Section IV-A).
+    pub arena: Arena,
+    /// Robots and food items (Section IV-B).
+    pub swarm: Swarm,
+    /// Task selection and threshold regulation (Section II-B, Eq 4, 6, 18, 19).
+    pub policy: Policy,
+    /// Run length, repeats and seed (Section V).
+    pub run: Run,
+    /// Timed events such as the kidnapping of Fig. 10.
+    pub events: Vec<Event>,
+}
+
+impl Default for Scenario {
+    fn default() -> Self {
+        Self {
+            name: "baseline".into(),
+            arena: Arena::default(),
+            swarm: Swarm::default(),
+            policy: Policy::default(),
+            run: Run::default(),
+            events: Vec::new(),
+        }
+    }
+}
+
+/// The circular arena: a nest disc, the cache (transfer) ring and the
+/// harvest ring, all centred on the light (Section IV-A).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Arena {
+    /// Radius of the central nest in m (paper: 1 m).
+    pub nest_radius: f64,
+    /// Outer radius of the cache ring in m (paper: 3 m; r_s of Appendix A).
+    pub cache_outer_radius: f64,
+    /// Outer radius of the harvest ring, where the wall stands, in m
+    /// (paper: 5 m, and 15 m in Fig. 7; r_h of Appendix A).
+    pub harvest_outer_radius: f64,
+}
+
+impl Default for Arena {
+    fn default() -> Self {
+        Self { nest_radius: 1.0, cache_outer_radius: 3.0, harvest_outer_radius: 5.0 }
+    }
+}
+
+/// Where a laden harvester drops its item on the way to the light.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum DropRule {
+    /// At a radius drawn uniformly between the nest edge and the cache's
+    /// outer edge, i.e. uniformly along the radial path through the cache
+    /// ring ("at random locations along the path to the light source").
+    UniformPath,
+    /// As soon as the robot has entered the cache ring.
+    OnEntry,
+}
+
+/// The robots and the food items (Section IV-B, Section V).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Swarm {
+    /// Number of robots N (paper: 50).
+    pub robots: u64,
+    /// Number of food items, constant over the run (paper: 50).
+    pub objects: u64,
+    /// Robot diameter in m (Khepera-like, paper: 12 cm).
+    pub robot_diameter: f64,
+    /// Maximum speed in m per step (paper: 10 cm per step).
+    pub speed: f64,
+    /// Speed of storing robots relative to `speed` (paper Fig. 8: 0.5, 1, 4).
+    pub storing_speed_factor: f64,
+    /// Range of the omnidirectional camera in m (paper: about 3 m).
+    pub camera_range: f64,
+    /// Range of the infrared obstacle sensors in m (paper: 20 cm).
+    pub ir_range: f64,
+    /// Largest relative noise on sensing and motor control (paper: 10%).
+    pub noise: f64,
+    /// Where harvesters drop their item in the cache ring (ambiguous in the
+    /// paper; see MODEL.md).
+    pub drop_rule: DropRule,
+    /// Largest random turn per step of a wandering robot, in rad (not given
+    /// by the paper; see MODEL.md).
+    pub wander_turn: f64,
+}
+
+impl Default for Swarm {
+    fn default() -> Self {
+        Self {
+            robots: 50,
+            objects: 50,
+            robot_diameter: 0.12,
+            speed: 0.1,
+            storing_speed_factor: 1.0,
+            camera_range: 3.0,
+            ir_range: 0.2,
+            noise: 0.1,
+            drop_rule: DropRule::UniformPath,
+            wander_turn: 0.5,
+        }
+    }
+}
+
+/// Which task-selection rule the robots follow.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum PolicyKind {
+    /// The paper's method: Eq 4 with the threshold regulated by Eq 6.
+    Threshold,
+    /// Eq 18: the threshold in Eq 4 replaced by the observed storers n.
+    NoThreshold,
+    /// Eq 19: unlimited camera over the cache ring and a known target count
+    /// of storers.
+    KnownTarget,
+}
+
+/// How a robot turns the probability of Eq 4 into a task change.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Decision {
+    /// Switch with probability P of the other task (a Bernoulli draw).
+    Probabilistic,
+    /// Switch when P of the other task is the largest (deterministic given
+    /// the observation).
+    Argmax,
+}
+
+/// Task selection and threshold regulation (Section II-B).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Policy {
+    /// The rule (paper: `threshold`; Fig. 5 `no-threshold`; Fig. 6 `known-target`).
+    pub kind: PolicyKind,
+    /// How P becomes a switch (see MODEL.md for the default).
+    pub decision: Decision,
+    /// Lower bound of the threshold (paper: 1), also its initial value.
+    pub theta_min: f64,
+    /// Upper bound of the threshold (paper: 50).
+    pub theta_max: f64,
+    /// Learning rate of Eq 6 (paper: 1).
+    pub eta: f64,
+    /// Slope of the sigmoid of Eq 4 (paper: 1).
+    pub tau: f64,
+    /// Steps between a storer's threshold updates (paper: 20).
+    pub storing_update_period: u64,
+    /// Steps a robot pauses after a task change (paper: 0; Fig. 9: 50).
+    pub task_change_delay: u64,
+    /// Target number of storers for `known-target` (Eq 19); when absent,
+    /// Appendix A's n_s = r_s/(r_s+r_h) N (Eq 24).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub known_target: Option<f64>,
+}
+
+impl Default for Policy {
+    fn default() -> Self {
+        Self {
+            kind: PolicyKind::Threshold,
+            decision: Decision::Probabilistic,
+            theta_min: 1.0,
+            theta_max: 50.0,
+            eta: 1.0,
+            tau: 1.0,
+            storing_update_period: 20,
+            task_change_delay: 0,
+            known_target: None,
+        }
+    }
+}
+
+/// Run length, repeats and seed (Section V: 2000 steps, 20 repeats).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Run {
+    /// Number of steps (paper: 2000).
+    pub steps: u64,
+    /// Independent repeats (paper: 20).
+    pub repeats: u32,
+    /// Scenario seed; repeat r is seeded from (seed, r) alone.
+    pub seed: u64,
+}
+
+impl Default for Run {
+    fn default() -> Self {
+        Self { steps: 2000, repeats: 20, seed: 1 }
+    }
+}
+
+/// What a timed event does.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum EventAction {
+    /// Remove every robot doing `task` (Fig. 10). A carried item is dropped
+    /// where the robot stood, so no item leaves the world.
+    Kidnap,
+}
+
+/// A timed event, applied to the state of step `step` before it is recorded.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Event {
+    /// The step at which the event acts (0..=run.steps).
+    pub step: u64,
+    /// What happens.
+    pub action: EventAction,
+    /// The task whose robots are affected.
+    pub task: Task,
+}
+
+/// A scenario that passed [`Scenario::check`]: every field finite and in
+/// range, the cross-field rules hold.
+#[derive(Debug, Clone, PartialEq)]
+pub struct CheckedScenario {
+    scenario: Scenario,
+    warnings: Vec<String>,
+}
+
+impl CheckedScenario {
+    /// The validated scenario.
+    pub fn scenario(&self) -> &Scenario {
+        &self.scenario
+    }
+
+    /// Things that are allowed but worth telling the user (e.g. a kidnap of
+    /// a whole swarm).
+    pub fn warnings(&self) -> &[String] {
+        &self.warnings
+    }
+
+    /// Appendix A, Eq 24: n_s = r_s / (r_s + r_h) N with r_s the cache's and
+    /// r_h the harvest ring's outer radius.
+    pub fn appendix_a_n_storing(&self) -> f64 {
+        let a = &self.scenario.arena;
+        a.cache_outer_radius / (a.cache_outer_radius + a.harvest_outer_radius)
+            * self.scenario.swarm.robots as f64
+    }
+
+    /// The target count of storers used by `known-target` (Eq 19).
+    pub fn known_target(&self) -> f64 {
+        self.scenario.policy.known_target.unwrap_or_else(|| self.appendix_a_n_storing())
+    }
+}
+
+fn finite(field: &str, v: f64) -> Result<f64, ConfigError> {
+    if v.is_finite() {
+        Ok(v)
+    } else {
+        Err(ConfigError::new(field, format!("must be a finite number, got {v}")))
+    }
+}
+
+fn positive(field: &str, v: f64) -> Result<f64, ConfigError> {
+    finite(field, v)?;
+    if v > 0.0 {
+        Ok(v)
+    } else {
+        Err(ConfigError::new(field, format!("must be > 0, got {v}")))
+    }
+}
+
+fn non_negative(field: &str, v: f64) -> Result<f64, ConfigError> {
+    finite(field, v)?;
+    if v >= 0.0 {
+        Ok(v)
+    } else {
+        Err(ConfigError::new(field, format!("must be >= 0, got {v}")))
+    }
+}
+
+fn count(field: &str, v: u64, lo: u64, hi: u64) -> Result<u64, ConfigError> {
+    if (lo..=hi).contains(&v) {
+        Ok(v)
+    } else {
+        Err(ConfigError::new(field, format!("must be an integer in [{lo}, {hi}], got {v}")))
+    }
+}
+
+impl Scenario {
+    /// Validates every field and the cross-field rules.
+    pub fn check(self) -> Result<CheckedScenario, ConfigError> {
+        let a = &self.arena;
+        positive("arena.nest_radius", a.nest_radius)?;
+        positive("arena.cache_outer_radius", a.cache_outer_radius)?;
+        positive("arena.harvest_outer_radius", a.harvest_outer_radius)?;
+        if a.cache_outer_radius <= a.nest_radius {
+            return Err(ConfigError::new(
+                "arena.cache_outer_radius",
+                format!(
+                    "must be greater than arena.nest_radius ({}), got {}",
+                    a.nest_radius, a.cache_outer_radius
+                ),
+            ));
+        }
+        if a.harvest_outer_radius <= a.cache_outer_radius {
+            return Err(ConfigError::new(
+                "arena.cache_outer_radius",
+                format!(
+                    "must be less than arena.harvest_outer_radius ({}), got {}",
+                    a.harvest_outer_radius, a.cache_outer_radius
+                ),
+            ));
+        }
+        if a.harvest_outer_radius > 1.0e5 {
+            return Err(ConfigError::new(
+                "arena.harvest_outer_radius",
+                format!("must be at most 1e5 m, got {}", a.harvest_outer_radius),
+            ));
+        }
+        let s = &self.swarm;
+        count("swarm.robots", s.robots, 1, MAX_ENTITIES)?;
+        count("swarm.objects", s.objects, 1, MAX_ENTITIES)?;
+        positive("swarm.robot_diameter", s.robot_diameter)?;
+        if s.robot_diameter >= a.harvest_outer_radius - a.cache_outer_radius {
+            return Err(ConfigError::new(
+                "swarm.robot_diameter",
+                format!(
+                    "must be smaller than the harvest ring's width ({} m), got {}",
+                    a.harvest_outer_radius - a.cache_outer_radius,
+                    s.robot_diameter
+                ),
+            ));
+        }
+        positive("swarm.speed", s.speed)?;
+        positive("swarm.storing_speed_factor", s.storing_speed_factor)?;
+        if s.speed * s.storing_speed_factor.max(1.0) * 1.5 > a.cache_outer_radius - a.nest_radius {
+            return Err(ConfigError::new(
+                "swarm.speed",
+                format!(
+                    "a step must be well inside the cache ring's width ({} m); \
+                     speed x storing_speed_factor is {}",
+                    a.cache_outer_radius - a.nest_radius,
+                    s.speed * s.storing_speed_factor.max(1.0)
+                ),
+            ));
+        }
+        positive("swarm.camera_range", s.camera_range)?;
+        non_negative("swarm.ir_range", s.ir_range)?;
+        finite("swarm.noise", s.noise)?;
+        if !(0.0..1.0).contains(&s.noise) {
+            return Err(ConfigError::new("swarm.noise", format!("must be in [0, 1), got {}", s.noise)));
+        }
+        non_negative("swarm.wander_turn", s.wander_turn)?;
+        if s.wander_turn > std::f64::consts::PI {
+            return Err(ConfigError::new(
+                "swarm.wander_turn",
+                format!("must be in [0, pi] rad, got {}", s.wander_turn),
+            ));
+        }
+        let p = &self.policy;
+        finite("policy.theta_min", p.theta_min)?;
+        finite("policy.theta_max", p.theta_max)?;
+        if p.theta_min > p.theta_max {
+            return Err(ConfigError::new(
+                "policy.theta_min",
+                format!("must be <= policy.theta_max ({}), got {}", p.theta_max, p.theta_min),
+            ));
+        }
+        non_negative("policy.eta", p.eta)?;
+        positive("policy.tau", p.tau)?;
+        count("policy.storing_update_period", p.storing_update_period, 1, MAX_STEPS)?;
+        count("policy.task_change_delay", p.task_change_delay, 0, MAX_STEPS)?;
+        if let Some(t) = p.known_target {
+            non_negative("policy.known_target", t)?;
+        }
+        let r = &self.run;
+        count("run.steps", r.steps, 1, MAX_STEPS)?;
+        count("run.repeats", u64::from(r.repeats), 1, u64::from(MAX_REPEATS))?;
+        let mut warnings = Vec::new();
+        for (i, e) in self.events.iter().enumerate() {
+            if e.step > r.steps {
+                return Err(ConfigError::new(
+                    &format!("events[{i}].step"),
+                    format!("must be inside the run, 0..={}, got {}", r.steps, e.step),
+                ));
+            }
+            if e.action == EventAction::Kidnap && e.task == Task::HARVESTING && e.step == 0 {
+                warnings.push(format!(
+                    "events[{i}]: kidnapping every harvester at step 0 removes the whole swarm"
+                ));
+            }
+        }
+        Ok(CheckedScenario { scenario: self, warnings })
+    }
+}

@@ -1,0 +1,607 @@
+//! One explicit step: `Stepper::step(&params, &mut state, &mut rng, &mut observer)`.
+//!
+//! A step has two phases. In the *plan* phase every robot reads the state at
+//! the start of the step (positions, items, tasks) and decides what to do:
+//! where to move, what to grip or drop, whether to change task. Plans depend
+//! only on that previous state and on the robot's own random stream (derived
+//! from a per-step key and the robot index), so they can be computed in
+//! parallel and come out the same for any number of threads. In the *apply*
+//! phase the plans are applied in robot-index order: two robots reaching for
+//! the same item resolve to the lower index, and respawned items draw from
+//! the run's stream in that fixed order.
+//!
+//! The stepper owns only scratch (spatial grids and plan buffers).
+
+use crate::geometry::{bearing, uniform_in_ring, wrap_angle, zone_of, Zone};
+use crate::grid::Grid;
+use crate::params::{CheckedScenario, DropRule, PolicyKind};
+use crate::policy::{respond, switches, Observation};
+use crate::state::{SwarmState, NONE};
+use crate::task::Task;
+use rand::{Rng, RngExt};
+use rand_pcg::Pcg64Mcg;
+use rayon::prelude::*;
+use std::f64::consts::{FRAC_PI_2, PI};
+
+/// A task change, as written to `transitions.csv`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct TaskChange {
+    /// The step at whose end the change holds (it happened during the update
+    /// from `step - 1` to `step`).
+    pub step: u64,
+    /// The robot's index.
+    pub robot: u32,
+    /// The task left.
+    pub from: Task,
+    /// The task taken.
+    pub to: Task,
+}
+
+/// Reads the state after each step. Observers never change the state
+/// (hooks would); every method has a no-op default.
+pub trait Observer {
+    /// Called once with the initial state.
+    fn on_start(&mut self, _params: &CheckedScenario, _state: &SwarmState) {}
+    /// Called after each step (and its events) with the task changes of the step.
+    fn on_step(&mut self, _params: &CheckedScenario, _state: &SwarmState, _changes: &[TaskChange]) {}
+}
+
+/// The observer that observes nothing.
+impl Observer for () {}
+
+impl<A: Observer, B: Observer> Observer for (A, B) {
+    fn on_start(&mut self, p: &CheckedScenario, s: &SwarmState) {
+        self.0.on_start(p, s);
+        self.1.on_start(p, s);
+    }
+    fn on_step(&mut self, p: &CheckedScenario, s: &SwarmState, c: &[TaskChange]) {
+        self.0.on_step(p, s, c);
+        self.1.on_step(p, s, c);
+    }
+}
+
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Action {
+    None,
+    Grip {
+        item: u32,
+        drop_radius: f64,
+    },
+    /// Drop the carried item where the robot stands.
+    Drop,
+    /// Deliver the carried item to the nest.
+    Deliver,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Plan {
+    x: f64,
+    y: f64,
+    heading: f64,
+    action: Action,
+    /// The new threshold and whether the robot changes task, when it decided.
+    decision: Option<(f64, bool)>,
+    /// Whether the robot was active (not pausing) this step.
+    active: bool,
+}
+
+impl Default for Plan {
+    fn default() -> Self {
+        Self { x: 0.0, y: 0.0, heading: 0.0, action: Action::None, decision: None, active: false }
+    }
+}
+
+/// Constants derived once from the scenario.
+#[derive(Debug, Clone)]
+struct Consts {
+    nest: f64,
+    cache: f64,
+    wall: f64,
+    radius: f64,
+    diameter: f64,
+    speed: f64,
+    storing_speed: f64,
+    camera: f64,
+    ir_range: f64,
+    ir_reach: f64,
+    noise: f64,
+    wander: f64,
+    drop_rule: DropRule,
+}
+
+impl Consts {
+    fn new(p: &CheckedScenario) -> Self {
+        let s = p.scenario();
+        let radius = 0.5 * s.swarm.robot_diameter;
+        Self {
+            nest: s.arena.nest_radius,
+            cache: s.arena.cache_outer_radius,
+            wall: s.arena.harvest_outer_radius - radius,
+            radius,
+            diameter: s.swarm.robot_diameter,
+            speed: s.swarm.speed,
+            storing_speed: s.swarm.speed * s.swarm.storing_speed_factor,
+            camera: s.swarm.camera_range,
+            ir_range: s.swarm.ir_range,
+            ir_reach: s.swarm.ir_range + s.swarm.robot_diameter,
+            noise: s.swarm.noise,
+            wander: s.swarm.wander_turn,
+            drop_rule: s.swarm.drop_rule,
+        }
+    }
+}
+
+/// Below this many robots the plan phase runs on one thread (rayon's
+/// overhead would dominate); the results are the same either way.
+const PARALLEL_MIN_ROBOTS: usize = 4096;
+
+/// Scratch for stepping: spatial grids and plan buffers. Never serialised.
+#[derive(Debug, Clone)]
+pub struct Stepper {
+    consts: Consts,
+    robots_grid: Grid,
+    harvest_items: Grid,
+    cache_items: Grid,
+    plans: Vec<Plan>,
+    changes: Vec<TaskChange>,
+    claimed: Vec<bool>,
+    parallel_min: usize,
+}
+
+/// What the plan phase reads: the previous state, the grids, the constants.
+struct View<'a> {
+    p: &'a CheckedScenario,
+    c: &'a Consts,
+    s: &'a SwarmState,
+    robots: &'a Grid,
+    harvest_items: &'a Grid,
+    cache_items: &'a Grid,
+    /// Items lying in the cache ring and storers inside it (for known-target).
+    cache_total: u32,
+    storers_in_cache: u32,
+    key: u64,
+}
+
+#[inline]
+fn splitmix(mut z: u64) -> u64 {
+    z = z.wrapping_add(0x9E37_79B9_7F4A_7C15);
+    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+    z ^ (z >> 31)
+}
+
+/// The random stream of robot `i` in the step with key `key`.
+#[inline]
+fn robot_rng(key: u64, i: usize) -> Pcg64Mcg {
+    let a = splitmix(key ^ (i as u64).wrapping_mul(0xD6E8_FEB8_6659_FD93));
+    let b = splitmix(a ^ 0x5851_F42D_4C95_7F2D);
+    Pcg64Mcg::new((u128::from(a) << 64) | u128::from(b))
+}
+
+/// A uniform number in [-1, 1).
+#[inline]
+fn sym(rng: &mut Pcg64Mcg) -> f64 {
+    2.0 * rng.random::<f64>() - 1.0
+}
+
+impl Stepper {
+    /// Scratch sized for the scenario.
+    pub fn new(params: &CheckedScenario) -> Self {
+        let s = params.scenario();
+        let c = Consts::new(params);
+        let half = s.arena.harvest_outer_radius + s.swarm.robot_diameter;
+        // Cells of a third of the camera range (1 m in the paper): a camera
+        // query reads 7x7 cells, an IR query 3x3, whatever the swarm size.
+        let cell = (s.swarm.camera_range / 3.0).max(c.ir_reach);
+        Self {
+            consts: c,
+            robots_grid: Grid::new(half, cell),
+            harvest_items: Grid::new(half, cell),
+            cache_items: Grid::new(half, cell),
+            plans: vec![Plan::default(); s.swarm.robots as usize],
+            changes: Vec::new(),
+            claimed: vec![false; s.swarm.objects as usize],
+            parallel_min: PARALLEL_MIN_ROBOTS,
+        }
+    }
+
+    /// Forces the plan phase to run in parallel from `n` robots on (tests
+    /// use it to show that threading does not change results).
+    pub fn with_parallel_min(mut self, n: usize) -> Self {
+        self.parallel_min = n;
+        self
+    }
+
+    fn rebuild_grids(&mut self, state: &SwarmState) -> (u32, u32) {
+        let c = &self.consts;
+        self.robots_grid.clear();
+        let mut storers_in_cache = 0;
+        let r = &state.robots;
+        for i in 0..r.len() {
+            if r.alive[i] {
+                self.robots_grid.push(i as u32, r.x[i], r.y[i]);
+                if r.task[i] == Task::STORING {
+                    let rad = r.x[i].hypot(r.y[i]);
+                    if rad >= c.nest && rad < c.cache {
+                        storers_in_cache += 1;
+                    }
+                }
+            }
+        }
+        self.robots_grid.finish();
+        self.harvest_items.clear();
+        self.cache_items.clear();
+        let mut cache_total = 0;
+        let it = &state.items;
+        for k in 0..it.x.len() {
+            if it.carrier[k] != NONE {
+                continue;
+            }
+            let rad = it.x[k].hypot(it.y[k]);
+            if rad >= c.cache {
+                self.harvest_items.push(k as u32, it.x[k], it.y[k]);
+            } else if rad >= c.nest {
+                self.cache_items.push(k as u32, it.x[k], it.y[k]);
+                cache_total += 1;
+            }
+        }
+        self.harvest_items.finish();
+        self.cache_items.finish();
+        (cache_total, storers_in_cache)
+    }
+
+    /// Advances `state` by one step and reports it to `observer`. Events of
+    /// the new step are applied before the observer sees it.
+    pub fn step<R: Rng + ?Sized, O: Observer + ?Sized>(
+        &mut self,
+        params: &CheckedScenario,
+        state: &mut SwarmState,
+        rng: &mut R,
+        observer: &mut O,
+    ) {
+        let (cache_total, storers_in_cache) = self.rebuild_grids(state);
+        let key: u64 = rng.random();
+        {
+            let view = View {
+                p: params,
+                c: &self.consts,
+                s: state,
+                robots: &self.robots_grid,
+                harvest_items: &self.harvest_items,
+                cache_items: &self.cache_items,
+                cache_total,
+                storers_in_cache,
+                key,
+            };
+            let plans = &mut self.plans;
+            if plans.len() >= self.parallel_min {
+                plans.par_iter_mut().enumerate().for_each(|(i, plan)| *plan = view.plan(i));
+            } else {
+                plans.iter_mut().enumerate().for_each(|(i, plan)| *plan = view.plan(i));
+            }
+        }
+        self.apply(params, state, rng);
+        state.step += 1;
+        apply_events(params, state);
+        observer.on_step(params, state, &self.changes);
+    }
+
+    fn apply<R: Rng + ?Sized>(&mut self, params: &CheckedScenario, state: &mut SwarmState, rng: &mut R) {
+        let c = &self.consts;
+        let delay = params.scenario().policy.task_change_delay as u32;
+        self.changes.clear();
+        self.claimed.iter_mut().for_each(|x| *x = false);
+        let step = state.step + 1;
+        let SwarmState { robots: r, items, task_changes, nest_deliveries, .. } = state;
+        for (i, plan) in self.plans.iter().enumerate() {
+            if !r.alive[i] {
+                continue;
+            }
+            if !plan.active {
+                r.pause[i] = r.pause[i].saturating_sub(1);
+                continue;
+            }
+            r.x[i] = plan.x;
+            r.y[i] = plan.y;
+            r.heading[i] = plan.heading;
+            match plan.action {
+                Action::None => {}
+                Action::Grip { item, drop_radius } => {
+                    let k = item as usize;
+                    if items.carrier[k] == NONE && !self.claimed[k] {
+                        self.claimed[k] = true;
+                        items.carrier[k] = i as u32;
+                        r.carrying[i] = item;
+                        r.drop_radius[i] = drop_radius;
+                    }
+                }
+                Action::Drop => drop_item(r, items, i),
+                Action::Deliver => {
+                    let k = r.carrying[i] as usize;
+                    r.carrying[i] = NONE;
+                    items.carrier[k] = NONE;
+                    let (x, y) = uniform_in_ring(c.cache, c.wall + c.radius, rng.random(), rng.random());
+                    items.x[k] = x;
+                    items.y[k] = y;
+                    *nest_deliveries += 1;
+                }
+            }
+            if r.task[i] == Task::STORING {
+                r.timer[i] += 1;
+            }
+            if let Some((theta, switch)) = plan.decision {
+                r.theta[i] = theta;
+                if switch {
+                    let from = r.task[i];
+                    let to = from.other();
+                    if from == Task::STORING && r.carrying[i] != NONE {
+                        drop_item(r, items, i);
+                    }
+                    r.task[i] = to;
+                    r.timer[i] = 0;
+                    r.pause[i] = delay;
+                    *task_changes += 1;
+                    self.changes.push(TaskChange { step, robot: i as u32, from, to });
+                }
+            }
+        }
+    }
+}
+
+fn drop_item(r: &mut crate::state::Robots, items: &mut crate::state::Items, i: usize) {
+    let k = r.carrying[i] as usize;
+    r.carrying[i] = NONE;
+    items.carrier[k] = NONE;
+    items.x[k] = r.x[i];
+    items.y[k] = r.y[i];
+}
+
+/// Applies the events scheduled for `state.step`.
+pub fn apply_events(params: &CheckedScenario, state: &mut SwarmState) {
+    for e in &params.scenario().events {
+        if e.step != state.step {
+            continue;
+        }
+        match e.action {
+            crate::params::EventAction::Kidnap => {
+                let SwarmState { robots: r, items, removed, .. } = state;
+                for i in 0..r.len() {
+                    if r.alive[i] && r.task[i] == e.task {
+                        if r.carrying[i] != NONE {
+                            drop_item(r, items, i);
+                        }
+                        r.alive[i] = false;
+                        *removed += 1;
+                    }
+                }
+            }
+        }
+    }
+}
+
+impl View<'_> {
+    /// What robot `i` does this step, from the state at the start of the step.
+    fn plan(&self, i: usize) -> Plan {
+        let r = &self.s.robots;
+        if !r.alive[i] || r.pause[i] > 0 {
+            return Plan::default();
+        }
+        let c = self.c;
+        let mut rng = robot_rng(self.key, i);
+        let (x, y, h) = (r.x[i], r.y[i], r.heading[i]);
+        let rad = x.hypot(y);
+        let zone = zone_of(&self.p.scenario().arena, rad);
+        let task = r.task[i];
+        let laden = r.carrying[i] != NONE;
+        let stay = |action| Plan { x, y, heading: h, action, decision: None, active: true };
+        let speed = if task == Task::STORING { c.storing_speed } else { c.speed };
+        let inward = wrap_angle(bearing(x, y) + PI);
+        let outward = bearing(x, y);
+
+        let goal = match (task, laden) {
+            (Task::HARVESTING, true) => {
+                if zone != Zone::Harvest && rad <= r.drop_radius[i] + 1e-12 {
+                    let mut plan = stay(Action::Drop);
+                    plan.decision = Some(self.decide(i, &mut rng));
+                    return plan;
+                }
+                // Never step past the drop radius: the item lands in the ring.
+                (self.sense_bearing(inward, &mut rng), (rad - r.drop_radius[i]).max(0.0), false)
+            }
+            (Task::HARVESTING, false) => {
+                if zone == Zone::Harvest {
+                    match self.harvest_items.nearest(x, y, c.camera, |_| true) {
+                        Some((item, dx, dy, d)) => {
+                            if d <= c.radius {
+                                let drop_radius = match c.drop_rule {
+                                    DropRule::UniformPath => {
+                                        c.nest + (c.cache - c.nest) * rng.random::<f64>()
+                                    }
+                                    DropRule::OnEntry => c.cache,
+                                };
+                                return stay(Action::Grip { item, drop_radius });
+                            }
+                            (self.sense_bearing(dy.atan2(dx), &mut rng), d, false)
+                        }
+                        None => (h, f64::INFINITY, true),
+                    }
+                } else {
+                    (self.sense_bearing(outward, &mut rng), f64::INFINITY, false)
+                }
+            }
+            (_, laden) => {
+                let period = self.p.scenario().policy.storing_update_period;
+                let decide = (u64::from(r.timer[i]) + 1) % period == 0;
+                let decision = decide.then(|| self.decide(i, &mut rng));
+                if laden && zone == Zone::Nest {
+                    let mut plan = stay(Action::Deliver);
+                    plan.decision = decision;
+                    return plan;
+                }
+                if let Some((_, true)) = decision {
+                    // A storer that leaves the task stops where it stands and,
+                    // if laden, drops its item there (outside the nest).
+                    let mut plan = stay(Action::None);
+                    plan.decision = decision;
+                    return plan;
+                }
+                let target = if laden {
+                    (self.sense_bearing(inward, &mut rng), f64::INFINITY, false)
+                } else if zone == Zone::Nest {
+                    (self.sense_bearing(outward, &mut rng), f64::INFINITY, false)
+                } else if zone == Zone::Harvest {
+                    (self.sense_bearing(inward, &mut rng), f64::INFINITY, false)
+                } else {
+                    match self.cache_items.nearest(x, y, c.camera, |_| true) {
+                        Some((item, dx, dy, d)) => {
+                            if d <= c.radius {
+                                let mut plan = stay(Action::Grip { item, drop_radius: c.cache });
+                                plan.decision = decision;
+                                return plan;
+                            }
+                            (self.sense_bearing(dy.atan2(dx), &mut rng), d, false)
+                        }
+                        None => (h, f64::INFINITY, true),
+                    }
+                };
+                let mut plan = self.drive(i, target, speed, task, &mut rng);
+                plan.decision = decision;
+                return plan;
+            }
+        };
+        self.drive(i, goal, speed, task, &mut rng)
+    }
+
+    /// A bearing as the robot measures it: off by up to noise x 90 deg.
+    #[inline]
+    fn sense_bearing(&self, b: f64, rng: &mut Pcg64Mcg) -> f64 {
+        b + self.c.noise * FRAC_PI_2 * sym(rng)
+    }
+
+    /// Turns the goal into a move: wander turn, ring keeping, obstacle
+    /// avoidance, then noisy differential-drive motion and the wall.
+    fn drive(&self, i: usize, goal: (f64, f64, bool), speed: f64, task: Task, rng: &mut Pcg64Mcg) -> Plan {
+        let c = self.c;
+        let r = &self.s.robots;
+        let (x, y) = (r.x[i], r.y[i]);
+        let (mut heading, max_step, wandering) = goal;
+        if wandering {
+            heading += c.wander * sym(rng);
+            // A wandering robot keeps to its task's ring, seen by the ground
+            // sensor one step ahead: turn back when the next step leaves it.
+            let (nx, ny) = (x + speed * heading.cos(), y + speed * heading.sin());
+            let nr = nx.hypot(ny);
+            let leaving = if task == Task::STORING { nr >= c.cache || nr < c.nest } else { nr < c.cache };
+            if leaving {
+                let back =
+                    if task == Task::STORING && nr >= c.cache { bearing(x, y) + PI } else { bearing(x, y) };
+                heading = back + FRAC_PI_2 * sym(rng);
+            }
+        }
+        heading = self.avoid(i, heading, rng);
+        // Differential drive with wheel speeds off by up to noise (Section
+        // IV-B); the wheel base is the robot's diameter.
+        let vl = speed * (1.0 + c.noise * sym(rng));
+        let vr = speed * (1.0 + c.noise * sym(rng));
+        let forward = (0.5 * (vl + vr)).min(max_step);
+        let turn = (vr - vl) / c.diameter;
+        let mid = heading + 0.5 * turn;
+        let mut nx = x + forward * mid.cos();
+        let mut ny = y + forward * mid.sin();
+        let mut nh = wrap_angle(heading + turn);
+        let nr = nx.hypot(ny);
+        if nr > c.wall {
+            nx *= c.wall / nr;
+            ny *= c.wall / nr;
+            nh = wrap_angle(2.0 * bearing(nx, ny) + PI - nh);
+        }
+        Plan { x: nx, y: ny, heading: nh, action: Action::None, decision: None, active: true }
+    }
+
+    /// Eight IR sensors over the front 180 deg see robots and the wall within
+    /// `ir_range` of the robot's edge; the robot turns away from the side
+    /// that sees more (Section IV-B).
+    fn avoid(&self, i: usize, heading: f64, rng: &mut Pcg64Mcg) -> f64 {
+        let c = self.c;
+        if c.ir_range <= 0.0 {
+            return heading;
+        }
+        let r = &self.s.robots;
+        let (x, y) = (r.x[i], r.y[i]);
+        let mut sensors = [0.0f64; 8];
+        let mut sense = |b: f64, gap: f64, noise: f64| {
+            let b = wrap_angle(b - heading);
+            if b.abs() > FRAC_PI_2 {
+                return;
+            }
+            let gap = (gap * (1.0 + c.noise * noise)).max(0.0);
+            if gap > c.ir_range {
+                return;
+            }
+            let k = (((b + FRAC_PI_2) / (PI / 7.0)).round() as usize).min(7);
+            let a = 1.0 - gap / c.ir_range;
+            sensors[k] = sensors[k].max(a);
+        };
+        let mut any = false;
+        self.robots.for_each_within(x, y, c.ir_reach, |j, dx, dy, d2| {
+            if j as usize != i {
+                any = true;
+                sense(dy.atan2(dx), d2.sqrt() - c.diameter, sym(rng));
+            }
+        });
+        let gap_wall = c.wall - x.hypot(y);
+        if gap_wall <= c.ir_range {
+            any = true;
+            sense(bearing(x, y), gap_wall, sym(rng));
+        }
+        if !any {
+            return heading;
+        }
+        // Sensors 0..3 look right (negative bearings), 4..7 left; front
+        // sensors weigh more.
+        let mut push = 0.0;
+        let mut total = 0.0;
+        for (k, a) in sensors.iter().enumerate() {
+            let b = -FRAC_PI_2 + k as f64 * PI / 7.0;
+            push += a * b.cos() * if k < 4 { 1.0 } else { -1.0 };
+            total += a;
+        }
+        if total == 0.0 {
+            return heading;
+        }
+        if push.abs() < 1e-9 {
+            push = if rng.random::<bool>() { 1.0 } else { -1.0 };
+        }
+        heading + FRAC_PI_2 * push.clamp(-1.0, 1.0)
+    }
+
+    /// The camera's view: d items lying in the cache ring, n storers (Section
+    /// IV-B); with `known-target` the whole cache ring is seen.
+    fn observe(&self, i: usize) -> Observation {
+        let r = &self.s.robots;
+        if self.p.scenario().policy.kind == PolicyKind::KnownTarget {
+            let rad = r.x[i].hypot(r.y[i]);
+            let me = r.task[i] == Task::STORING && rad >= self.c.nest && rad < self.c.cache;
+            return Observation { demand: self.cache_total, storers: self.storers_in_cache - u32::from(me) };
+        }
+        let (x, y) = (r.x[i], r.y[i]);
+        let mut demand = 0;
+        self.cache_items.for_each_within(x, y, self.c.camera, |_, _, _, _| demand += 1);
+        let mut storers = 0;
+        self.robots.for_each_within(x, y, self.c.camera, |j, _, _, _| {
+            if j as usize != i && r.task[j as usize] == Task::STORING {
+                storers += 1;
+            }
+        });
+        Observation { demand, storers }
+    }
+
+    /// Threshold update (Eq 6 / Eq 19), P_s (Eq 4 / Eq 18) and the decision.
+    fn decide(&self, i: usize, rng: &mut Pcg64Mcg) -> (f64, bool) {
+        let p = self.p;
+        let policy = &p.scenario().policy;
+        let resp = respond(policy, self.s.robots.theta[i], self.observe(i), p.known_target());
+        let u = rng.random::<f64>();
+        (resp.theta, switches(policy.decision, self.s.robots.task[i], resp.p_storing, u))
+    }
+}
