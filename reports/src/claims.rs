@@ -1,0 +1,323 @@
+//! The claims table: claim by claim, what the paper reported, what forager
+//! measured and whether it holds.
+//!
+//! The test and its tolerance are part of the claim and are fixed before
+//! the data is seen: build a [`Test`], then [`Test::judge`] the measured
+//! value. [`ClaimsTable`] renders to `claims.json` (serde) and
+//! `claims.md` (a markdown table); [`crate::page`] renders it as HTML.
+
+use crate::error::Result;
+use crate::markup::md_cell;
+use serde::{Deserialize, Serialize};
+use std::fmt;
+
+/// Whether a claim holds in forager's runs.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+#[non_exhaustive]
+pub enum Verdict {
+    /// The measured value passes the test.
+    Holds,
+    /// The measured value fails the test.
+    DoesNotHold,
+    /// Nothing was measured (run missing, quantity not defined).
+    NotMeasured,
+}
+
+impl Verdict {
+    /// `Holds` for `true`, `DoesNotHold` for `false`.
+    pub fn from_bool(ok: bool) -> Verdict {
+        if ok {
+            Verdict::Holds
+        } else {
+            Verdict::DoesNotHold
+        }
+    }
+}
+
+impl fmt::Display for Verdict {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(match self {
+            Verdict::Holds => "holds",
+            Verdict::DoesNotHold => "does not hold",
+            Verdict::NotMeasured => "not measured",
+        })
+    }
+}
+
+/// |measured - expected| <= tol * |expected|.
+pub fn within_relative(measured: f64, expected: f64, tol: f64) -> bool {
+    (measured - expected).abs() <= tol * expected.abs()
+}
+
+/// |measured - expected| <= tol.
+pub fn within_absolute(measured: f64, expected: f64, tol: f64) -> bool {
+    (measured - expected).abs() <= tol
+}
+
+/// A test stated before the data is seen.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "kind", rename_all = "snake_case")]
+#[non_exhaustive]
+pub enum Test {
+    /// [`within_relative`]: |m - expected| <= tol |expected|.
+    Relative {
+        /// Expected value.
+        expected: f64,
+        /// Relative tolerance (0.1 = 10 %).
+        tol: f64,
+    },
+    /// [`within_absolute`]: |m - expected| <= tol.
+    Absolute {
+        /// Expected value.
+        expected: f64,
+        /// Absolute tolerance, in the claim's unit.
+        tol: f64,
+    },
+    /// m <= bound.
+    AtMost {
+        /// Upper bound.
+        bound: f64,
+    },
+    /// m >= bound.
+    AtLeast {
+        /// Lower bound.
+        bound: f64,
+    },
+    /// lo <= m <= hi.
+    Between {
+        /// Lower end.
+        lo: f64,
+        /// Upper end.
+        hi: f64,
+    },
+}
+
+impl Test {
+    /// Whether `measured` passes; `None` or a non-finite value is
+    /// [`Verdict::NotMeasured`].
+    pub fn judge(&self, measured: Option<f64>) -> Verdict {
+        let Some(m) = measured.filter(|m| m.is_finite()) else { return Verdict::NotMeasured };
+        Verdict::from_bool(match *self {
+            Test::Relative { expected, tol } => within_relative(m, expected, tol),
+            Test::Absolute { expected, tol } => within_absolute(m, expected, tol),
+            Test::AtMost { bound } => m <= bound,
+            Test::AtLeast { bound } => m >= bound,
+            Test::Between { lo, hi } => lo <= m && m <= hi,
+        })
+    }
+
+    /// The test in words, e.g. "|m - 18.75| <= 0.15 * 18.75" (m: the
+    /// measured value).
+    pub fn describe(&self) -> String {
+        match *self {
+            Test::Relative { expected, tol } => format!("|m - {expected}| <= {tol} * |{expected}|"),
+            Test::Absolute { expected, tol } => format!("|m - {expected}| <= {tol}"),
+            Test::AtMost { bound } => format!("m <= {bound}"),
+            Test::AtLeast { bound } => format!("m >= {bound}"),
+            Test::Between { lo, hi } => format!("{lo} <= m <= {hi}"),
+        }
+    }
+
+    /// The tolerance in words.
+    pub fn tolerance(&self) -> String {
+        match *self {
+            Test::Relative { expected, tol } => {
+                format!("{}% relative (± {})", sig(100.0 * tol), sig(tol * expected.abs()))
+            }
+            Test::Absolute { tol, .. } => format!("{tol} absolute"),
+            Test::AtMost { .. } | Test::AtLeast { .. } | Test::Between { .. } => "bound as stated".into(),
+        }
+    }
+}
+
+/// One row of the claims table.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Claim {
+    /// Short stable id, e.g. "C3a-storing-20".
+    pub id: String,
+    /// The claim in words.
+    pub claim: String,
+    /// Where the paper makes it: figure, section or equation.
+    pub source: String,
+    /// What the paper reports, as it reports it (e.g. "about 20", "18.8").
+    pub paper_value: String,
+    /// forager's measured value.
+    pub measured: Option<f64>,
+    /// Its spread (sd across repeats, or a CI half-width, see `unit`).
+    pub spread: Option<f64>,
+    /// Unit and meaning of `measured`/`spread`, e.g. "robots, mean +- sd".
+    pub unit: String,
+    /// The test, in words.
+    pub test: String,
+    /// The tolerance, in words.
+    pub tolerance: String,
+    /// The verdict.
+    pub verdict: Verdict,
+    /// Caveats (reading chosen, scenario used).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub note: Option<String>,
+}
+
+impl Claim {
+    /// A claim judged by `test`: fills `test`, `tolerance` and `verdict`.
+    #[allow(clippy::too_many_arguments)]
+    pub fn judged(
+        id: impl Into<String>,
+        claim: impl Into<String>,
+        source: impl Into<String>,
+        paper_value: impl Into<String>,
+        unit: impl Into<String>,
+        test: Test,
+        measured: Option<f64>,
+        spread: Option<f64>,
+    ) -> Claim {
+        Claim {
+            id: id.into(),
+            claim: claim.into(),
+            source: source.into(),
+            paper_value: paper_value.into(),
+            measured,
+            spread,
+            unit: unit.into(),
+            test: test.describe(),
+            tolerance: test.tolerance(),
+            verdict: test.judge(measured),
+            note: None,
+        }
+    }
+
+    /// Adds a note.
+    pub fn note(mut self, note: impl Into<String>) -> Claim {
+        self.note = Some(note.into());
+        self
+    }
+
+    /// "18.9 +- 1.2" (or "-" when not measured), with 4 significant digits.
+    pub fn measured_text(&self) -> String {
+        match (self.measured, self.spread) {
+            (None, _) => "-".into(),
+            (Some(m), None) => sig(m),
+            (Some(m), Some(s)) => format!("{} ± {}", sig(m), sig(s)),
+        }
+    }
+}
+
+/// `v` with 4 significant digits, trailing zeros trimmed.
+fn sig(v: f64) -> String {
+    if v == 0.0 || !v.is_finite() {
+        return format!("{v}");
+    }
+    let digits = (3 - v.abs().log10().floor() as i32).clamp(0, 12) as usize;
+    let s = format!("{v:.digits$}");
+    if s.contains('.') {
+        s.trim_end_matches('0').trim_end_matches('.').to_string()
+    } else {
+        s
+    }
+}
+
+/// The table of claims.
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+pub struct ClaimsTable {
+    /// The rows, in the order the paper makes the claims.
+    pub claims: Vec<Claim>,
+}
+
+/// Column headers of `claims.md` and of the HTML table.
+pub const COLUMNS: [&str; 9] =
+    ["id", "claim", "source", "paper", "forager (measured)", "unit", "test", "tolerance", "verdict"];
+
+impl ClaimsTable {
+    /// Number of claims with each verdict: (holds, does not hold, not measured).
+    pub fn counts(&self) -> (usize, usize, usize) {
+        let n = |v| self.claims.iter().filter(|c| c.verdict == v).count();
+        (n(Verdict::Holds), n(Verdict::DoesNotHold), n(Verdict::NotMeasured))
+    }
+
+    /// The cells of each row, in [`COLUMNS`] order (notes appended to the claim).
+    pub fn rows(&self) -> Vec<[String; 9]> {
+        self.claims
+            .iter()
+            .map(|c| {
+                let claim = match &c.note {
+                    Some(n) => format!("{} (note: {n})", c.claim),
+                    None => c.claim.clone(),
+                };
+                [
+                    c.id.clone(),
+                    claim,
+                    c.source.clone(),
+                    c.paper_value.clone(),
+                    c.measured_text(),
+                    c.unit.clone(),
+                    c.test.clone(),
+                    c.tolerance.clone(),
+                    c.verdict.to_string(),
+                ]
+            })
+            .collect()
+    }
+
+    /// `claims.md`: a heading, the verdict counts and a markdown table.
+    pub fn to_markdown(&self) -> String {
+        let (h, d, n) = self.counts();
+        let mut out = String::from("# Claims: the paper against forager\n\n");
+        out.push_str(&format!("{h} hold, {d} do not hold, {n} not measured.\n\n"));
+        out.push_str(&format!("| {} |\n", COLUMNS.join(" | ")));
+        out.push_str(&format!("|{}\n", "---|".repeat(COLUMNS.len())));
+        for row in self.rows() {
+            let cells: Vec<String> = row.iter().map(|c| md_cell(c)).collect();
+            out.push_str(&format!("| {} |\n", cells.join(" | ")));
+        }
+        out
+    }
+
+    /// `claims.json`, pretty-printed.
+    pub fn to_json(&self) -> Result<String> {
+        Ok(serde_json::to_string_pretty(self)?)
+    }
+
+    /// Reads `claims.json` text.
+    pub fn from_json(text: &str) -> Result<ClaimsTable> {
+        Ok(serde_json::from_str(text)?)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn tests_judge_by_hand() {
+        let t = Test::Relative { expected: 18.75, tol: 0.1 };
+        assert_eq!(t.judge(Some(20.0)), Verdict::Holds); // |1.25| <= 1.875
+        assert_eq!(t.judge(Some(21.0)), Verdict::DoesNotHold); // |2.25| > 1.875
+        assert_eq!(t.judge(None), Verdict::NotMeasured);
+        assert_eq!(t.judge(Some(f64::NAN)), Verdict::NotMeasured);
+        assert_eq!(Test::Absolute { expected: 0.4, tol: 0.05 }.judge(Some(0.36)), Verdict::Holds);
+        assert_eq!(Test::Absolute { expected: 0.4, tol: 0.05 }.judge(Some(0.34)), Verdict::DoesNotHold);
+        assert_eq!(Test::AtMost { bound: 1.0 }.judge(Some(1.0)), Verdict::Holds);
+        assert_eq!(Test::AtLeast { bound: 1.0 }.judge(Some(0.99)), Verdict::DoesNotHold);
+        assert_eq!(Test::Between { lo: 0.0, hi: 1.0 }.judge(Some(1.5)), Verdict::DoesNotHold);
+    }
+
+    #[test]
+    fn relative_tolerance_is_symmetric_and_scale_free() {
+        assert!(within_relative(90.0, 100.0, 0.1));
+        assert!(within_relative(110.0, 100.0, 0.1));
+        assert!(!within_relative(110.1, 100.0, 0.1));
+        assert!(within_relative(-9.0, -10.0, 0.1));
+        assert!(within_absolute(1.0, 1.5, 0.5));
+        assert!(!within_absolute(1.0, 1.6, 0.5));
+    }
+
+    #[test]
+    fn significant_digits() {
+        assert_eq!(sig(18.75), "18.75");
+        assert_eq!(sig(18.7512), "18.75");
+        assert_eq!(sig(0.0123456), "0.01235");
+        assert_eq!(sig(1234.6), "1235");
+        assert_eq!(sig(2.0), "2");
+    }
+}

@@ -1,0 +1,181 @@
+//! `index.html`: one self-contained page with the figures, the claims table
+//! and the scenario of each run.
+//!
+//! The page uses no external resource: styles are inline, figures are
+//! either inline `<svg>` or relative `<img src="fig3.svg">` files written
+//! beside the page. The markup is also well-formed XML (XHTML syntax), so
+//! tests can parse it with an XML parser.
+
+use crate::claims::{ClaimsTable, Verdict, COLUMNS};
+use crate::error::{ReportError, Result};
+use crate::markup::escape;
+use serde::{Deserialize, Serialize};
+use std::fmt::Write as _;
+
+/// How a figure gets onto the page.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[non_exhaustive]
+pub enum Embed {
+    /// The SVG document itself, inlined (its `<?xml?>` prologue dropped).
+    Inline(String),
+    /// A relative path of an SVG beside the page, shown with `<img>`.
+    File(String),
+}
+
+/// One figure of the page.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct PageFigure {
+    /// Anchor id, e.g. "fig3".
+    pub id: String,
+    /// Caption under the figure.
+    pub caption: String,
+    /// The figure.
+    pub embed: Embed,
+}
+
+/// The scenario text of one run, shown in a `<pre>` block.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ScenarioText {
+    /// Run name, e.g. "baseline".
+    pub name: String,
+    /// The resolved `scenario.toml`.
+    pub text: String,
+}
+
+/// The report page.
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+pub struct ReportPage {
+    /// Page title and first heading.
+    pub title: String,
+    /// Paragraphs under the title (plain text, escaped).
+    pub intro: Vec<String>,
+    /// The claims table, shown first.
+    pub claims: Option<ClaimsTable>,
+    /// The figures, in order.
+    pub figures: Vec<PageFigure>,
+    /// The scenarios of the runs.
+    pub scenarios: Vec<ScenarioText>,
+}
+
+const CSS: &str = "body{font-family:sans-serif;max-width:1200px;margin:2em auto;padding:0 1em;color:#111}\
+table{border-collapse:collapse;font-size:0.9em}th,td{border:1px solid #bbb;padding:4px 6px;vertical-align:top;text-align:left}\
+th{background:#eee}td.holds{background:#d8f0d8}td.does_not_hold{background:#f6d3d3}td.not_measured{background:#eee}\
+figure{margin:2em 0}figure svg,figure img{max-width:100%;height:auto}figcaption{font-size:0.95em;color:#333}\
+pre{background:#f6f6f6;padding:0.8em;overflow-x:auto;font-size:0.85em}";
+
+/// Drops an XML prologue and doctype so an SVG document can sit inside HTML.
+pub fn strip_prologue(svg: &str) -> &str {
+    let mut s = svg.trim_start();
+    loop {
+        if s.starts_with("<?") {
+            s = s.find("?>").map(|i| s[i + 2..].trim_start()).unwrap_or("");
+        } else if s.starts_with("<!DOCTYPE") || s.starts_with("<!doctype") {
+            s = s.find('>').map(|i| s[i + 1..].trim_start()).unwrap_or("");
+        } else {
+            return s;
+        }
+    }
+}
+
+fn verdict_class(v: Verdict) -> &'static str {
+    match v {
+        Verdict::Holds => "holds",
+        Verdict::DoesNotHold => "does_not_hold",
+        Verdict::NotMeasured => "not_measured",
+    }
+}
+
+/// The claims as an HTML `<table>`.
+pub fn claims_html(table: &ClaimsTable) -> String {
+    let (h, d, n) = table.counts();
+    let mut out = format!("<p>{h} hold, {d} do not hold, {n} not measured.</p>\n<table>\n<tr>");
+    for c in COLUMNS {
+        let _ = write!(out, "<th>{}</th>", escape(c));
+    }
+    out.push_str("</tr>\n");
+    for (claim, row) in table.claims.iter().zip(table.rows()) {
+        out.push_str("<tr>");
+        let last = row.len() - 1;
+        for (i, cell) in row.iter().enumerate() {
+            if i == last {
+                let _ = write!(out, r#"<td class="{}">{}</td>"#, verdict_class(claim.verdict), escape(cell));
+            } else {
+                let _ = write!(out, "<td>{}</td>", escape(cell));
+            }
+        }
+        out.push_str("</tr>\n");
+    }
+    out.push_str("</table>\n");
+    out
+}
+
+fn is_relative(path: &str) -> bool {
+    !path.is_empty()
+        && !path.contains(':')
+        && !path.starts_with('/')
+        && !path.starts_with('\\')
+        && !path.contains("..")
+}
+
+impl ReportPage {
+    /// The page as HTML. Fails with [`ReportError::Inconsistent`] when a
+    /// [`Embed::File`] is not a plain relative path (a URL or an absolute
+    /// path would make the page depend on something outside its folder).
+    pub fn to_html(&self) -> Result<String> {
+        let mut out = String::new();
+        out.push_str("<!DOCTYPE html>\n<html xmlns=\"http://www.w3.org/1999/xhtml\" lang=\"en\">\n<head>\n<meta charset=\"utf-8\"/>\n");
+        let _ =
+            writeln!(out, "<title>{}</title>\n<style>{CSS}</style>\n</head>\n<body>", escape(&self.title));
+        let _ = writeln!(out, "<h1>{}</h1>", escape(&self.title));
+        for p in &self.intro {
+            let _ = writeln!(out, "<p>{}</p>", escape(p));
+        }
+        out.push_str("<ul>\n");
+        if self.claims.is_some() {
+            out.push_str("<li><a href=\"#claims\">Claims</a></li>\n");
+        }
+        for f in &self.figures {
+            let _ = writeln!(out, "<li><a href=\"#{}\">{}</a></li>", escape(&f.id), escape(&f.caption));
+        }
+        if !self.scenarios.is_empty() {
+            out.push_str("<li><a href=\"#scenarios\">Scenarios</a></li>\n");
+        }
+        out.push_str("</ul>\n");
+        if let Some(table) = &self.claims {
+            out.push_str("<h2 id=\"claims\">Claims</h2>\n");
+            out.push_str(&claims_html(table));
+        }
+        if !self.figures.is_empty() {
+            out.push_str("<h2>Figures</h2>\n");
+        }
+        for f in &self.figures {
+            let _ = writeln!(out, "<figure id=\"{}\">", escape(&f.id));
+            match &f.embed {
+                Embed::Inline(svg) => {
+                    out.push_str(strip_prologue(svg));
+                    out.push('\n');
+                }
+                Embed::File(path) => {
+                    if !is_relative(path) {
+                        return Err(ReportError::Inconsistent {
+                            what: format!(
+                                "figure `{}`: `{path}` is not a relative path beside the page",
+                                f.id
+                            ),
+                        });
+                    }
+                    let _ = writeln!(out, "<img src=\"{}\" alt=\"{}\"/>", escape(path), escape(&f.caption));
+                }
+            }
+            let _ = writeln!(out, "<figcaption>{}</figcaption>\n</figure>", escape(&f.caption));
+        }
+        if !self.scenarios.is_empty() {
+            out.push_str("<h2 id=\"scenarios\">Scenarios</h2>\n");
+            for s in &self.scenarios {
+                let _ = writeln!(out, "<h3>{}</h3>\n<pre>{}</pre>", escape(&s.name), escape(&s.text));
+            }
+        }
+        out.push_str("</body>\n</html>\n");
+        Ok(out)
+    }
+}
