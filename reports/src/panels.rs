@@ -470,3 +470,37 @@ fn draw_legend(
     }
     Ok(())
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn tick_labels_have_no_float_noise() {
+        assert_eq!(tick_label(0.30000000000000004), "0.3");
+        assert_eq!(tick_label(1500.0), "1500");
+        assert_eq!(tick_label(0.0001), "1e-4");
+        assert_eq!(tick_label(-0.0), "0");
+        assert_eq!(tick_label(2e6), "2e6");
+        assert_eq!(tick_label(-2.5), "-2.5");
+    }
+
+    #[test]
+    fn linear_range_by_hand() {
+        // counts: 0 stays on the bottom edge, top padded by 5 % of the span
+        assert_eq!(linear_range(&[0.0, 10.0, 20.0], true), (0.0, 21.0));
+        // no zero wanted: both ends padded
+        assert_eq!(linear_range(&[10.0, 20.0], false), (9.5, 20.5));
+        // a flat series gets a visible range around it
+        assert_eq!(linear_range(&[4.0, 4.0], false), (2.0, 6.0));
+        assert_eq!(linear_range(&[], false), (-1.0, 1.0));
+    }
+
+    #[test]
+    fn log_range_by_hand() {
+        assert_eq!(log_range(&[0.3, 0.002, 0.0, -1.0], 8), (0.001, 1.0));
+        assert_eq!(log_range(&[0.3, 1e-19], 8), (1e-8, 1.0));
+        assert_eq!(log_range(&[5.0], 8), (1.0, 10.0));
+        assert_eq!(log_range(&[0.0], 8), (1e-3, 1.0));
+    }
+}

@@ -1,0 +1,252 @@
+//! The claims table, the HTML page and reading a run folder.
+
+mod common;
+use common::*;
+
+use reports::claims::{Claim, ClaimsTable, Test, Verdict};
+use reports::page::{strip_prologue, Embed, PageFigure, ReportPage, ScenarioText};
+use reports::paper_figs::fig7;
+use reports::run_folder::read_run_folder;
+use reports::synthetic::scenario;
+use reports::ReportError;
+use std::path::PathBuf;
+
+fn table() -> ClaimsTable {
+    ClaimsTable {
+        claims: vec![
+            Claim::judged(
+                "C1",
+                "n_s near Appendix A at 50 robots | 50 objects",
+                "Fig. 3(a); Eq. (24)",
+                "about 20 (Eq. 24: 18.75)",
+                "robots, mean ± sd",
+                Test::Relative { expected: 18.75, tol: 0.15 },
+                Some(19.4),
+                Some(1.3),
+            ),
+            Claim::judged(
+                "C2",
+                "fraction storing 40 %",
+                "Fig. 8(d)",
+                "0.4",
+                "fraction",
+                Test::Absolute { expected: 0.4, tol: 0.05 },
+                Some(0.31),
+                None,
+            ),
+            Claim::judged(
+                "C3",
+                "no-threshold changes more",
+                "Fig. 5(c)",
+                "many more",
+                "ratio",
+                Test::AtLeast { bound: 2.0 },
+                None,
+                None,
+            )
+            .note("run <missing>"),
+        ],
+    }
+}
+
+#[test]
+fn claims_verdicts_and_markdown() {
+    let t = table();
+    let v: Vec<Verdict> = t.claims.iter().map(|c| c.verdict).collect();
+    assert_eq!(v, vec![Verdict::Holds, Verdict::DoesNotHold, Verdict::NotMeasured]);
+    assert_eq!(t.counts(), (1, 1, 1));
+    assert_eq!(t.claims[0].test, "|m - 18.75| <= 0.15 * |18.75|");
+    assert_eq!(t.claims[0].tolerance, "15% relative (± 2.812)");
+    assert_eq!(t.claims[0].measured_text(), "19.4 ± 1.3");
+    let md = t.to_markdown();
+    let rows: Vec<&str> = md.lines().filter(|l| l.starts_with('|')).collect();
+    assert_eq!(rows.len(), 2 + 3, "header, rule, three claims:\n{md}");
+    // every row has the same number of unescaped cell separators
+    let seps = |l: &str| l.replace("\\|", "").matches('|').count();
+    assert!(rows.iter().all(|r| seps(r) == 10), "{md}");
+    assert!(md.contains("1 hold, 1 do not hold, 1 not measured."));
+    assert!(rows[2].contains("50 robots \\| 50 objects"));
+    assert!(rows[4].ends_with("| not measured |"));
+}
+
+#[test]
+fn claims_json_round_trips_with_stable_names() {
+    let t = table();
+    let json = t.to_json().unwrap();
+    assert!(json.contains("\"verdict\": \"does_not_hold\""));
+    assert!(json.contains("\"verdict\": \"not_measured\""));
+    assert!(json.contains("\"note\": \"run <missing>\""));
+    let back = ClaimsTable::from_json(&json).unwrap();
+    assert_eq!(back, t);
+    assert!(matches!(ClaimsTable::from_json("{"), Err(ReportError::Json(_))));
+}
+
+#[test]
+fn page_is_self_contained_xml_with_figures_table_and_scenarios() {
+    let a = scenario("radius 5 m", 50.0, 18.75, 200, 2, 1);
+    let b = scenario("radius 15 m", 50.0, 8.33, 200, 2, 2);
+    let svg = fig7(&a, &b).unwrap();
+    let page = ReportPage {
+        title: "forager report <synthetic>".into(),
+        intro: vec!["Numbers & shapes only.".into()],
+        claims: Some(table()),
+        figures: vec![
+            PageFigure {
+                id: "fig7".into(),
+                caption: "Fig. 7".into(),
+                embed: Embed::Inline(format!("<?xml version=\"1.0\"?>\n{svg}")),
+            },
+            PageFigure { id: "fig3".into(), caption: "Fig. 3".into(), embed: Embed::File("fig3.svg".into()) },
+        ],
+        scenarios: vec![ScenarioText {
+            name: "baseline".into(),
+            text: "[swarm]\nrobots = 50 # <N>\n".into(),
+        }],
+    };
+    let html = page.to_html().unwrap();
+    let doc = parse(&html);
+    let title = doc.descendants().find(|n| n.has_tag_name("title")).unwrap();
+    assert_eq!(title.text(), Some("forager report <synthetic>"));
+    assert_eq!(doc.descendants().filter(|n| n.has_tag_name("svg")).count(), 1);
+    let img = doc.descendants().find(|n| n.has_tag_name("img")).unwrap();
+    assert_eq!(img.attribute("src"), Some("fig3.svg"));
+    let rows = doc.descendants().filter(|n| n.has_tag_name("tr")).count();
+    assert_eq!(rows, 1 + 3);
+    let verdict_cells: Vec<&str> =
+        doc.descendants().filter(|n| n.has_tag_name("td")).filter_map(|n| n.attribute("class")).collect();
+    assert_eq!(verdict_cells, vec!["holds", "does_not_hold", "not_measured"]);
+    let pre = doc.descendants().find(|n| n.has_tag_name("pre")).unwrap();
+    assert_eq!(pre.text(), Some("[swarm]\nrobots = 50 # <N>\n"));
+    // the inlined SVG keeps its text as text
+    has_text(&doc, "Fig. 7 (forager): foraging area radius 5 m vs 15 m");
+    // no external resources
+    for bad in ["<script", "<link", "src=\"http", "href=\"http", "url("] {
+        assert!(!html.contains(bad), "page contains {bad}");
+    }
+    for n in doc.descendants() {
+        for a in ["src", "href"] {
+            if let Some(v) = n.attribute(a) {
+                assert!(!v.contains(':') && !v.starts_with('/'), "{a}={v} leaves the folder");
+            }
+        }
+    }
+}
+
+#[test]
+fn page_refuses_figures_outside_its_folder() {
+    for bad in ["/tmp/fig.svg", "https://example.org/f.svg", "../other/f.svg", "C:\\f.svg"] {
+        let page = ReportPage {
+            title: "t".into(),
+            figures: vec![PageFigure { id: "f".into(), caption: "f".into(), embed: Embed::File(bad.into()) }],
+            ..ReportPage::default()
+        };
+        assert!(matches!(page.to_html(), Err(ReportError::Inconsistent { .. })), "{bad} accepted");
+    }
+}
+
+#[test]
+fn prologue_is_stripped() {
+    assert_eq!(strip_prologue("<?xml version=\"1.0\"?>\n<!DOCTYPE svg>\n<svg/>"), "<svg/>");
+    assert_eq!(strip_prologue("<svg/>"), "<svg/>");
+}
+
+struct TempDir(PathBuf);
+impl TempDir {
+    fn new(name: &str) -> TempDir {
+        let p = std::env::temp_dir().join(format!("reports-test-{}-{name}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&p);
+        std::fs::create_dir_all(&p).unwrap();
+        TempDir(p)
+    }
+}
+impl Drop for TempDir {
+    fn drop(&mut self) {
+        let _ = std::fs::remove_dir_all(&self.0);
+    }
+}
+
+fn write_common(dir: &std::path::Path, robots: u32, objects: u32) {
+    std::fs::write(
+        dir.join("scenario.toml"),
+        format!("[arena]\nnest_radius = 1.0\ncache_outer_radius = 3.0\nharvest_outer_radius = 5.0\n[swarm]\nrobots = {robots}\nobjects = {objects}\n"),
+    )
+    .unwrap();
+    std::fs::write(
+        dir.join("summary.json"),
+        r#"{"scenario": "baseline", "repeats": 2, "appendix_a": {"n_storing": 1.5}}"#,
+    )
+    .unwrap();
+}
+
+#[test]
+fn run_folder_from_runs_csv_by_hand() {
+    let d = TempDir::new("runs");
+    write_common(&d.0, 4, 4);
+    // rows deliberately out of order; repeat 1 loses a robot at step 1
+    std::fs::write(
+        d.0.join("runs.csv"),
+        "repeat,step,n_harvesting,n_storing,cache_objects,task_changes,nest_deliveries\n\
+         1,1,2,1,3,1,0\n0,0,4,0,0,0,0\n0,1,2,2,1,2,1\n1,0,4,0,0,0,0\n",
+    )
+    .unwrap();
+    let rf = read_run_folder(&d.0, None).unwrap();
+    assert_eq!(rf.name, "baseline");
+    assert!(rf.scenario_toml.contains("robots = 4"));
+    let tr = &rf.trace;
+    assert_eq!(tr.label, "baseline");
+    assert_eq!(tr.t, vec![0.0, 1.0]);
+    assert_eq!(tr.n_storing.mean, vec![0.0, 1.5]);
+    // sample sd of {2, 1} = sqrt(0.5)
+    assert!((tr.n_storing.sd.as_ref().unwrap()[1] - 0.5f64.sqrt()).abs() < 1e-12);
+    // fractions per repeat: 2/4 and 1/3
+    assert!((tr.fraction_storing.mean[1] - (0.5 + 1.0 / 3.0) / 2.0).abs() < 1e-12);
+    assert_eq!(tr.cache_objects.mean, vec![0.0, 2.0]);
+    let a = &tr.appendix_a[0];
+    assert_eq!((a.n_storing, a.robots, a.cache_objects), (1.5, 4.0, Some(1.5)));
+    let relabelled = read_run_folder(&d.0, Some("50 robots")).unwrap();
+    assert_eq!(relabelled.trace.label, "50 robots");
+}
+
+#[test]
+fn run_folder_falls_back_to_timeseries_csv() {
+    let d = TempDir::new("ts");
+    write_common(&d.0, 4, 2);
+    std::fs::write(
+        d.0.join("timeseries.csv"),
+        "step,n_harvesting_mean,n_harvesting_sd,n_storing_mean,n_storing_sd,cache_objects_mean,cache_objects_sd,task_changes_mean,nest_deliveries_mean\n\
+         0,4,0,0,0,0,0,0,0\n1,3,0.5,1,0.5,2,1,1,0\n",
+    )
+    .unwrap();
+    let tr = read_run_folder(&d.0, None).unwrap().trace;
+    assert_eq!(tr.fraction_storing.mean, vec![0.0, 0.25]);
+    assert_eq!(tr.fraction_storing.sd.unwrap(), vec![0.0, 0.125]);
+    assert_eq!(tr.task_changes.sd, None);
+    assert_eq!(tr.appendix_a[0].cache_objects, None, "robots != objects: Eq. (22) does not apply");
+}
+
+#[test]
+fn run_folder_errors_name_file_and_column() {
+    let d = TempDir::new("bad");
+    write_common(&d.0, 4, 4);
+    std::fs::write(d.0.join("runs.csv"), "repeat,step,n_harvesting\n0,0,4\n").unwrap();
+    match read_run_folder(&d.0, None) {
+        Err(ReportError::Parse { path, message }) => {
+            assert!(path.ends_with("runs.csv"));
+            assert!(message.contains("n_storing"), "{message}");
+        }
+        other => panic!("{other:?}"),
+    }
+    std::fs::write(
+        d.0.join("runs.csv"),
+        "repeat,step,n_harvesting,n_storing,cache_objects,task_changes,nest_deliveries\n0,0,4,x,0,0,0\n",
+    )
+    .unwrap();
+    match read_run_folder(&d.0, None) {
+        Err(ReportError::Parse { message, .. }) => {
+            assert!(message.contains("row 2") && message.contains("n_storing"), "{message}")
+        }
+        other => panic!("{other:?}"),
+    }
+    std::fs::remove_file(d.0.join("summary.json")).unwrap();
+    assert!(matches!(read_run_folder(&d.0, None), Err(ReportError::Io { .. })));
+}
