@@ -42,9 +42,9 @@ impl RobotTask {
 /// What the picture shows of one robot.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct RobotView {
-    /// x position [m], arena centre at 0.
+    /// x position \[m\], arena centre at 0.
     pub x: f64,
-    /// y position [m].
+    /// y position \[m\].
     pub y: f64,
     /// Current task.
     pub task: RobotTask,
@@ -57,15 +57,15 @@ pub struct RobotView {
 pub struct ArenaSnapshot {
     /// Time step.
     pub step: u64,
-    /// Nest radius [m] (1 m in the paper, Section IV.A).
+    /// Nest radius \[m\] (1 m in the paper, Section IV.A).
     pub nest_radius: f64,
-    /// Outer radius of the cache ring [m] (3 m).
+    /// Outer radius of the cache ring \[m\] (3 m).
     pub cache_outer_radius: f64,
-    /// Outer radius of the harvesting ring [m] (5 m).
+    /// Outer radius of the harvesting ring \[m\] (5 m).
     pub harvest_outer_radius: f64,
     /// The robots.
     pub robots: Vec<RobotView>,
-    /// Food objects lying on the ground [m].
+    /// Food objects lying on the ground \[m\].
     pub items: Vec<(f64, f64)>,
 }
 
@@ -76,7 +76,7 @@ pub struct ArenaStyle {
     pub size_px: u32,
     /// Title before " at step N".
     pub title: String,
-    /// Robot diameter [m] (12 cm, Section IV.B). Robots are drawn no smaller
+    /// Robot diameter \[m\] (12 cm, Section IV.B). Robots are drawn no smaller
     /// than 3 px in radius, so they stay visible in a 15 m arena.
     pub robot_diameter: f64,
     /// Seconds each frame shows in an animation.

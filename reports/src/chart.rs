@@ -234,9 +234,9 @@ impl YAxis {
 pub struct Panel {
     /// Panel title, e.g. "(a) robots on the storing task".
     pub title: String,
-    /// x-axis label with unit, e.g. "time [time step]".
+    /// x-axis label with unit, e.g. "time \[time step\]".
     pub x_label: String,
-    /// y-axis label with unit, e.g. "n_s [robots]".
+    /// y-axis label with unit, e.g. "n_s \[robots\]".
     pub y_label: String,
     /// The curves.
     pub series: Vec<Series>,

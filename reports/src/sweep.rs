@@ -11,7 +11,7 @@ use serde::{Deserialize, Serialize};
 pub struct RateCurve {
     /// Legend text, e.g. "k_hs (harvesting -> storing)".
     pub label: String,
-    /// Fitted value at each swept x [1 / time step].
+    /// Fitted value at each swept x \[1 / time step\].
     pub value: Vec<f64>,
     /// 95 % confidence interval (lower, upper) at each x, drawn as a band.
     pub ci95: Option<(Vec<f64>, Vec<f64>)>,

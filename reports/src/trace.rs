@@ -60,9 +60,9 @@ pub struct RepeatTrace {
 /// n_s = r_s / (r_s + r_h) N), drawn dashed.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct AppendixARef {
-    /// n_s of Eq. (24) [robots].
+    /// n_s of Eq. (24) \[robots\].
     pub n_storing: f64,
-    /// N, the swarm size it was computed for [robots]; the fraction lines
+    /// N, the swarm size it was computed for \[robots\]; the fraction lines
     /// are n_s / N and 1 - n_s / N.
     pub robots: f64,
     /// Expected cache objects. Eq. (22) substitutes d_s = n_s, which holds
@@ -96,11 +96,11 @@ pub struct ScenarioTrace {
     pub label: String,
     /// Time steps (0 = initial state).
     pub t: Vec<f64>,
-    /// Robots harvesting, n_h [robots].
+    /// Robots harvesting, n_h \[robots\].
     pub n_harvesting: MeanSd,
-    /// Robots storing, n_s [robots].
+    /// Robots storing, n_s \[robots\].
     pub n_storing: MeanSd,
-    /// Objects in the cache area [objects].
+    /// Objects in the cache area \[objects\].
     pub cache_objects: MeanSd,
     /// x_h = n_h / (n_h + n_s), per repeat then averaged.
     pub fraction_harvesting: MeanSd,
@@ -108,7 +108,7 @@ pub struct ScenarioTrace {
     pub fraction_storing: MeanSd,
     /// Cumulative task changes.
     pub task_changes: MeanSd,
-    /// Cumulative nest deliveries [objects].
+    /// Cumulative nest deliveries \[objects\].
     pub nest_deliveries: MeanSd,
     /// Appendix A references (usually one; two around a kidnapping).
     pub appendix_a: Vec<AppendixARef>,
