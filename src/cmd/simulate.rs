@@ -1,0 +1,51 @@
+//! `forager simulate`: the agent-based simulation, repeats in parallel.
+
+use crate::output::Staged;
+use crate::scenario_args::{pool, ScenarioArgs};
+use crate::simout;
+use anyhow::Result;
+use std::path::PathBuf;
+use std::time::Instant;
+
+/// Options of `forager simulate`.
+#[derive(Debug, clap::Args)]
+pub struct Args {
+    #[command(flatten)]
+    pub scenario: ScenarioArgs,
+    /// Worker threads (0 = one per core). Outputs are the same for any value.
+    #[arg(long, default_value_t = 0)]
+    pub jobs: usize,
+    /// Check the model's invariants after every step (food and robots
+    /// conserved, thresholds in range); a violation fails the run.
+    #[arg(long)]
+    pub check_invariants: bool,
+    /// Output folder (created; replaced whole on success).
+    #[arg(long)]
+    pub out: PathBuf,
+}
+
+/// Runs `forager simulate`.
+pub fn exec(args: Args) -> Result<()> {
+    let params = args.scenario.checked()?;
+    let staged = Staged::new(&args.out)?;
+    let start = Instant::now();
+    let records = pool(args.jobs)?.install(|| agent_sim::run_all(&params, args.check_invariants))?;
+    let wall = start.elapsed().as_secs_f64();
+    let summary = simout::write_all(staged.path(), &params, &records, wall)?;
+    let out = staged.commit()?;
+    let ss = &summary.steady_state;
+    eprintln!(
+        "{}: {} repeats x {} steps in {:.2} s; steady n_storing {:.2} +- {:.2}, cache objects {:.2} +- {:.2} (Appendix A {:.2}) -> {}",
+        summary.scenario,
+        summary.repeats,
+        summary.steps,
+        wall,
+        ss.n_storing.mean,
+        ss.n_storing.sd,
+        ss.cache_objects.mean,
+        ss.cache_objects.sd,
+        summary.appendix_a.n_storing,
+        out.display()
+    );
+    Ok(())
+}
