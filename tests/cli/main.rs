@@ -1,1 +1,8 @@
-mod placeholder {}
+//! End-to-end tests of the `forager` command line: one test binary, a module
+//! per area.
+
+mod calibrate;
+mod common;
+mod macro_cmd;
+mod reproduce;
+mod simulate;
