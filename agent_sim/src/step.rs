@@ -364,11 +364,22 @@ pub fn apply_events(params: &CheckedScenario, state: &mut SwarmState) {
         }
         match e.action {
             crate::params::EventAction::Kidnap => {
+                let nest = params.scenario().arena.nest_radius;
                 let SwarmState { robots: r, items, removed, .. } = state;
                 for i in 0..r.len() {
                     if r.alive[i] && r.task[i] == e.task {
                         if r.carrying[i] != NONE {
+                            let k = r.carrying[i] as usize;
                             drop_item(r, items, i);
+                            // A laden storer taken inside the nest has not
+                            // delivered: its item is left on the nest's edge.
+                            let rad = items.x[k].hypot(items.y[k]);
+                            if rad < nest {
+                                let phi = bearing(items.x[k], items.y[k]);
+                                let edge = nest * (1.0 + 1e-9);
+                                items.x[k] = edge * phi.cos();
+                                items.y[k] = edge * phi.sin();
+                            }
                         }
                         r.alive[i] = false;
                         *removed += 1;

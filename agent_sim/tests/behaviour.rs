@@ -1,0 +1,322 @@
+//! Each behaviour of Section IV-B on hand-built states, noise off, so that
+//! the expected outcome can be computed by hand.
+
+use agent_sim::state::{Items, Robots, NONE};
+use agent_sim::{
+    CheckedScenario, Decision, Event, EventAction, PolicyKind, Recorder, Scenario, Stepper, SwarmState, Task,
+};
+use rand::SeedableRng;
+use rand_pcg::Pcg64Mcg;
+
+fn quiet(edit: impl FnOnce(&mut Scenario)) -> CheckedScenario {
+    let mut s = Scenario::default();
+    s.swarm.noise = 0.0;
+    s.swarm.wander_turn = 0.0;
+    edit(&mut s);
+    s.check().unwrap()
+}
+
+struct R {
+    x: f64,
+    y: f64,
+    heading: f64,
+    task: Task,
+    carrying: u32,
+}
+
+fn robot(x: f64, y: f64, heading: f64, task: Task) -> R {
+    R { x, y, heading, task, carrying: NONE }
+}
+
+/// A state with the given robots and items; `objects`/`robots` of the
+/// scenario must match.
+fn state(p: &CheckedScenario, robots: &[R], items: &[(f64, f64, u32)]) -> SwarmState {
+    let s = p.scenario();
+    assert_eq!(robots.len() as u64, s.swarm.robots);
+    assert_eq!(items.len() as u64, s.swarm.objects);
+    let n = robots.len();
+    let rs = Robots {
+        x: robots.iter().map(|r| r.x).collect(),
+        y: robots.iter().map(|r| r.y).collect(),
+        heading: robots.iter().map(|r| r.heading).collect(),
+        task: robots.iter().map(|r| r.task).collect(),
+        carrying: robots.iter().map(|r| r.carrying).collect(),
+        theta: vec![s.policy.theta_min; n],
+        drop_radius: vec![s.arena.cache_outer_radius; n],
+        pause: vec![0; n],
+        timer: vec![0; n],
+        alive: vec![true; n],
+    };
+    let it = Items {
+        x: items.iter().map(|i| i.0).collect(),
+        y: items.iter().map(|i| i.1).collect(),
+        carrier: items.iter().map(|i| i.2).collect(),
+    };
+    let st = SwarmState { step: 0, robots: rs, items: it, task_changes: 0, nest_deliveries: 0, removed: 0 };
+    st.check_invariants(p).unwrap();
+    st
+}
+
+fn step(p: &CheckedScenario, s: &mut SwarmState, rec: &mut Recorder) {
+    let mut rng = Pcg64Mcg::seed_from_u64(7);
+    Stepper::new(p).step(p, s, &mut rng, rec);
+    s.check_invariants(p).unwrap();
+}
+
+#[test]
+fn laden_harvester_heads_for_the_light_at_full_speed() {
+    let p = quiet(|s| {
+        s.swarm.robots = 1;
+        s.swarm.objects = 1;
+    });
+    let mut r = robot(4.0, 0.0, 1.0, Task::HARVESTING);
+    r.carrying = 0;
+    let mut s = state(&p, &[r], &[(0.0, 0.0, 0)]);
+    step(&p, &mut s, &mut Recorder::default());
+    assert!((s.robots.x[0] - 3.9).abs() < 1e-12, "x = {}", s.robots.x[0]);
+    assert!(s.robots.y[0].abs() < 1e-12);
+    assert_eq!(s.robots.carrying[0], 0);
+}
+
+#[test]
+fn harvester_stops_at_its_drop_radius_drops_and_decides() {
+    let p = quiet(|s| {
+        s.swarm.robots = 2;
+        s.swarm.objects = 2;
+        s.policy.decision = Decision::Argmax;
+    });
+    let mut h = robot(2.03, 0.0, 0.0, Task::HARVESTING);
+    h.carrying = 0;
+    // One item already lies in the cache 1 m away: d = 1, n = 0.
+    let mut s = state(&p, &[h, robot(-4.0, 0.0, 0.0, Task::HARVESTING)], &[(0.0, 0.0, 0), (2.0, 1.0, NONE)]);
+    s.robots.drop_radius[0] = 2.0;
+    let mut rec = Recorder::default();
+    step(&p, &mut s, &mut rec);
+    // The step is truncated at the drop radius.
+    assert!((s.robots.x[0] - 2.0).abs() < 1e-12, "x = {}", s.robots.x[0]);
+    assert_eq!(s.robots.carrying[0], 0);
+    step(&p, &mut s, &mut rec);
+    assert_eq!(s.robots.carrying[0], NONE);
+    assert_eq!(s.items.carrier[0], NONE);
+    assert!((s.items.x[0] - 2.0).abs() < 1e-12 && s.items.y[0].abs() < 1e-12);
+    // Eq 6: theta = clamp(1 - (1 - 0)) = 1; Eq 4: P_s = 0.5, not larger than
+    // P_h = 0.5, so with argmax the robot stays a harvester.
+    assert_eq!(s.robots.theta[0], 1.0);
+    assert_eq!(s.robots.task[0], Task::HARVESTING);
+    let st = s.stats(&p);
+    assert_eq!((st.cache_objects, st.harvest_objects, st.carried), (2, 0, 0));
+}
+
+#[test]
+fn harvester_switches_to_storing_when_demand_exceeds_threshold() {
+    let p = quiet(|s| {
+        s.swarm.robots = 1;
+        s.swarm.objects = 4;
+        s.policy.decision = Decision::Argmax;
+    });
+    let mut h = robot(2.0, 0.0, 0.0, Task::HARVESTING);
+    h.carrying = 0;
+    let items = [(0.0, 0.0, 0), (2.0, 0.5, NONE), (2.0, -0.5, NONE), (1.5, 0.0, NONE)];
+    let mut s = state(&p, &[h], &items);
+    s.robots.drop_radius[0] = 2.0;
+    let mut rec = Recorder::default();
+    step(&p, &mut s, &mut rec);
+    // d = 3 items seen, n = 0: theta = clamp(1 - 3) = 1, P_s = sigma(2) > 0.5.
+    assert_eq!(s.robots.task[0], Task::STORING);
+    assert_eq!(s.task_changes, 1);
+    assert_eq!(rec.transitions.len(), 1);
+    assert_eq!(
+        (rec.transitions[0].from, rec.transitions[0].to, rec.transitions[0].step),
+        (Task::HARVESTING, Task::STORING, 1)
+    );
+}
+
+#[test]
+fn unladen_harvester_goes_to_the_closest_item_and_grips_it() {
+    let p = quiet(|s| {
+        s.swarm.robots = 1;
+        s.swarm.objects = 2;
+    });
+    let mut s = state(&p, &[robot(4.0, 0.0, 2.0, Task::HARVESTING)], &[(4.0, 0.5, NONE), (4.0, -0.8, NONE)]);
+    let mut rec = Recorder::default();
+    step(&p, &mut s, &mut rec);
+    assert!((s.robots.y[0] - 0.1).abs() < 1e-12 && (s.robots.x[0] - 4.0).abs() < 1e-12);
+    for _ in 0..4 {
+        step(&p, &mut s, &mut rec);
+    }
+    assert!((s.robots.y[0] - 0.5).abs() < 1e-12, "y = {}", s.robots.y[0]);
+    step(&p, &mut s, &mut rec);
+    assert_eq!(s.robots.carrying[0], 0);
+    assert_eq!(s.items.carrier[0], 0);
+}
+
+#[test]
+fn two_robots_on_one_item_the_lower_index_gets_it() {
+    let p = quiet(|s| {
+        s.swarm.robots = 2;
+        s.swarm.objects = 1;
+        s.swarm.ir_range = 0.0;
+    });
+    let mut s = state(
+        &p,
+        &[robot(4.0, 0.03, 0.0, Task::HARVESTING), robot(4.0, -0.03, 0.0, Task::HARVESTING)],
+        &[(4.0, 0.0, NONE)],
+    );
+    step(&p, &mut s, &mut Recorder::default());
+    assert_eq!(s.items.carrier[0], 0);
+    assert_eq!((s.robots.carrying[0], s.robots.carrying[1]), (0, NONE));
+}
+
+#[test]
+fn storer_delivers_in_the_nest_and_the_item_reappears_in_the_harvest_ring() {
+    let p = quiet(|s| {
+        s.swarm.robots = 1;
+        s.swarm.objects = 1;
+    });
+    let mut r = robot(0.95, 0.0, 0.0, Task::STORING);
+    r.carrying = 0;
+    let mut s = state(&p, &[r], &[(0.0, 0.0, 0)]);
+    step(&p, &mut s, &mut Recorder::default());
+    assert_eq!(s.nest_deliveries, 1);
+    assert_eq!(s.robots.carrying[0], NONE);
+    let rad = s.items.x[0].hypot(s.items.y[0]);
+    assert!((3.0..=5.0).contains(&rad), "respawned at {rad}");
+}
+
+#[test]
+fn storer_collects_only_in_the_cache_ring() {
+    let p = quiet(|s| {
+        s.swarm.robots = 1;
+        s.swarm.objects = 2;
+    });
+    // A harvest-ring item 0.5 m away is ignored; the cache item 1 m away is taken.
+    let mut s = state(&p, &[robot(2.9, 0.0, 0.0, Task::STORING)], &[(3.4, 0.0, NONE), (1.9, 0.0, NONE)]);
+    step(&p, &mut s, &mut Recorder::default());
+    assert!((s.robots.x[0] - 2.8).abs() < 1e-12, "x = {}", s.robots.x[0]);
+}
+
+#[test]
+fn storer_decides_every_update_period_only() {
+    let p = quiet(|s| {
+        s.swarm.robots = 2;
+        s.swarm.objects = 1;
+        s.policy.decision = Decision::Argmax;
+        s.policy.storing_update_period = 20;
+    });
+    // No demand in view and one storer seen: theta rises by 1 at each decision.
+    let mut s = state(
+        &p,
+        &[robot(2.0, 0.0, 0.0, Task::STORING), robot(-2.0, 0.0, 0.0, Task::STORING)],
+        &[(4.0, 0.0, NONE)],
+    );
+    let mut rec = Recorder::default();
+    for _ in 0..19 {
+        step(&p, &mut s, &mut rec);
+    }
+    assert_eq!(s.robots.theta[0], 1.0);
+    assert_eq!(s.task_changes, 0);
+    step(&p, &mut s, &mut rec);
+    // d = 0 < theta: P_s = sigma(-theta) < 0.5, so with argmax both leave.
+    assert_eq!(s.task_changes, 2);
+    assert_eq!(s.robots.task[0], Task::HARVESTING);
+    assert_eq!(rec.transitions.iter().map(|t| t.step).collect::<Vec<_>>(), vec![20, 20]);
+}
+
+#[test]
+fn a_task_change_pauses_the_robot_for_the_delay() {
+    let p = quiet(|s| {
+        s.swarm.robots = 1;
+        s.swarm.objects = 4;
+        s.policy.decision = Decision::Argmax;
+        s.policy.task_change_delay = 5;
+    });
+    let mut h = robot(2.0, 0.0, 0.0, Task::HARVESTING);
+    h.carrying = 0;
+    let mut s = state(&p, &[h], &[(0.0, 0.0, 0), (2.0, 0.5, NONE), (2.0, -0.5, NONE), (1.5, 0.0, NONE)]);
+    s.robots.drop_radius[0] = 2.0;
+    let mut rec = Recorder::default();
+    step(&p, &mut s, &mut rec);
+    assert_eq!(s.robots.task[0], Task::STORING);
+    let (x, y) = (s.robots.x[0], s.robots.y[0]);
+    for _ in 0..5 {
+        step(&p, &mut s, &mut rec);
+        assert_eq!((s.robots.x[0], s.robots.y[0]), (x, y));
+        assert_eq!(s.robots.carrying[0], NONE);
+    }
+    // Active again: it grips the item it dropped at its feet.
+    step(&p, &mut s, &mut rec);
+    assert_eq!(s.robots.carrying[0], 0);
+}
+
+#[test]
+fn kidnap_removes_every_storer_and_keeps_their_items() {
+    let mut p = Scenario::default();
+    p.swarm.robots = 3;
+    p.swarm.objects = 2;
+    p.events.push(Event { step: 1, action: EventAction::Kidnap, task: Task::STORING });
+    let p = p.check().unwrap();
+    let mut s1 = robot(2.0, 0.0, 0.0, Task::STORING);
+    s1.carrying = 0;
+    let mut s = state(
+        &p,
+        &[s1, robot(-2.0, 0.0, 0.0, Task::STORING), robot(4.0, 0.0, 0.0, Task::HARVESTING)],
+        &[(0.0, 0.0, 0), (4.5, 0.0, NONE)],
+    );
+    step(&p, &mut s, &mut Recorder::default());
+    assert_eq!(s.robots.alive, vec![false, false, true]);
+    assert_eq!(s.removed, 2);
+    assert_eq!(s.items.carrier[0], NONE);
+    let st = s.stats(&p);
+    assert_eq!((st.n_storing, st.n_harvesting), (0, 1));
+}
+
+#[test]
+fn ir_sensors_turn_a_robot_away_from_one_ahead() {
+    let p = quiet(|s| {
+        s.swarm.robots = 2;
+        s.swarm.objects = 1;
+    });
+    // Robot 0 wanders east; robot 1 sits 0.2 m ahead, slightly to its right.
+    let mut s = state(
+        &p,
+        &[robot(3.8, 0.0, 0.0, Task::HARVESTING), robot(0.0, -3.6, 0.0, Task::HARVESTING)],
+        &[(-4.5, 0.0, NONE)],
+    );
+    s.robots.x = vec![0.0, 0.2];
+    s.robots.y = vec![3.5, 3.47];
+    step(&p, &mut s, &mut Recorder::default());
+    assert!(s.robots.heading[0] > 0.3, "turned left: heading {}", s.robots.heading[0]);
+}
+
+#[test]
+fn robots_never_cross_the_wall() {
+    let p = quiet(|s| {
+        s.swarm.robots = 1;
+        s.swarm.objects = 1;
+    });
+    let mut s = state(&p, &[robot(4.9, 0.0, 0.0, Task::HARVESTING)], &[(-4.5, 0.0, NONE)]);
+    for _ in 0..50 {
+        step(&p, &mut s, &mut Recorder::default());
+        assert!(s.robots.x[0].hypot(s.robots.y[0]) <= 5.0 - 0.06 + 1e-12);
+    }
+}
+
+#[test]
+fn known_target_sees_the_whole_cache_ring() {
+    let p = quiet(|s| {
+        s.swarm.robots = 2;
+        s.swarm.objects = 2;
+        s.policy.kind = PolicyKind::KnownTarget;
+        s.policy.known_target = Some(5.0);
+        s.policy.decision = Decision::Argmax;
+    });
+    let mut h = robot(2.0, 0.0, 0.0, Task::HARVESTING);
+    h.carrying = 0;
+    // The other storer and the other item are on the far side, out of camera range.
+    let mut s = state(&p, &[h, robot(-2.5, 0.0, 0.0, Task::STORING)], &[(0.0, 0.0, 0), (-2.0, 0.5, NONE)]);
+    s.robots.drop_radius[0] = 2.0;
+    s.robots.theta[0] = 10.0;
+    step(&p, &mut s, &mut Recorder::default());
+    // Eq 19: theta = 10 - (5 - 1) = 6, counting the storer 4.5 m away.
+    assert_eq!(s.robots.theta[0], 6.0);
+}

@@ -1,0 +1,82 @@
+//! Whole runs of every preset: invariants on every step, determinism, and
+//! threading that does not change results.
+
+use agent_sim::{presets, run_repeat, InvariantChecker, Recorder, Stepper, SwarmState};
+
+#[test]
+fn every_preset_keeps_its_invariants_on_every_step() {
+    for p in presets::all() {
+        let mut s = p.scenario.clone();
+        s.run.steps = s.run.steps.min(1200);
+        let params = s.check().unwrap();
+        for repeat in 0..2 {
+            let mut obs = (InvariantChecker::default(), Recorder::default());
+            let state = run_repeat(&params, repeat, &mut obs);
+            obs.0.result().unwrap_or_else(|e| panic!("{}: {e}", p.name));
+            assert_eq!(obs.0.checked, params.scenario().run.steps + 1);
+            let rec = &obs.1;
+            assert_eq!(rec.series.len() as u64, params.scenario().run.steps + 1);
+            // Robots leave only by an event.
+            let alive: Vec<u32> = rec.series.iter().map(|s| s.n_harvesting + s.n_storing).collect();
+            let events: Vec<u64> = params.scenario().events.iter().map(|e| e.step).collect();
+            for (t, w) in alive.windows(2).enumerate() {
+                if w[1] != w[0] {
+                    assert!(events.contains(&(t as u64 + 1)), "{}: robots changed at step {}", p.name, t + 1);
+                }
+            }
+            assert_eq!(state.task_changes as usize, rec.transitions.len());
+        }
+    }
+}
+
+#[test]
+fn the_paper_dynamics_appear_in_the_baseline() {
+    let mut s = presets::get("baseline").unwrap().scenario;
+    s.run.steps = 1000;
+    let params = s.check().unwrap();
+    let mut rec = Recorder::default();
+    run_repeat(&params, 0, &mut rec);
+    let last = rec.series.last().unwrap();
+    // Storers appear, items reach the nest, and the harvest ring is worked.
+    assert!(last.n_storing > 0 && last.n_harvesting > 0, "{last:?}");
+    assert!(last.nest_deliveries > 100, "{last:?}");
+    assert!(rec.series[0].n_storing == 0 && rec.series[0].cache_objects == 0);
+}
+
+#[test]
+fn same_seed_same_run_different_seed_different_run() {
+    let mut s = presets::get("baseline").unwrap().scenario;
+    s.run.steps = 300;
+    let p = s.clone().check().unwrap();
+    let (mut a, mut b) = (Recorder::default(), Recorder::default());
+    let sa = run_repeat(&p, 3, &mut a);
+    let sb = run_repeat(&p, 3, &mut b);
+    assert_eq!(a, b);
+    assert_eq!(sa, sb);
+    let mut c = Recorder::default();
+    run_repeat(&p, 4, &mut c);
+    assert_ne!(a, c);
+    s.run.seed = 2;
+    let mut d = Recorder::default();
+    run_repeat(&s.check().unwrap(), 3, &mut d);
+    assert_ne!(a, d);
+}
+
+#[test]
+fn parallel_plan_phase_gives_the_same_run_as_sequential() {
+    let mut s = presets::get("double-both").unwrap().scenario;
+    s.run.steps = 200;
+    let p = s.check().unwrap();
+    let run = |parallel_min: usize| -> SwarmState {
+        let mut rng = agent_sim::repeat_rng(p.scenario().run.seed, 0);
+        let mut state = SwarmState::new(&p, &mut rng);
+        let mut stepper = Stepper::new(&p).with_parallel_min(parallel_min);
+        for _ in 0..200 {
+            stepper.step(&p, &mut state, &mut rng, &mut ());
+        }
+        state
+    };
+    let pool = rayon::ThreadPoolBuilder::new().num_threads(2).build().unwrap();
+    let parallel = pool.install(|| run(0));
+    assert_eq!(parallel, run(usize::MAX));
+}
