@@ -17,3 +17,111 @@ fn presets_lists_every_preset_and_shows_toml() {
     assert!(toml.contains("[[events]]") && toml.contains("action = \"kidnap\""), "{toml}");
     assert_bad_input(&run(&["presets", "--show", "nope"]), "nope");
 }
+
+fn read(dir: &TempDir, sub: &str, file: &str) -> String {
+    std::fs::read_to_string(dir.path().join(sub).join(file)).unwrap()
+}
+
+/// summary.json without its `performance` block (wall time differs).
+fn summary_without_performance(text: &str) -> serde_json::Value {
+    let mut v: serde_json::Value = serde_json::from_str(text).unwrap();
+    v.as_object_mut().unwrap().remove("performance");
+    v
+}
+
+#[test]
+fn same_seed_gives_the_same_bytes_for_any_jobs() {
+    let dir = TempDir::new("sim-jobs");
+    for (sub, jobs) in [("a", "1"), ("b", "2")] {
+        let o = run(&["simulate", "--preset", "kidnap-1000", "--repeats", "3", "--steps", "1100", "--jobs", jobs,
+            "--check-invariants", "--out", &dir.join(sub)]);
+        assert!(o.status.success(), "{}", stderr(&o));
+    }
+    for f in ["scenario.toml", "timeseries.csv", "runs.csv", "transitions.csv"] {
+        assert_eq!(read(&dir, "a", f), read(&dir, "b", f), "{f} differs between --jobs 1 and 2");
+    }
+    assert_eq!(
+        summary_without_performance(&read(&dir, "a", "summary.json")),
+        summary_without_performance(&read(&dir, "b", "summary.json"))
+    );
+    // Re-running the resolved scenario gives the same bytes again.
+    let o = run(&["simulate", "--scenario", &dir.join("a/scenario.toml"), "--out", &dir.join("c")]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    for f in ["scenario.toml", "timeseries.csv", "runs.csv", "transitions.csv"] {
+        assert_eq!(read(&dir, "a", f), read(&dir, "c", f), "{f} differs after re-running scenario.toml");
+    }
+}
+
+#[test]
+fn baseline_with_the_papers_twenty_repeats_writes_the_contract() {
+    let dir = TempDir::new("sim-base");
+    let out = dir.join("base");
+    let o = run(&["simulate", "--preset", "baseline", "--out", &out]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let ts = read(&dir, "base", "timeseries.csv");
+    let mut lines = ts.lines();
+    assert_eq!(
+        lines.next().unwrap(),
+        "step,n_harvesting_mean,n_harvesting_sd,n_storing_mean,n_storing_sd,cache_objects_mean,cache_objects_sd,task_changes_mean,nest_deliveries_mean"
+    );
+    assert_eq!(lines.count(), 2001);
+    let runs = read(&dir, "base", "runs.csv");
+    assert!(runs.starts_with("repeat,step,n_harvesting,n_storing,cache_objects,task_changes,nest_deliveries\n"));
+    assert_eq!(runs.lines().count(), 1 + 20 * 2001);
+    // Every row: robots conserved (no events in the baseline).
+    for line in runs.lines().skip(1) {
+        let f: Vec<u64> = line.split(',').map(|x| x.parse().unwrap()).collect();
+        assert_eq!(f[2] + f[3], 50, "{line}");
+        assert!(f[4] <= 50, "{line}");
+    }
+    let tr = read(&dir, "base", "transitions.csv");
+    assert!(tr.starts_with("repeat,step,robot,from,to\n"));
+    let s: serde_json::Value = serde_json::from_str(&read(&dir, "base", "summary.json")).unwrap();
+    assert_eq!(s["scenario"], "baseline");
+    assert_eq!(s["repeats"], 20);
+    assert_eq!(s["steps"], 2000);
+    assert_eq!(s["appendix_a"]["n_storing"], 18.75);
+    assert_eq!(s["steady_state"]["from_step"], 1000);
+    for k in ["n_storing", "n_harvesting", "storing_fraction", "cache_objects"] {
+        assert!(s["steady_state"][k]["mean"].is_number() && s["steady_state"][k]["sd"].is_number(), "{k}");
+    }
+    let ns = s["steady_state"]["n_storing"]["mean"].as_f64().unwrap();
+    let nh = s["steady_state"]["n_harvesting"]["mean"].as_f64().unwrap();
+    assert!((ns + nh - 50.0).abs() < 1e-9);
+    // The number of transitions matches the task-change total.
+    let total = s["task_changes_total"]["mean"].as_f64().unwrap() * 20.0;
+    assert_eq!((tr.lines().count() - 1) as f64, total.round());
+    assert!(s["performance"]["robot_steps_per_second"].as_f64().unwrap() > 0.0);
+}
+
+#[test]
+fn bad_input_is_one_line_exit_2_and_writes_nothing() {
+    let dir = TempDir::new("sim-bad");
+    let out = dir.join("out");
+    let bad_toml = dir.join("bad.toml");
+    std::fs::write(&bad_toml, "[swarm]\nrobots = 50\nspeeed = 0.1\n").unwrap();
+    let cases: &[(&[&str], &str)] = &[
+        (&["--preset", "baseline", "--set", "arena.cache_outer_radius=7"], "arena.cache_outer_radius"),
+        (&["--preset", "baseline", "--set", "swarm.robots=0"], "swarm.robots"),
+        (&["--preset", "baseline", "--set", "swarm.noise=nan"], "swarm.noise"),
+        (&["--preset", "baseline", "--set", "arena.nest_radius=-1"], "arena.nest_radius"),
+        (&["--preset", "baseline", "--set", "swarm.robtos=3"], "swarm.robots"),
+        (&["--preset", "nope"], "nope"),
+        (&["--scenario", "/no/such/file.toml"], "/no/such/file.toml"),
+        (&["--scenario", &bad_toml], "swarm.speeed"),
+        (&["--preset", "baseline", "--steps", "0"], "run.steps"),
+        (&["--preset", "baseline", "--set", "swarm.robots=1000000000000"], "swarm.robots"),
+    ];
+    for (args, needle) in cases {
+        let mut a = vec!["simulate"];
+        a.extend_from_slice(args);
+        a.extend_from_slice(&["--out", &out]);
+        let o = run(&a);
+        assert_bad_input(&o, needle);
+        assert!(!std::path::Path::new(&out).exists(), "output left behind for {args:?}");
+    }
+    // An --out that is a file.
+    let file = dir.join("file");
+    std::fs::write(&file, "x").unwrap();
+    assert_bad_input(&run(&["simulate", "--preset", "baseline", "--steps", "5", "--out", &file]), "is a file");
+}
