@@ -416,8 +416,14 @@ impl View<'_> {
                     plan.decision = Some(self.decide(i, &mut rng));
                     return plan;
                 }
-                // Never step past the drop radius: the item lands in the ring.
-                (self.sense_bearing(inward, &mut rng), (rad - r.drop_radius[i]).max(0.0), false)
+                // Under the uniform-path rule, never step past the drop
+                // radius (inside the ring, so the drop happens there); on
+                // entry, the first step inside the ring drops.
+                let max_step = match c.drop_rule {
+                    DropRule::UniformPath => (rad - r.drop_radius[i]).max(0.0),
+                    DropRule::OnEntry => f64::INFINITY,
+                };
+                (self.sense_bearing(inward, &mut rng), max_step, false)
             }
             (Task::HARVESTING, false) => {
                 if zone == Zone::Harvest {

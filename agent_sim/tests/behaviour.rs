@@ -320,3 +320,21 @@ fn known_target_sees_the_whole_cache_ring() {
     // Eq 19: theta = 10 - (5 - 1) = 6, counting the storer 4.5 m away.
     assert_eq!(s.robots.theta[0], 6.0);
 }
+
+#[test]
+fn on_entry_rule_drops_at_the_first_step_inside_the_cache() {
+    let p = quiet(|s| {
+        s.swarm.robots = 1;
+        s.swarm.objects = 1;
+        s.swarm.drop_rule = agent_sim::DropRule::OnEntry;
+    });
+    let mut h = robot(3.05, 0.0, 0.0, Task::HARVESTING);
+    h.carrying = 0;
+    let mut s = state(&p, &[h], &[(0.0, 0.0, 0)]);
+    let mut rec = Recorder::default();
+    step(&p, &mut s, &mut rec);
+    assert!((s.robots.x[0] - 2.95).abs() < 1e-12);
+    step(&p, &mut s, &mut rec);
+    assert_eq!(s.items.carrier[0], NONE);
+    assert!((s.items.x[0] - 2.95).abs() < 1e-12);
+}
