@@ -26,6 +26,13 @@ pub fn zone_of(arena: &Arena, r: f64) -> Zone {
     }
 }
 
+/// Distance of (x, y) from the origin. Arena coordinates are far from
+/// overflow, so the plain formula serves (libm's `hypot` costs 5x more).
+#[inline]
+pub fn norm(x: f64, y: f64) -> f64 {
+    (x * x + y * y).sqrt()
+}
+
 /// Wraps an angle into (-pi, pi].
 #[inline]
 pub fn wrap_angle(a: f64) -> f64 {

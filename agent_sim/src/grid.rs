@@ -47,12 +47,9 @@ impl Grid {
 
     #[inline]
     fn coord(&self, v: f64) -> usize {
-        let c = ((v + self.half_extent) * self.inv_cell).floor();
-        if c <= 0.0 {
-            0
-        } else {
-            (c as usize).min(self.dim - 1)
-        }
+        // `as` truncates towards zero and saturates negatives (and NaN) to 0,
+        // which is floor for every coordinate that can land in a cell.
+        (((v + self.half_extent) * self.inv_cell) as usize).min(self.dim - 1)
     }
 
     /// Empties the grid before a rebuild.
@@ -119,6 +116,9 @@ impl Grid {
 
     /// The closest point within `radius` of (x, y) accepted by `keep`, as
     /// (id, dx, dy, dist). Ties go to the smaller id.
+    ///
+    /// Searches square rings of cells outwards and stops as soon as no
+    /// unvisited cell can hold a closer point.
     pub fn nearest(
         &self,
         x: f64,
@@ -129,43 +129,56 @@ impl Grid {
         let mut best: Option<(u32, f64, f64, f64)> = None;
         let cx = self.coord(x) as isize;
         let cy = self.coord(y) as isize;
+        // Distance from (x, y) to the edge of its own cell: every point of
+        // ring k+1 lies at least k * cell + margin away.
+        let fx = x + self.half_extent - cx as f64 * self.cell;
+        let fy = y + self.half_extent - cy as f64 * self.cell;
+        let margin = fx.min(self.cell - fx).min(fy).min(self.cell - fy).max(0.0);
         let max_ring = (radius * self.inv_cell).ceil() as isize + 1;
         let r2 = radius * radius;
         let dim = self.dim as isize;
+        let mut scan = |a: usize, b: usize, best: &mut Option<(u32, f64, f64, f64)>| {
+            for k in a..b {
+                let dx = self.xs[k] - x;
+                let dy = self.ys[k] - y;
+                let d2 = dx * dx + dy * dy;
+                if d2 > r2 {
+                    continue;
+                }
+                let id = self.ids[k];
+                let better = match *best {
+                    None => true,
+                    Some((bid, _, _, bd2)) => d2 < bd2 || (d2 == bd2 && id < bid),
+                };
+                if better && keep(id) {
+                    *best = Some((id, dx, dy, d2));
+                }
+            }
+        };
         for ring in 0..=max_ring {
-            // Every point in ring k+1 or beyond is at least k cells away.
-            if let Some((_, _, _, d2)) = best {
-                let reach = (ring - 1).max(0) as f64 * self.cell;
-                if reach * reach > d2 {
+            let (x0, x1) = ((cx - ring).max(0), (cx + ring).min(dim - 1));
+            for gy in [cy - ring, cy + ring] {
+                if gy >= 0 && gy < dim && x0 <= x1 {
+                    let row = (gy * dim) as usize;
+                    let (a, b) = (self.start[row + x0 as usize], self.start[row + x1 as usize + 1]);
+                    scan(a as usize, b as usize, &mut best);
+                }
+                if ring == 0 {
                     break;
                 }
             }
-            let (ylo, yhi) = (cy - ring, cy + ring);
-            for gy in ylo.max(0)..=yhi.min(dim - 1) {
-                let edge_row = gy == ylo || gy == yhi;
-                let step = if edge_row { 1 } else { (2 * ring).max(1) };
-                let mut gx = cx - ring;
-                while gx <= cx + ring {
-                    if gx >= 0 && gx < dim {
+            for gy in (cy - ring + 1).max(0)..=(cy + ring - 1).min(dim - 1) {
+                for gx in [cx - ring, cx + ring] {
+                    if ring > 0 && gx >= 0 && gx < dim {
                         let c = (gy * dim + gx) as usize;
-                        for k in self.start[c] as usize..self.start[c + 1] as usize {
-                            let dx = self.xs[k] - x;
-                            let dy = self.ys[k] - y;
-                            let d2 = dx * dx + dy * dy;
-                            if d2 > r2 {
-                                continue;
-                            }
-                            let id = self.ids[k];
-                            let better = match best {
-                                None => true,
-                                Some((bid, _, _, bd2)) => d2 < bd2 || (d2 == bd2 && id < bid),
-                            };
-                            if better && keep(id) {
-                                best = Some((id, dx, dy, d2));
-                            }
-                        }
+                        scan(self.start[c] as usize, self.start[c + 1] as usize, &mut best);
                     }
-                    gx += step;
+                }
+            }
+            if let Some((_, _, _, d2)) = best {
+                let reach = ring as f64 * self.cell + margin;
+                if reach * reach >= d2 {
+                    break;
                 }
             }
         }

@@ -1,6 +1,6 @@
 //! The state that evolves: robots and food items, as structs of arrays.
 
-use crate::geometry::{uniform_in_ring, zone_of, Zone};
+use crate::geometry::{norm, uniform_in_ring, zone_of, Zone};
 use crate::params::CheckedScenario;
 use crate::task::Task;
 use rand::{Rng, RngExt};
@@ -162,7 +162,7 @@ impl SwarmState {
                 st.carried += 1;
                 continue;
             }
-            match zone_of(arena, self.items.x[k].hypot(self.items.y[k])) {
+            match zone_of(arena, norm(self.items.x[k], self.items.y[k])) {
                 Zone::Nest => st.nest_objects += 1,
                 Zone::Cache => st.cache_objects += 1,
                 Zone::Harvest => st.harvest_objects += 1,
@@ -223,7 +223,7 @@ impl SwarmState {
             if !(s.policy.theta_min..=s.policy.theta_max).contains(&th) {
                 return Err(format!("robot {i} threshold {th} outside [theta_min, theta_max]"));
             }
-            let r = self.robots.x[i].hypot(self.robots.y[i]);
+            let r = norm(self.robots.x[i], self.robots.y[i]);
             if !r.is_finite() || r > wall + 1e-9 {
                 return Err(format!("robot {i} at radius {r} outside the wall at {wall}"));
             }

@@ -12,7 +12,7 @@
 //!
 //! The stepper owns only scratch (spatial grids and plan buffers).
 
-use crate::geometry::{bearing, uniform_in_ring, wrap_angle, zone_of, Zone};
+use crate::geometry::{bearing, norm, uniform_in_ring, wrap_angle, zone_of, Zone};
 use crate::grid::Grid;
 use crate::params::{CheckedScenario, DropRule, PolicyKind};
 use crate::policy::{respond, switches, Observation};
@@ -221,7 +221,7 @@ impl Stepper {
             if r.alive[i] {
                 self.robots_grid.push(i as u32, r.x[i], r.y[i]);
                 if r.task[i] == Task::STORING {
-                    let rad = r.x[i].hypot(r.y[i]);
+                    let rad = norm(r.x[i], r.y[i]);
                     if rad >= c.nest && rad < c.cache {
                         storers_in_cache += 1;
                     }
@@ -237,7 +237,7 @@ impl Stepper {
             if it.carrier[k] != NONE {
                 continue;
             }
-            let rad = it.x[k].hypot(it.y[k]);
+            let rad = norm(it.x[k], it.y[k]);
             if rad >= c.cache {
                 self.harvest_items.push(k as u32, it.x[k], it.y[k]);
             } else if rad >= c.nest {
@@ -373,7 +373,7 @@ pub fn apply_events(params: &CheckedScenario, state: &mut SwarmState) {
                             drop_item(r, items, i);
                             // A laden storer taken inside the nest has not
                             // delivered: its item is left on the nest's edge.
-                            let rad = items.x[k].hypot(items.y[k]);
+                            let rad = norm(items.x[k], items.y[k]);
                             if rad < nest {
                                 let phi = bearing(items.x[k], items.y[k]);
                                 let edge = nest * (1.0 + 1e-9);
@@ -400,14 +400,14 @@ impl View<'_> {
         let c = self.c;
         let mut rng = robot_rng(self.key, i);
         let (x, y, h) = (r.x[i], r.y[i], r.heading[i]);
-        let rad = x.hypot(y);
+        let rad = norm(x, y);
         let zone = zone_of(&self.p.scenario().arena, rad);
         let task = r.task[i];
         let laden = r.carrying[i] != NONE;
         let stay = |action| Plan { x, y, heading: h, action, decision: None, active: true };
         let speed = if task == Task::STORING { c.storing_speed } else { c.speed };
-        let inward = wrap_angle(bearing(x, y) + PI);
-        let outward = bearing(x, y);
+        let inward = || wrap_angle(bearing(x, y) + PI);
+        let outward = || bearing(x, y);
 
         let goal = match (task, laden) {
             (Task::HARVESTING, true) => {
@@ -423,7 +423,7 @@ impl View<'_> {
                     DropRule::UniformPath => (rad - r.drop_radius[i]).max(0.0),
                     DropRule::OnEntry => f64::INFINITY,
                 };
-                (self.sense_bearing(inward, &mut rng), max_step, false)
+                (self.sense_bearing(inward(), &mut rng), max_step, false)
             }
             (Task::HARVESTING, false) => {
                 if zone == Zone::Harvest {
@@ -443,7 +443,7 @@ impl View<'_> {
                         None => (h, f64::INFINITY, true),
                     }
                 } else {
-                    (self.sense_bearing(outward, &mut rng), f64::INFINITY, false)
+                    (self.sense_bearing(outward(), &mut rng), f64::INFINITY, false)
                 }
             }
             (_, laden) => {
@@ -463,11 +463,11 @@ impl View<'_> {
                     return plan;
                 }
                 let target = if laden {
-                    (self.sense_bearing(inward, &mut rng), f64::INFINITY, false)
+                    (self.sense_bearing(inward(), &mut rng), f64::INFINITY, false)
                 } else if zone == Zone::Nest {
-                    (self.sense_bearing(outward, &mut rng), f64::INFINITY, false)
+                    (self.sense_bearing(outward(), &mut rng), f64::INFINITY, false)
                 } else if zone == Zone::Harvest {
-                    (self.sense_bearing(inward, &mut rng), f64::INFINITY, false)
+                    (self.sense_bearing(inward(), &mut rng), f64::INFINITY, false)
                 } else {
                     match self.cache_items.nearest(x, y, c.camera, |_| true) {
                         Some((item, dx, dy, d)) => {
@@ -507,7 +507,7 @@ impl View<'_> {
             // A wandering robot keeps to its task's ring, seen by the ground
             // sensor one step ahead: turn back when the next step leaves it.
             let (nx, ny) = (x + speed * heading.cos(), y + speed * heading.sin());
-            let nr = nx.hypot(ny);
+            let nr = norm(nx, ny);
             let leaving = if task == Task::STORING { nr >= c.cache || nr < c.nest } else { nr < c.cache };
             if leaving {
                 let back =
@@ -526,7 +526,7 @@ impl View<'_> {
         let mut nx = x + forward * mid.cos();
         let mut ny = y + forward * mid.sin();
         let mut nh = wrap_angle(heading + turn);
-        let nr = nx.hypot(ny);
+        let nr = norm(nx, ny);
         if nr > c.wall {
             nx *= c.wall / nr;
             ny *= c.wall / nr;
@@ -566,7 +566,7 @@ impl View<'_> {
                 sense(dy.atan2(dx), d2.sqrt() - c.diameter, sym(rng));
             }
         });
-        let gap_wall = c.wall - x.hypot(y);
+        let gap_wall = c.wall - norm(x, y);
         if gap_wall <= c.ir_range {
             any = true;
             sense(bearing(x, y), gap_wall, sym(rng));
@@ -597,7 +597,7 @@ impl View<'_> {
     fn observe(&self, i: usize) -> Observation {
         let r = &self.s.robots;
         if self.p.scenario().policy.kind == PolicyKind::KnownTarget {
-            let rad = r.x[i].hypot(r.y[i]);
+            let rad = norm(r.x[i], r.y[i]);
             let me = r.task[i] == Task::STORING && rad >= self.c.nest && rad < self.c.cache;
             return Observation { demand: self.cache_total, storers: self.storers_in_cache - u32::from(me) };
         }

@@ -1,12 +1,142 @@
-//! `forager bench` (being built).
+//! `forager bench`: simulation speed and memory, as JSON on stdout.
 
+use crate::error::bad_input;
+use crate::scenario_args::{check, pool};
+use agent_sim::{presets, Scenario, Stepper, SwarmState};
 use anyhow::Result;
+use serde::Serialize;
+use std::time::Instant;
 
 /// Options of `forager bench`.
 #[derive(Debug, clap::Args)]
-pub struct Args {}
+pub struct Args {
+    /// Robots N (and as many food items).
+    #[arg(long, default_value_t = 50)]
+    pub robots: u64,
+    /// Steps to simulate (after one warm-up step).
+    #[arg(long, default_value_t = 2000)]
+    pub steps: u64,
+    /// Grow every arena radius with sqrt(N/50), so each robot sees about as
+    /// much as in the paper (the scaling experiment).
+    #[arg(long)]
+    pub density_preserving: bool,
+    /// Worker threads for the step's plan phase (0 = one per core).
+    #[arg(long, default_value_t = 1)]
+    pub jobs: usize,
+    /// Instead: time the paper's whole experiment set (every preset, its
+    /// repeats and steps), repeats in parallel on --jobs threads.
+    #[arg(long)]
+    pub paper: bool,
+}
+
+#[derive(Debug, Serialize)]
+struct Report {
+    what: String,
+    robots: u64,
+    steps: u64,
+    jobs: usize,
+    density_preserving: bool,
+    arena_radius: f64,
+    wall_seconds: f64,
+    robot_steps_per_second: f64,
+    ns_per_robot_step: f64,
+    peak_rss_bytes: Option<u64>,
+}
+
+/// Peak resident set size of this process (Linux `VmHWM`), if known.
+pub fn peak_rss_bytes() -> Option<u64> {
+    let status = std::fs::read_to_string("/proc/self/status").ok()?;
+    let line = status.lines().find(|l| l.starts_with("VmHWM:"))?;
+    let kb: u64 = line.split_whitespace().nth(1)?.parse().ok()?;
+    Some(kb * 1024)
+}
+
+fn scenario(args: &Args) -> Scenario {
+    let mut s = Scenario { name: "bench".into(), ..Scenario::default() };
+    s.swarm.robots = args.robots;
+    s.swarm.objects = args.robots;
+    s.run.steps = args.steps;
+    s.run.repeats = 1;
+    if args.density_preserving {
+        let k = (args.robots as f64 / 50.0).sqrt();
+        s.arena.nest_radius *= k;
+        s.arena.cache_outer_radius *= k;
+        s.arena.harvest_outer_radius *= k;
+    }
+    s
+}
 
 /// Runs `forager bench`.
-pub fn exec(_args: Args) -> Result<()> {
-    anyhow::bail!("forager bench is not built yet")
+pub fn exec(args: Args) -> Result<()> {
+    if args.steps == 0 {
+        return Err(bad_input("--steps: must be at least 1"));
+    }
+    let report = if args.paper { paper_set(&args)? } else { one_run(&args)? };
+    println!("{}", serde_json::to_string_pretty(&report)?);
+    Ok(())
+}
+
+fn one_run(args: &Args) -> Result<Report> {
+    let params = check(scenario(args))?;
+    let s = params.scenario();
+    pool(args.jobs)?.install(|| {
+        let mut rng = agent_sim::repeat_rng(s.run.seed, 0);
+        let mut state = SwarmState::new(&params, &mut rng);
+        let mut stepper = Stepper::new(&params);
+        stepper.step(&params, &mut state, &mut rng, &mut ());
+        let start = Instant::now();
+        for _ in 0..args.steps {
+            stepper.step(&params, &mut state, &mut rng, &mut ());
+        }
+        let wall = start.elapsed().as_secs_f64();
+        let rs = (args.robots * args.steps) as f64;
+        Ok(Report {
+            what: "one repeat".into(),
+            robots: args.robots,
+            steps: args.steps,
+            jobs: args.jobs,
+            density_preserving: args.density_preserving,
+            arena_radius: s.arena.harvest_outer_radius,
+            wall_seconds: wall,
+            robot_steps_per_second: rs / wall,
+            ns_per_robot_step: wall * 1e9 / rs,
+            peak_rss_bytes: peak_rss_bytes(),
+        })
+    })
+}
+
+fn paper_set(args: &Args) -> Result<Report> {
+    let all: Vec<_> = presets::all().into_iter().map(|p| check(p.scenario)).collect::<Result<_>>()?;
+    let rs: f64 = all
+        .iter()
+        .map(|p| {
+            let s = p.scenario();
+            (s.swarm.robots * s.run.steps) as f64 * f64::from(s.run.repeats)
+        })
+        .sum();
+    let start = Instant::now();
+    pool(args.jobs)?.install(|| -> Result<()> {
+        use rayon::prelude::*;
+        // Every (preset, repeat) pair is one job, so both cores stay busy.
+        let jobs: Vec<(usize, u32)> =
+            all.iter().enumerate().flat_map(|(k, p)| (0..p.scenario().run.repeats).map(move |r| (k, r))).collect();
+        jobs.par_iter().for_each(|&(k, r)| {
+            let mut rec = agent_sim::Recorder::default();
+            agent_sim::run_repeat(&all[k], r, &mut rec);
+        });
+        Ok(())
+    })?;
+    let wall = start.elapsed().as_secs_f64();
+    Ok(Report {
+        what: format!("paper experiment set: {} presets, their repeats and steps, recorded", all.len()),
+        robots: all.iter().map(|p| p.scenario().swarm.robots).sum(),
+        steps: all.iter().map(|p| p.scenario().run.steps).max().unwrap_or(0),
+        jobs: args.jobs,
+        density_preserving: false,
+        arena_radius: f64::NAN,
+        wall_seconds: wall,
+        robot_steps_per_second: rs / wall,
+        ns_per_robot_step: wall * 1e9 / rs,
+        peak_rss_bytes: peak_rss_bytes(),
+    })
 }

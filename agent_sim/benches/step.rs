@@ -1,0 +1,56 @@
+//! One step of the simulation at N = 50, 10^3, 10^4, 10^5 robots (and as
+//! many items), density-preserving (radii grow with sqrt(N/50)).
+
+use agent_sim::{CheckedScenario, Scenario, Stepper, SwarmState};
+use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
+
+fn scenario(n: u64) -> CheckedScenario {
+    let mut s = Scenario::default();
+    s.swarm.robots = n;
+    s.swarm.objects = n;
+    let k = (n as f64 / 50.0).sqrt();
+    s.arena.nest_radius *= k;
+    s.arena.cache_outer_radius *= k;
+    s.arena.harvest_outer_radius *= k;
+    s.check().unwrap()
+}
+
+fn step(c: &mut Criterion) {
+    let mut g = c.benchmark_group("step");
+    g.sample_size(10);
+    for n in [50u64, 1_000, 10_000, 100_000] {
+        let p = scenario(n);
+        let mut rng = agent_sim::repeat_rng(1, 0);
+        let mut state = SwarmState::new(&p, &mut rng);
+        let mut stepper = Stepper::new(&p);
+        // Warm up into the working regime (storers present, items in the cache).
+        for _ in 0..300 {
+            stepper.step(&p, &mut state, &mut rng, &mut ());
+        }
+        g.throughput(Throughput::Elements(n));
+        g.bench_with_input(BenchmarkId::from_parameter(n), &n, |b, _| {
+            b.iter(|| stepper.step(&p, &mut state, &mut rng, &mut ()))
+        });
+    }
+    g.finish();
+}
+
+fn paper_set(c: &mut Criterion) {
+    // The reproduce preset set, one repeat each (x20 for the paper's set).
+    let all: Vec<CheckedScenario> =
+        agent_sim::presets::all().into_iter().map(|p| p.scenario.check().unwrap()).collect();
+    let mut g = c.benchmark_group("presets");
+    g.sample_size(10);
+    g.bench_function("every_preset_one_repeat", |b| {
+        b.iter(|| {
+            for p in &all {
+                let mut rec = agent_sim::Recorder::default();
+                agent_sim::run_repeat(p, 0, &mut rec);
+            }
+        })
+    });
+    g.finish();
+}
+
+criterion_group!(benches, step, paper_set);
+criterion_main!(benches);
