@@ -23,12 +23,21 @@ pub fn known_keys() -> Vec<String> {
 /// The known key closest to `key` by edit distance, if it is close enough to
 /// be a typo.
 pub fn closest_key(key: &str) -> Option<String> {
-    known_keys()
-        .into_iter()
-        .map(|k| (edit_distance(&k, key), k))
-        .filter(|(d, k)| *d <= 3.max(k.len() / 4))
-        .min()
-        .map(|(_, k)| k)
+    let words = |k: &str| -> Vec<String> { k.split(['.', '_']).map(str::to_string).collect() };
+    let typed = words(key);
+    let keys = known_keys();
+    let best = keys.iter().map(|k| (edit_distance(k, key), k.clone())).min();
+    if let Some((d, k)) = &best {
+        if *d <= 2 {
+            return Some(k.clone());
+        }
+    }
+    // A key that holds every word typed (`harvest_radius` ->
+    // `harvest_outer_radius`) beats a longer edit.
+    if let Some(k) = keys.iter().find(|k| typed.iter().all(|t| words(k).contains(t))) {
+        return Some(k.clone());
+    }
+    best.filter(|(d, k)| *d <= 3.max(k.len() / 4)).map(|(_, k)| k)
 }
 
 fn edit_distance(a: &str, b: &str) -> usize {

@@ -3,6 +3,7 @@
 
 pub mod bench;
 pub mod calibrate;
+pub mod calibrate_input;
 pub mod macro_cmd;
 pub mod merge;
 pub mod predict;

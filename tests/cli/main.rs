@@ -6,3 +6,4 @@ mod common;
 mod macro_cmd;
 mod reproduce;
 mod simulate;
+mod sweep;

@@ -1,0 +1,108 @@
+//! `forager sweep` and `forager merge`.
+
+use crate::common::*;
+use std::path::Path;
+
+fn files(dir: &Path, prefix: &Path, out: &mut Vec<(String, String)>) {
+    let mut entries: Vec<_> = std::fs::read_dir(dir).unwrap().map(|e| e.unwrap().path()).collect();
+    entries.sort();
+    for p in entries {
+        if p.is_dir() {
+            files(&p, prefix, out);
+        } else {
+            let mut text = std::fs::read_to_string(&p).unwrap();
+            if p.file_name().unwrap() == "summary.json" {
+                // Wall time is the one part allowed to differ.
+                let mut v: serde_json::Value = serde_json::from_str(&text).unwrap();
+                v.as_object_mut().unwrap().remove("performance");
+                text = v.to_string();
+            }
+            out.push((p.strip_prefix(prefix).unwrap().display().to_string(), text));
+        }
+    }
+}
+
+fn tree(dir: &str) -> Vec<(String, String)> {
+    let mut out = Vec::new();
+    files(Path::new(dir), Path::new(dir), &mut out);
+    out
+}
+
+const GRID: [&str; 8] = [
+    "--preset",
+    "baseline",
+    "--vary",
+    "arena.harvest_outer_radius=5,7,10",
+    "--vary",
+    "swarm.storing_speed_factor=1,2",
+    "--repeats",
+    "2",
+];
+
+#[test]
+fn merged_shards_equal_the_whole_sweep() {
+    let dir = TempDir::new("sweep");
+    let whole = dir.join("whole");
+    let mut a = vec!["sweep"];
+    a.extend_from_slice(&GRID);
+    a.extend_from_slice(&["--steps", "200", "--out", &whole]);
+    let o = run(&a);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let csv = std::fs::read_to_string(dir.path().join("whole/sweep.csv")).unwrap();
+    assert_eq!(csv.lines().count(), 1 + 6);
+    assert!(
+        csv.starts_with("point,dir,arena.harvest_outer_radius,swarm.storing_speed_factor,n_storing_mean,")
+    );
+    let mut shards = Vec::new();
+    for k in 1..=4 {
+        let out = dir.join(&format!("shard{k}"));
+        let shard = format!("{k}/4");
+        let mut a = vec!["sweep"];
+        a.extend_from_slice(&GRID);
+        a.extend_from_slice(&["--steps", "200", "--shard", &shard, "--jobs", "1", "--out", &out]);
+        let o = run(&a);
+        assert!(o.status.success(), "{}", stderr(&o));
+        shards.push(out);
+    }
+    let merged = dir.join("merged");
+    let mut a = vec!["merge"];
+    // Any order.
+    a.extend(shards.iter().rev().map(|s| s.as_str()));
+    a.extend_from_slice(&["--out", &merged]);
+    let o = run(&a);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert_eq!(tree(&whole), tree(&merged));
+}
+
+#[test]
+fn sweep_and_merge_reject_bad_input() {
+    let dir = TempDir::new("sweep-bad");
+    let out = dir.join("out");
+    let cases: &[(&[&str], &str)] = &[
+        (
+            &["sweep", "--preset", "baseline", "--vary", "arena.harvest_outer_radius=5,x"],
+            "arena.harvest_outer_radius",
+        ),
+        (&["sweep", "--preset", "baseline", "--vary", "arena.harvest_outer_radius=5,,7"], "empty value"),
+        (
+            &["sweep", "--preset", "baseline", "--vary", "arena.harvest_radius=5"],
+            "arena.harvest_outer_radius",
+        ),
+        (&["sweep", "--preset", "baseline", "--vary", "arena.harvest_outer_radius=2"], "p000"),
+        (
+            &["sweep", "--preset", "baseline", "--vary", "arena.harvest_outer_radius=5", "--shard", "3/2"],
+            "--shard",
+        ),
+        (
+            &["sweep", "--preset", "baseline", "--vary", "arena.harvest_outer_radius=5", "--shard", "0/2"],
+            "--shard",
+        ),
+        (&["merge", "/no/such/sweep"], "not a sweep output folder"),
+    ];
+    for (args, needle) in cases {
+        let mut a = args.to_vec();
+        a.extend_from_slice(&["--out", &out]);
+        assert_bad_input(&run(&a), needle);
+        assert!(!Path::new(&out).exists(), "output left behind for {args:?}");
+    }
+}
