@@ -36,6 +36,22 @@ pub fn norm(x: f64, y: f64) -> f64 {
 /// Wraps an angle into (-pi, pi].
 #[inline]
 pub fn wrap_angle(a: f64) -> f64 {
+    // Headings move by less than a turn per step: two subtractions cover
+    // them without libm's fmod (5% of a step's cost before).
+    if a > -3.0 * PI && a <= 3.0 * PI {
+        let mut a = a;
+        if a > PI {
+            a -= 2.0 * PI;
+        } else if a <= -PI {
+            a += 2.0 * PI;
+        }
+        if a > PI {
+            a -= 2.0 * PI;
+        } else if a <= -PI {
+            a += 2.0 * PI;
+        }
+        return a;
+    }
     let mut a = a % (2.0 * PI);
     if a <= -PI {
         a += 2.0 * PI;
@@ -81,6 +97,12 @@ mod tests {
         assert!((wrap_angle(-PI) - PI).abs() < 1e-12);
         assert!((wrap_angle(0.5) - 0.5).abs() < 1e-15);
         assert!((wrap_angle(-0.5 - 4.0 * PI) + 0.5).abs() < 1e-12);
+        for k in -400..400 {
+            let a = k as f64 * 0.05;
+            let w = wrap_angle(a);
+            assert!(w > -PI && w <= PI, "{a} -> {w}");
+            assert!(((a - w) / (2.0 * PI) - ((a - w) / (2.0 * PI)).round()).abs() < 1e-9);
+        }
     }
 
     #[test]

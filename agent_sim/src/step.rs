@@ -131,6 +131,31 @@ impl Consts {
     }
 }
 
+/// Sensor k of 8 looks at bearing -90 + k * 180/7 deg; `SENSOR_COS[k]` is
+/// the cosine of that bearing and `SENSOR_BOUNDARY_SINES[k]` the sine of the
+/// bearing half-way between sensors k and k+1.
+// cos(-90 + k * 180/7 deg) = sin(k pi/7), tabulated (const fn has no sin).
+const SENSOR_COS: [f64; 8] = [
+    0.0,
+    0.433_883_739_117_558_1,
+    0.781_831_482_468_029_8,
+    0.974_927_912_181_823_6,
+    0.974_927_912_181_823_6,
+    0.781_831_482_468_029_8,
+    0.433_883_739_117_558_1,
+    0.0,
+];
+/// sin(-90 + (k + 1/2) * 180/7 deg) = -cos((k + 1/2) pi/7) for k = 0..7.
+const SENSOR_BOUNDARY_SINES: [f64; 7] = [
+    -0.974_927_912_181_823_6,
+    -0.781_831_482_468_029_8,
+    -0.433_883_739_117_558_1,
+    0.0,
+    0.433_883_739_117_558_1,
+    0.781_831_482_468_029_8,
+    0.974_927_912_181_823_6,
+];
+
 /// Below this many robots the plan phase runs on one thread (rayon's
 /// overhead would dominate); the results are the same either way.
 const PARALLEL_MIN_ROBOTS: usize = 4096;
@@ -545,17 +570,24 @@ impl View<'_> {
         }
         let r = &self.s.robots;
         let (x, y) = (r.x[i], r.y[i]);
+        let mut trig: Option<(f64, f64)> = None;
         let mut sensors = [0.0f64; 8];
-        let mut sense = |b: f64, gap: f64, noise: f64| {
-            let b = wrap_angle(b - heading);
-            if b.abs() > FRAC_PI_2 {
+        // An obstacle in direction (dx, dy) at distance `dist`, `gap` from
+        // the robot's edge: in the robot's frame its bearing b has
+        // cos b = ahead / dist, sin b = left / dist; the sensor is picked by
+        // comparing sin b with the sines of the sensors' boundaries (no atan2).
+        let mut sense = |dx: f64, dy: f64, dist: f64, gap: f64, noise: f64| {
+            let (sin_h, cos_h) = *trig.get_or_insert_with(|| heading.sin_cos());
+            let ahead = dx * cos_h + dy * sin_h;
+            if ahead < 0.0 || dist <= 0.0 {
                 return;
             }
             let gap = (gap * (1.0 + c.noise * noise)).max(0.0);
             if gap > c.ir_range {
                 return;
             }
-            let k = (((b + FRAC_PI_2) / (PI / 7.0)).round() as usize).min(7);
+            let sin_b = (-dx * sin_h + dy * cos_h) / dist;
+            let k = SENSOR_BOUNDARY_SINES.iter().take_while(|&&s| sin_b > s).count();
             let a = 1.0 - gap / c.ir_range;
             sensors[k] = sensors[k].max(a);
         };
@@ -563,13 +595,15 @@ impl View<'_> {
         self.robots.for_each_within(x, y, c.ir_reach, |j, dx, dy, d2| {
             if j as usize != i {
                 any = true;
-                sense(dy.atan2(dx), d2.sqrt() - c.diameter, sym(rng));
+                let dist = d2.sqrt();
+                sense(dx, dy, dist, dist - c.diameter, sym(rng));
             }
         });
-        let gap_wall = c.wall - norm(x, y);
-        if gap_wall <= c.ir_range {
+        let rad = norm(x, y);
+        let gap_wall = c.wall - rad;
+        if gap_wall <= c.ir_range && rad > 0.0 {
             any = true;
-            sense(bearing(x, y), gap_wall, sym(rng));
+            sense(x, y, rad, gap_wall, sym(rng));
         }
         if !any {
             return heading;
@@ -579,8 +613,7 @@ impl View<'_> {
         let mut push = 0.0;
         let mut total = 0.0;
         for (k, a) in sensors.iter().enumerate() {
-            let b = -FRAC_PI_2 + k as f64 * PI / 7.0;
-            push += a * b.cos() * if k < 4 { 1.0 } else { -1.0 };
+            push += a * SENSOR_COS[k] * if k < 4 { 1.0 } else { -1.0 };
             total += a;
         }
         if total == 0.0 {
@@ -620,5 +653,22 @@ impl View<'_> {
         let resp = respond(policy, self.s.robots.theta[i], self.observe(i), p.known_target());
         let u = rng.random::<f64>();
         (resp.theta, switches(policy.decision, self.s.robots.task[i], resp.p_storing, u))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn sensor_tables_match_their_angles() {
+        for k in 0..8 {
+            let b = -FRAC_PI_2 + k as f64 * PI / 7.0;
+            assert!((SENSOR_COS[k] - b.cos()).abs() < 1e-15, "cos {k}");
+        }
+        for k in 0..7 {
+            let b = -FRAC_PI_2 + (k as f64 + 0.5) * PI / 7.0;
+            assert!((SENSOR_BOUNDARY_SINES[k] - b.sin()).abs() < 1e-15, "sin {k}");
+        }
     }
 }
