@@ -662,13 +662,13 @@ mod tests {
 
     #[test]
     fn sensor_tables_match_their_angles() {
-        for k in 0..8 {
+        for (k, c) in SENSOR_COS.iter().enumerate() {
             let b = -FRAC_PI_2 + k as f64 * PI / 7.0;
-            assert!((SENSOR_COS[k] - b.cos()).abs() < 1e-15, "cos {k}");
+            assert!((c - b.cos()).abs() < 1e-15, "cos {k}");
         }
-        for k in 0..7 {
+        for (k, s) in SENSOR_BOUNDARY_SINES.iter().enumerate() {
             let b = -FRAC_PI_2 + (k as f64 + 0.5) * PI / 7.0;
-            assert!((SENSOR_BOUNDARY_SINES[k] - b.sin()).abs() < 1e-15, "sin {k}");
+            assert!((s - b.sin()).abs() < 1e-15, "sin {k}");
         }
     }
 }
