@@ -7,8 +7,18 @@ fn presets_lists_every_preset_and_shows_toml() {
     let o = run(&["presets"]);
     assert!(o.status.success());
     let out = stdout(&o);
-    for name in ["baseline", "double-both", "double-robots", "no-threshold", "known-target", "arena-15",
-        "storing-slow", "storing-fast", "delay-50", "kidnap-1000"] {
+    for name in [
+        "baseline",
+        "double-both",
+        "double-robots",
+        "no-threshold",
+        "known-target",
+        "arena-15",
+        "storing-slow",
+        "storing-fast",
+        "delay-50",
+        "kidnap-1000",
+    ] {
         assert!(out.lines().any(|l| l.starts_with(name)), "{name} missing from {out}");
     }
     let o = run(&["presets", "--show", "kidnap-1000"]);
@@ -33,8 +43,20 @@ fn summary_without_performance(text: &str) -> serde_json::Value {
 fn same_seed_gives_the_same_bytes_for_any_jobs() {
     let dir = TempDir::new("sim-jobs");
     for (sub, jobs) in [("a", "1"), ("b", "2")] {
-        let o = run(&["simulate", "--preset", "kidnap-1000", "--repeats", "3", "--steps", "1100", "--jobs", jobs,
-            "--check-invariants", "--out", &dir.join(sub)]);
+        let o = run(&[
+            "simulate",
+            "--preset",
+            "kidnap-1000",
+            "--repeats",
+            "3",
+            "--steps",
+            "1100",
+            "--jobs",
+            jobs,
+            "--check-invariants",
+            "--out",
+            &dir.join(sub),
+        ]);
         assert!(o.status.success(), "{}", stderr(&o));
     }
     for f in ["scenario.toml", "timeseries.csv", "runs.csv", "transitions.csv"] {
@@ -66,7 +88,9 @@ fn baseline_with_the_papers_twenty_repeats_writes_the_contract() {
     );
     assert_eq!(lines.count(), 2001);
     let runs = read(&dir, "base", "runs.csv");
-    assert!(runs.starts_with("repeat,step,n_harvesting,n_storing,cache_objects,task_changes,nest_deliveries\n"));
+    assert!(
+        runs.starts_with("repeat,step,n_harvesting,n_storing,cache_objects,task_changes,nest_deliveries\n")
+    );
     assert_eq!(runs.lines().count(), 1 + 20 * 2001);
     // Every row: robots conserved (no events in the baseline).
     for line in runs.lines().skip(1) {
@@ -123,5 +147,29 @@ fn bad_input_is_one_line_exit_2_and_writes_nothing() {
     // An --out that is a file.
     let file = dir.join("file");
     std::fs::write(&file, "x").unwrap();
-    assert_bad_input(&run(&["simulate", "--preset", "baseline", "--steps", "5", "--out", &file]), "is a file");
+    assert_bad_input(
+        &run(&["simulate", "--preset", "baseline", "--steps", "5", "--out", &file]),
+        "is a file",
+    );
+}
+
+/// Pins the output of a fixed seed, so that performance work cannot change
+/// results unnoticed. A change of the model or of the random stream on
+/// purpose re-pins with `UPDATE_GOLDEN=1` (and says so in the commit).
+#[test]
+fn fixed_seed_output_is_pinned() {
+    let dir = TempDir::new("sim-golden");
+    let out = dir.join("g");
+    let o = run(&["simulate", "--preset", "kidnap-1000", "--repeats", "2", "--steps", "1100", "--seed", "7", "--out", &out]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let golden = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/golden");
+    for f in ["timeseries.csv", "transitions.csv"] {
+        let got = read(&dir, "g", f);
+        let path = golden.join(format!("kidnap-1000-seed7-{f}"));
+        if std::env::var_os("UPDATE_GOLDEN").is_some() {
+            std::fs::write(&path, &got).unwrap();
+        }
+        let want = std::fs::read_to_string(&path).expect("golden file (UPDATE_GOLDEN=1 writes it)");
+        assert!(got == want, "{f} differs from {}", path.display());
+    }
 }
