@@ -206,3 +206,23 @@ pub fn macro_agreement(obs: &Observations, fit: &ConstantFit, time: TimeModel) -
     let rms = rms_difference(&traj, &micro);
     (traj, rms)
 }
+
+/// The RMS standard error of the micro mean fractions over steps and tasks,
+/// $\sqrt{\overline{\mathrm{var}_r(x_i(s)) / R}}$: the RMS distance a
+/// perfect macro model would still show against a mean of R repeats. Zero
+/// with one repeat (unknown).
+pub fn micro_mean_standard_error(obs: &Observations) -> f64 {
+    let r = obs.repeats();
+    if r < 2 {
+        return 0.0;
+    }
+    let mut total = 0.0;
+    for s in 0..=obs.steps() {
+        for i in 0..obs.tasks() {
+            let mean = obs.mean_fraction(s, i);
+            let var = (0..r).map(|k| (obs.fraction(k, s, i) - mean).powi(2)).sum::<f64>() / (r - 1) as f64;
+            total += var / r as f64;
+        }
+    }
+    (total / ((obs.steps() + 1) * obs.tasks()) as f64).sqrt()
+}

@@ -10,6 +10,10 @@
 //!   [`qp`] hands them to clarabel.
 //! - [`fit`]: a constant K (macro convention, columns summing to zero) that
 //!   best explains the observed fractions.
+//! - [`feedback`]: rates as functions of the robots' observations (cache
+//!   objects, storing robots) with a cache balance, for the transient.
+//! - [`surface`]: each rate as a log-linear function of swept parameters,
+//!   with the paper's monotone trends as constraints; predictions.
 //! - [`linalg`]: equilibrium, matrix logarithm, trajectories, Appendix A.
 //!
 //! ```
@@ -34,18 +38,23 @@
 pub mod data;
 pub mod error;
 pub mod estimate;
+pub mod feedback;
 pub mod fit;
 pub mod linalg;
 pub mod problem;
 pub mod qp;
+pub mod surface;
 
 pub use data::{Observations, RunRow, StepWindow, TaskGraph, Transition};
 pub use error::CalibrationError;
 pub use estimate::{rate_series, window_rates, Bootstrap, RateEstimate, RateSeries};
+pub use feedback::{fit_feedback, FeedbackFit, FeedbackModel, FeedbackOptions, FeedbackState};
 pub use fit::{
     bootstrap_constant_rates, fit_constant_rates, fit_constant_rates_to_trajectory, macro_agreement,
-    ConstantFit, ConstantFitOptions,
+    micro_mean_standard_error, ConstantFit, ConstantFitOptions,
 };
 pub use linalg::{appendix_a_fractions, equilibrium};
+pub use nalgebra::{DMatrix, DVector};
 pub use problem::TimeModel;
 pub use qp::SolverReport;
+pub use surface::{fit_surface, PointRate, Prediction, RateSurface, SurfaceOptions, SweepPoint};
