@@ -1,12 +1,244 @@
-//! `forager reproduce` (being built).
+//! `forager reproduce`: every preset of the paper, the macro model and the
+//! rate fits; every figure, the claims table and one `index.html`.
+//!
+//! Layout of the output folder (written whole through a staging folder, so
+//! a failed run leaves nothing half-written):
+//!
+//! ```text
+//! DIR/runs/<preset>/   the `forager simulate` output of each preset
+//! DIR/fig2.svg ... DIR/fig10.svg, DIR/micro-vs-macro.svg, DIR/lyapunov.svg, DIR/rates-sweep.svg
+//! DIR/claims.json, DIR/claims.md, DIR/index.html
+//! ```
+//!
+//! Every file but the `performance` block of each `summary.json` is a
+//! function of the presets, `--repeats` and `--quick` alone.
 
-use anyhow::Result;
+mod claims;
+pub(crate) mod data;
+pub(crate) mod figures;
+mod macro_part;
+mod stats;
+
+use crate::output::Staged;
+use crate::scenario_args::{check, pool};
+use crate::simout;
+use anyhow::{Context, Result};
+use data::RunData;
+use figures::{Drawn, FigureOut, Runs};
+use indicatif::{ProgressBar, ProgressStyle};
+use reports::page::{Embed, PageFigure, ReportPage, ScenarioText};
+use std::io::IsTerminal;
+use std::path::{Path, PathBuf};
+use std::time::Instant;
 
 /// Options of `forager reproduce`.
 #[derive(Debug, clap::Args)]
-pub struct Args {}
+pub struct Args {
+    /// Output folder (created; replaced whole on success).
+    #[arg(long)]
+    pub out: PathBuf,
+    /// Repeats per preset [default: 20, the paper's; 3 with --quick].
+    #[arg(long)]
+    pub repeats: Option<u32>,
+    /// A smoke run for tests: 3 repeats of 600 steps, event steps scaled by
+    /// 600 / 2000. Its numbers are not the paper's experiment.
+    #[arg(long)]
+    pub quick: bool,
+    /// Worker threads (0 = one per core). Outputs are the same for any value.
+    #[arg(long, default_value_t = 0)]
+    pub jobs: usize,
+}
+
+/// Steps of a `--quick` run.
+pub const QUICK_STEPS: u64 = 600;
+/// Repeats of a `--quick` run.
+pub const QUICK_REPEATS: u32 = 3;
+
+/// The scenarios to run: every preset, with `--quick` and `--repeats` applied.
+pub fn plan(repeats: Option<u32>, quick: bool) -> Result<Vec<agent_sim::CheckedScenario>> {
+    agent_sim::presets::all()
+        .into_iter()
+        .map(|p| {
+            let mut s = p.scenario;
+            if quick {
+                let full = s.run.steps;
+                s.run.steps = QUICK_STEPS;
+                s.run.repeats = QUICK_REPEATS;
+                for e in &mut s.events {
+                    e.step = e.step * QUICK_STEPS / full;
+                }
+            }
+            if let Some(r) = repeats {
+                s.run.repeats = r;
+            }
+            check(s)
+        })
+        .collect()
+}
+
+/// One preset: simulate, write `runs/<name>/`, keep the run in memory.
+/// (One function per run, so that a later `--resume` can skip finished ones.)
+fn run_one(params: &agent_sim::CheckedScenario, runs_dir: &Path) -> Result<RunData> {
+    let name = &params.scenario().name;
+    let start = Instant::now();
+    let records = agent_sim::run_all(params, false).with_context(|| format!("running {name}"))?;
+    let wall = start.elapsed().as_secs_f64();
+    let dir = runs_dir.join(name);
+    std::fs::create_dir_all(&dir).with_context(|| format!("creating {}", dir.display()))?;
+    simout::write_all(&dir, params, &records, wall)?;
+    Ok(RunData::from_records(params, &records))
+}
+
+fn progress(len: u64) -> ProgressBar {
+    if !std::io::stderr().is_terminal() {
+        return ProgressBar::hidden();
+    }
+    let bar = ProgressBar::new(len);
+    if let Ok(style) = ProgressStyle::with_template("{elapsed_precise} [{bar:30}] {pos}/{len} {msg}") {
+        bar.set_style(style.progress_chars("=> "));
+    }
+    bar
+}
+
+/// Everything `reproduce` and `report` write beside the runs: the figures,
+/// the claims table and the page.
+pub(crate) struct Report {
+    /// The figures, in page order.
+    pub drawn: Drawn,
+    /// The claims table.
+    pub claims: reports::claims::ClaimsTable,
+}
+
+/// Figures, macro part and claims from the runs at hand.
+pub(crate) fn build_report(runs: &Runs, bar: &ProgressBar) -> Result<Report> {
+    bar.set_message("figures");
+    let mut drawn = figures::paper_figures(runs)?;
+    bar.set_message("macro model and fits");
+    let macro_out = macro_part::run(runs)?;
+    drawn.figures.extend(macro_out.figures);
+    drawn.skipped.extend(macro_out.skipped);
+    let claims = claims::table(runs, &macro_out.findings);
+    Ok(Report { drawn, claims })
+}
+
+/// Writes the figures, `claims.json`, `claims.md` and `index.html` into `dir`.
+pub(crate) fn write_report(dir: &Path, report: &Report, runs: &Runs, intro: Vec<String>) -> Result<()> {
+    let write = |name: &str, text: &str| {
+        std::fs::write(dir.join(name), text).with_context(|| format!("writing {name}"))
+    };
+    for f in &report.drawn.figures {
+        write(&f.file(), &f.svg)?;
+    }
+    write("claims.json", &(report.claims.to_json()? + "\n"))?;
+    write("claims.md", &report.claims.to_markdown())?;
+    let page = ReportPage {
+        title: "forager: Lee, Vaughan & Kim, task allocation into a foraging task, reproduced".into(),
+        intro,
+        claims: Some(report.claims.clone()),
+        figures: report.drawn.figures.iter().map(page_figure).collect(),
+        scenarios: runs
+            .values()
+            .map(|r| ScenarioText { name: r.name.clone(), text: r.scenario_toml.clone() })
+            .collect(),
+    };
+    write("index.html", &page.to_html()?)
+}
+
+fn page_figure(f: &FigureOut) -> PageFigure {
+    PageFigure { id: f.id.clone(), caption: f.caption.clone(), embed: Embed::File(f.file()) }
+}
+
+/// The page's opening paragraphs: what was run (no wall time: the page is
+/// the same bytes for the same inputs).
+pub(crate) fn intro(runs: &Runs, quick: bool, skipped: &[String]) -> Vec<String> {
+    let mut p = vec!["Every figure of the paper regenerated from forager's agent-based simulation, the \
+         macroscopic model dx/dt = K x with rates fitted to the micro runs, and a table of the \
+         paper's claims with forager's measured values. Tests and tolerances are fixed in code \
+         before the data is read (src/cmd/reproduce/claims.rs); a claim that does not hold is a result."
+        .to_string()];
+    let runs_text: Vec<String> = runs
+        .values()
+        .map(|r| {
+            format!(
+                "{} ({} repeats x {} steps, seed {})",
+                r.name,
+                r.repeats.len(),
+                r.steps(),
+                r.scenario.run.seed
+            )
+        })
+        .collect();
+    p.push(format!("Runs: {}.", runs_text.join(", ")));
+    if quick {
+        p.push(
+            "This is a --quick smoke run (3 repeats of 600 steps, event steps scaled): its numbers \
+             and verdicts are not the paper's experiment."
+                .into(),
+        );
+    }
+    if !skipped.is_empty() {
+        p.push(format!("Not drawn: {}.", skipped.join("; ")));
+    }
+    p
+}
 
 /// Runs `forager reproduce`.
-pub fn exec(_args: Args) -> Result<()> {
-    anyhow::bail!("forager reproduce is not built yet")
+pub fn exec(args: Args) -> Result<()> {
+    let plan = plan(args.repeats, args.quick)?;
+    let staged = Staged::new(&args.out)?;
+    let runs_dir = staged.path().join("runs");
+    std::fs::create_dir_all(&runs_dir).context("creating runs/")?;
+    let start = Instant::now();
+    let bar = progress(plan.len() as u64 + 1);
+    let pool = pool(args.jobs)?;
+    let runs: Runs = pool.install(|| -> Result<Runs> {
+        let mut runs = Runs::new();
+        for params in &plan {
+            bar.set_message(params.scenario().name.clone());
+            let run = run_one(params, &runs_dir)?;
+            runs.insert(run.name.clone(), run);
+            bar.inc(1);
+        }
+        Ok(runs)
+    })?;
+    let report = pool.install(|| build_report(&runs, &bar))?;
+    bar.inc(1);
+    write_report(staged.path(), &report, &runs, intro(&runs, args.quick, &report.drawn.skipped))?;
+    bar.finish_and_clear();
+    let out = staged.commit()?;
+    for s in &report.drawn.skipped {
+        eprintln!("skipped {s}");
+    }
+    let (h, d, n) = report.claims.counts();
+    eprintln!(
+        "{} runs, {} figures, claims: {h} hold, {d} do not hold, {n} not measured; {:.1} s -> {}",
+        runs.len(),
+        report.drawn.figures.len(),
+        start.elapsed().as_secs_f64(),
+        out.display()
+    );
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn quick_plan_scales_events_and_keeps_every_preset() {
+        let p = plan(None, true).unwrap();
+        assert_eq!(p.len(), agent_sim::presets::all().len());
+        for s in &p {
+            assert_eq!(s.scenario().run.steps, QUICK_STEPS);
+            assert_eq!(s.scenario().run.repeats, QUICK_REPEATS);
+        }
+        let k = p.iter().find(|s| s.scenario().name == "kidnap-1000").unwrap();
+        assert_eq!(k.scenario().events[0].step, 300);
+        let full = plan(Some(7), false).unwrap();
+        assert!(full.iter().all(|s| s.scenario().run.steps == 2000 && s.scenario().run.repeats == 7));
+        assert_eq!(
+            full.iter().find(|s| s.scenario().name == "kidnap-1000").unwrap().scenario().events[0].step,
+            1000
+        );
+    }
 }

@@ -1,0 +1,232 @@
+//! The macroscopic part of the report: constant rates fitted to the micro
+//! runs (calibration), the macro trajectory dx/dt = K x against the micro
+//! mean, V(t) of Eq. (8) for both, the fitted rates across the presets that
+//! vary r_h and the storing speed, and the findings the claims table reads.
+
+use super::claims::MacroFindings;
+use super::data::RunData;
+use super::figures::{FigureOut, Runs};
+use anyhow::Result;
+use calibration::{
+    fit_constant_rates, macro_agreement, window_rates, Bootstrap, ConstantFit, ConstantFitOptions,
+    Observations, RunRow, StepWindow, TaskGraph, TimeModel, Transition,
+};
+use reports::macro_figs::{micro_vs_macro, MicroMacro, TaskFraction};
+use reports::sweep::{rates_sweep, RateCurve, RateSweep};
+use reports::trace::MeanSd;
+use reports::Rgb;
+
+/// Figures and findings of the macro part.
+#[derive(Debug, Default)]
+pub struct MacroOut {
+    /// forager's own figures.
+    pub figures: Vec<FigureOut>,
+    /// Figures that could not be drawn, with the reason.
+    pub skipped: Vec<String>,
+    /// What the claims read.
+    pub findings: MacroFindings,
+}
+
+/// The tasks, in index order (0 harvesting, 1 storing).
+const TASKS: [&str; 2] = ["harvesting", "storing"];
+/// Edges of the fitted graph, in the order of `TaskGraph::complete(2)`.
+const BOOTSTRAP: Bootstrap = Bootstrap { replicates: 200, seed: 1 };
+
+/// A run's counts and task changes as calibration's observations.
+pub fn observations(run: &RunData) -> Result<Observations> {
+    let rows: Vec<RunRow> = run
+        .repeats
+        .iter()
+        .enumerate()
+        .flat_map(|(r, rep)| {
+            (0..run.t.len()).map(move |s| RunRow {
+                repeat: r as u64,
+                step: s as u64,
+                n_per_task: vec![rep.n_harvesting[s] as u32, rep.n_storing[s] as u32],
+                cache_objects: Some(rep.cache_objects[s] as u32),
+            })
+        })
+        .collect();
+    let transitions: Vec<Transition> = run
+        .transitions
+        .iter()
+        .map(|t| Transition {
+            repeat: u64::from(t.repeat),
+            step: t.step,
+            robot: u64::from(t.robot),
+            from: usize::from(t.from),
+            to: usize::from(t.to),
+        })
+        .collect();
+    Ok(Observations::new(2, &rows, &transitions)?)
+}
+
+fn fit(run: &RunData) -> Result<(Observations, ConstantFit)> {
+    let obs = observations(run)?;
+    let f = fit_constant_rates(&obs, &ConstantFitOptions::new(TaskGraph::complete(2)))?;
+    Ok((obs, f))
+}
+
+/// Runs the macro part on whatever runs are present.
+pub fn run(runs: &Runs) -> Result<MacroOut> {
+    let mut out = MacroOut::default();
+    match runs.get("baseline") {
+        None => {
+            out.skipped.push("micro-vs-macro: needs runs baseline".into());
+            out.findings.notes.push("needs runs baseline".into());
+        }
+        Some(base) => baseline_part(base, &mut out),
+    }
+    sweep_part(runs, &mut out);
+    // TODO(macro_model): V(t) of micro and macro (lyapunov.svg) and the
+    // Section III surveys (M = 2, M = 3) once macro_model's API is committed.
+    out.skipped.push("lyapunov: waits for the macro_model crate".into());
+    out.findings.notes.push("the Lyapunov monitor waits for the macro_model crate".into());
+    Ok(out)
+}
+
+fn baseline_part(base: &RunData, out: &mut MacroOut) {
+    let (obs, k) = match fit(base) {
+        Ok(x) => x,
+        Err(e) => {
+            out.skipped.push(format!("micro-vs-macro: fitting baseline failed: {e:#}"));
+            out.findings.notes.push(format!("fitting baseline failed: {e:#}"));
+            return;
+        }
+    };
+    match micro_macro_figure(base, &obs, &k) {
+        Ok(f) => out.figures.push(f),
+        Err(e) => out.skipped.push(format!("micro-vs-macro: {e:#}")),
+    }
+    match eq5_ratio(base, &obs) {
+        Ok(r) => out.findings.eq5_rate_ratio = r,
+        Err(e) => out.findings.notes.push(format!("Eq. (5) estimate failed: {e:#}")),
+    }
+}
+
+fn micro_macro_figure(base: &RunData, obs: &Observations, k: &ConstantFit) -> Result<FigureOut> {
+    let (traj, rms) = macro_agreement(obs, k, TimeModel::Euler);
+    let eq = calibration::equilibrium(&k.k)?;
+    let tr = base.trace("baseline")?;
+    let a = &base.scenario.arena;
+    let x_s = a.cache_outer_radius / (a.cache_outer_radius + a.harvest_outer_radius);
+    let appendix = [1.0 - x_s, x_s];
+    let micro = [&tr.fraction_harvesting, &tr.fraction_storing];
+    let tasks = (0..2)
+        .map(|i| TaskFraction {
+            name: TASKS[i].into(),
+            micro: MeanSd { mean: micro[i].mean.clone(), sd: micro[i].sd.clone() },
+            macro_x: traj.iter().map(|x| x[i]).collect(),
+            appendix_a: Some(appendix[i]),
+            fitted_equilibrium: Some(eq[i]),
+        })
+        .collect();
+    let data = MicroMacro { scenario: "baseline".into(), t: tr.t.clone(), macro_t: tr.t.clone(), tasks };
+    Ok(FigureOut {
+        id: "micro-vs-macro".into(),
+        caption: format!(
+            "forager: micro mean (± sd) of the baseline run against dx/dt = K x (Eq. 2) with K fitted \
+             to it (Euler steps, whole run): k_hs = {:.4}, k_sh = {:.4} per step, equilibrium x_s = {:.3}, \
+             RMS difference {:.4}",
+            k.k[(1, 0)],
+            k.k[(0, 1)],
+            eq[1],
+            rms
+        ),
+        svg: micro_vs_macro(&data)?,
+    })
+}
+
+/// Eq. (5) window estimate of k_hs over the steady window against the
+/// first 200 steps: (ratio, standard error from the bootstrap intervals).
+fn eq5_ratio(base: &RunData, obs: &Observations) -> Result<Option<(f64, f64)>> {
+    let steps = base.steps() as usize;
+    let graph = TaskGraph::complete(2);
+    let early = window_rates(obs, &graph, StepWindow { first: 1, last: 200.min(steps) }, &BOOTSTRAP)?;
+    let late = window_rates(obs, &graph, StepWindow::between_states(steps / 2, steps), &BOOTSTRAP)?;
+    let pick = |v: &[calibration::RateEstimate]| v.iter().find(|e| (e.from, e.to) == (0, 1)).cloned();
+    let (Some(e), Some(l)) = (pick(&early), pick(&late)) else { return Ok(None) };
+    let (Some(ev), Some(lv)) = (e.value, l.value) else { return Ok(None) };
+    // A 95 % interval is about +- 1.96 se.
+    let se = |ci: Option<[f64; 2]>| ci.map(|[lo, hi]| (hi - lo) / (2.0 * 1.96)).unwrap_or(0.0);
+    let r = lv / ev;
+    let rel = ((se(e.ci95) / ev).powi(2) + (se(l.ci95) / lv).powi(2)).sqrt();
+    Ok(Some((r, r * rel)))
+}
+
+/// Fitted k_hs and k_sh with bootstrap 95 % intervals for each of `names`.
+fn sweep(runs: &Runs, parameter: &str, unit: &str, points: &[(&str, f64)]) -> Result<Option<RateSweep>> {
+    let present: Vec<(&RunData, f64)> =
+        points.iter().filter_map(|(n, x)| runs.get(*n).map(|r| (r, *x))).collect();
+    if present.len() < 2 {
+        return Ok(None);
+    }
+    let graph = TaskGraph::complete(2);
+    let opts = ConstantFitOptions::new(graph.clone());
+    let mut values = [Vec::new(), Vec::new()];
+    let mut lo = [Vec::new(), Vec::new()];
+    let mut hi = [Vec::new(), Vec::new()];
+    for (run, _) in &present {
+        let (obs, f) = fit(run)?;
+        let cis = calibration::bootstrap_constant_rates(&obs, &opts, &BOOTSTRAP)?;
+        for (e, &(i, j)) in graph.edges().iter().enumerate() {
+            let slot = if (i, j) == (0, 1) { 0 } else { 1 };
+            let v = f.k[(j, i)];
+            values[slot].push(v);
+            let [l, h] = cis[e].unwrap_or([v, v]);
+            lo[slot].push(l);
+            hi[slot].push(h);
+        }
+    }
+    let label = ["k_hs (harvesting -> storing)", "k_sh (storing -> harvesting)"];
+    let colour = [Rgb::HARVESTING, Rgb::STORING];
+    let rates = (0..2)
+        .map(|s| RateCurve {
+            label: label[s].into(),
+            value: values[s].clone(),
+            ci95: Some((lo[s].clone(), hi[s].clone())),
+            colour: Some(colour[s]),
+        })
+        .collect();
+    Ok(Some(RateSweep {
+        parameter: parameter.into(),
+        unit: unit.into(),
+        x: present.iter().map(|p| p.1).collect(),
+        rates,
+    }))
+}
+
+fn sweep_part(runs: &Runs, out: &mut MacroOut) {
+    let sweeps = [
+        sweep(runs, "harvest outer radius r_h", "m", &[("baseline", 5.0), ("arena-15", 15.0)]),
+        sweep(
+            runs,
+            "storing speed factor",
+            "x harvesting speed",
+            &[("storing-slow", 0.5), ("baseline", 1.0), ("storing-fast", 4.0)],
+        ),
+    ];
+    let mut ok = Vec::new();
+    for s in sweeps {
+        match s {
+            Ok(Some(s)) => ok.push(s),
+            Ok(None) => {}
+            Err(e) => out.skipped.push(format!("rates-sweep: a fit failed: {e:#}")),
+        }
+    }
+    if ok.is_empty() {
+        out.skipped.push("rates-sweep: needs baseline with arena-15 or the storing-speed runs".into());
+        return;
+    }
+    match rates_sweep(&ok) {
+        Ok(svg) => out.figures.push(FigureOut {
+            id: "rates-sweep".into(),
+            caption: "forager: constant k_hs and k_sh fitted to each preset (whole run, Euler steps) \
+                      against the harvest radius (baseline, arena-15) and the storing speed \
+                      (storing-slow, baseline, storing-fast); bands: bootstrap 95 % intervals over repeats"
+                .into(),
+            svg,
+        }),
+        Err(e) => out.skipped.push(format!("rates-sweep: {e:#}")),
+    }
+}
