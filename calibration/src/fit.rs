@@ -75,6 +75,24 @@ fn per_repeat_moments(
     Ok((0..obs.repeats()).map(|r| RegressionMoments::of_repeat(obs, r, w, opts.time_model)).collect())
 }
 
+/// Makes `k` an exact rate matrix on `graph`: edge rates clipped at 0 (the
+/// interior-point solution may sit 1e-12 below a bound), zero off the graph,
+/// the diagonal minus the column sum, so columns sum to zero to rounding.
+/// The pre-clip violation is reported by the fit's diagnostics.
+fn as_rate_matrix(mut k: DMatrix<f64>, graph: &TaskGraph) -> DMatrix<f64> {
+    let m = k.nrows();
+    for i in 0..m {
+        let mut out = 0.0;
+        for j in (0..m).filter(|&j| j != i) {
+            let v = if graph.has_edge(i, j) { k[(j, i)].max(0.0) } else { 0.0 };
+            k[(j, i)] = v;
+            out += v;
+        }
+        k[(i, i)] = -out;
+    }
+    k
+}
+
 /// Fits a constant K to all repeats of `obs`.
 pub fn fit_constant_rates(
     obs: &Observations,
@@ -135,6 +153,7 @@ pub fn fit_from_moments(
     };
     let residual = (solver.objective * moments.rows as f64 + moments.yy).max(0.0);
     let info = SymmetricEigen::new(&moments.g / moments.rows as f64).eigenvalues.min();
+    let k = as_rate_matrix(k, &opts.graph);
     let step_map = match opts.time_model {
         TimeModel::Euler => a + DMatrix::identity(m, m),
         TimeModel::Exact => a,

@@ -67,6 +67,27 @@ fn macro_exact_trajectories_give_back_k_to_1e_6() {
 }
 
 #[test]
+fn the_macro_models_own_exact_solution_gives_back_k_to_1e_6() {
+    // Data made by macro_model::solve::exact (x(t) = e^{Kt} x0 at t = 0, 1,
+    // ..., 300), fitted with the exact time model; the fitted K is accepted
+    // by macro_model's RateMatrix as it stands (what `forager macro --rates` reads).
+    for (k, x0) in [(k2(0.02, 0.03), vec![1.0, 0.0]), (k3(), vec![1.0, 0.0, 0.0])] {
+        let m = k.nrows();
+        let rates = macro_model::RateMatrix::from_k(k.clone()).unwrap();
+        let times: Vec<f64> = (0..=300).map(f64::from).collect();
+        let sol = macro_model::solve::exact(&rates, &x0, &times).unwrap();
+        let xs: Vec<DVector<f64>> =
+            (0..times.len()).map(|n| DVector::from_fn(m, |i, _| sol.trajectory.x[n][i])).collect();
+        let mut opts = ConstantFitOptions::new(TaskGraph::complete(m));
+        opts.time_model = TimeModel::Exact;
+        let fit = fit_constant_rates_to_trajectory(&xs, &opts).unwrap();
+        assert!((&fit.k - &k).amax() < 1e-6, "fitted {} true {}", fit.k, k);
+        let back = macro_model::RateMatrix::from_k(fit.k.clone()).unwrap();
+        assert_eq!(back.m(), m);
+    }
+}
+
+#[test]
 fn rates_off_the_graph_stay_zero_and_rates_stay_nonnegative() {
     // True K uses 0->2 and 2->0, which the graph forbids: the fit must keep
     // them at zero and explain what it can with the allowed edges.

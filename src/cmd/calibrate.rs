@@ -643,9 +643,9 @@ fn timeseries_csv(
     }
     for s in 0..=obs.steps() {
         let mut row = vec![s.to_string()];
-        for i in 0..tasks.len() {
+        for (i, x_fit) in macro_traj[s].iter().enumerate() {
             row.push(obs.mean_fraction(s, i).to_string());
-            row.push(macro_traj[s][i].to_string());
+            row.push(x_fit.to_string());
             if let Some(f) = feedback {
                 let st = f.trajectory[s];
                 row.push((if i == 0 { st.x_h } else { st.x_s }).to_string());
