@@ -5,7 +5,7 @@ use std::collections::BTreeMap;
 use std::path::Path;
 
 /// Every claim the table must have (the list), by id.
-const CLAIM_IDS: [&str; 37] = [
+const CLAIM_IDS: [&str; 39] = [
     "fig3a-storing-about-20",
     "fig3b-cache-about-20",
     "eq20-storing-appendix-a",
@@ -42,7 +42,9 @@ const CLAIM_IDS: [&str; 37] = [
     "eq13-v-decreasing-m2-fitted",
     "eq13-v-decreasing-m2-survey",
     "eq10-m3-v-can-rise",
+    "eq10-m3-terms-can-be-positive",
     "eq7-m3-reversible-v-decreasing",
+    "sec3-micro-v-non-increasing",
 ];
 
 const PAPER_FIGURES: [&str; 9] = ["fig2", "fig3", "fig4", "fig5", "fig6", "fig7", "fig8", "fig9", "fig10"];
@@ -108,7 +110,7 @@ fn reproduce_quick_page_shows_every_figure_and_every_claim_has_a_verdict() {
     let dir = Path::new(&out);
     let html = std::fs::read_to_string(dir.join("index.html")).unwrap();
     let figures = svgs(dir);
-    for id in PAPER_FIGURES.iter().chain(&["micro-vs-macro", "rates-sweep"]) {
+    for id in PAPER_FIGURES.iter().chain(&["micro-vs-macro", "lyapunov", "rates-sweep"]) {
         assert!(figures.contains(&format!("{id}.svg")), "{id}.svg missing: {figures:?}");
     }
     for f in &figures {
@@ -142,15 +144,8 @@ fn reproduce_quick_page_shows_every_figure_and_every_claim_has_a_verdict() {
             assert!(r["measured"].is_number(), "{r}");
         }
     }
-    // Every claim is measured when every preset ran, except those that wait
-    // for the macro_model crate.
-    let waits_for_macro_model = [
-        "eq13-v-decreasing-m2-fitted",
-        "eq13-v-decreasing-m2-survey",
-        "eq10-m3-v-can-rise",
-        "eq7-m3-reversible-v-decreasing",
-    ];
-    for r in rows.iter().filter(|r| !waits_for_macro_model.contains(&r["id"].as_str().unwrap())) {
+    // Every claim is measured when every preset ran.
+    for r in rows {
         assert_ne!(r["verdict"], "not_measured", "{r}");
     }
     let md = std::fs::read_to_string(dir.join("claims.md")).unwrap();
@@ -211,7 +206,7 @@ fn report_skips_figures_whose_runs_are_missing() {
     assert!(err.contains("skipped fig3: needs runs double-both, double-robots"), "{err}");
     assert!(err.contains("skipped fig10: needs runs kidnap-1000"), "{err}");
     let drawn = svgs(Path::new(&rep));
-    for f in ["fig2.svg", "fig7.svg", "micro-vs-macro.svg", "rates-sweep.svg"] {
+    for f in ["fig2.svg", "fig7.svg", "micro-vs-macro.svg", "lyapunov.svg", "rates-sweep.svg"] {
         assert!(drawn.contains(&f.to_string()), "{f} not drawn: {drawn:?}");
     }
     assert!(!drawn.contains(&"fig3.svg".to_string()));

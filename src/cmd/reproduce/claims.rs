@@ -66,11 +66,18 @@ pub struct MacroFindings {
     /// Eq. (13): (cases where V rose, cases) over random 2-task rate matrices.
     pub m2_survey: Option<(usize, usize)>,
     /// Eq. (10)/(14): (cases where V rose, cases) over random strongly
-    /// connected 3-task rate matrices, towards their own equilibrium.
+    /// connected rate matrices with M = 3..6 tasks, towards their own
+    /// equilibrium.
     pub m3_survey: Option<(usize, usize)>,
-    /// (cases where V rose, cases) over random reversible 3-task rate
-    /// matrices (Eq. 7 holds), towards their own equilibrium.
+    /// The same cases: (cases where a single term of Eq. 10 was positive, cases).
+    pub m3_eq10_terms: Option<(usize, usize)>,
+    /// (cases where V rose, cases) over random reversible rate matrices
+    /// (Eq. 7 holds) with M = 3..6, towards their own equilibrium.
     pub m3_reversible_survey: Option<(usize, usize)>,
+    /// Sec. III on the micro swarm: the largest rise of the smoothed V of
+    /// the baseline's mean fractions (towards the fitted equilibrium) over
+    /// the monitor's noise tolerance.
+    pub micro_v_rise: Option<f64>,
     /// Eq. (5): late / early window estimate of k_hs (harvesting -> storing)
     /// in the baseline run, with its standard error.
     pub eq5_rate_ratio: Option<(f64, f64)>,
@@ -189,8 +196,8 @@ fn recovery(run: &RunData) -> Measured {
     }
 }
 
-fn survey(s: Option<(usize, usize)>) -> Option<Measured> {
-    s.map(|(rose, n)| Measured::plain(rose as f64).note(format!("V rose in {rose} of {n} cases")))
+fn survey(s: Option<(usize, usize)>, what: &str) -> Option<Measured> {
+    s.map(|(k, n)| Measured::plain(k as f64).note(format!("{what} in {k} of {n} cases")))
 }
 
 fn specs() -> Vec<Spec> {
@@ -568,30 +575,50 @@ fn specs() -> Vec<Spec> {
             claim: "For M = 2, V never increases for any rate matrix",
             source: "Eq. (13), Sec. III",
             paper: "always satisfies dV/dt < 0",
-            unit: "random 2-task K (cases where V rose)",
+            unit: "random 2-task K, 200 cases, x̄ = K's equilibrium (cases where V rose)",
             test: Test::AtMost { bound: 0.0 },
-            how: Macro(|m| survey(m.m2_survey)),
+            how: Macro(|m| survey(m.m2_survey, "V rose")),
             reading: None,
         },
         Spec {
             id: "eq10-m3-v-can-rise",
-            claim: "For M >= 3, Eq. (10) might produce a positive dV/dt",
+            claim: "For M >= 3, Eq. (10) might produce a positive value: V can rise",
             source: "Eq. (10), (14), Sec. III",
             paper: "might produce a positive value",
-            unit: "random strongly connected 3-task K (cases where V rose)",
+            unit: "random strongly connected K, M = 3..6, 100 cases each, x̄ = K's equilibrium (cases where V rose)",
             test: Test::AtLeast { bound: 1.0 },
-            how: Macro(|m| survey(m.m3_survey)),
-            reading: Some("x̄ = K's own equilibrium; Eq. (7) (detailed balance) not imposed"),
+            how: Macro(|m| survey(m.m3_survey, "V rose")),
+            reading: Some("Eq. (10) read as its value, dV/dt; Eq. (7) (detailed balance) not imposed"),
+        },
+        Spec {
+            id: "eq10-m3-terms-can-be-positive",
+            claim: "For M >= 3, single terms of Eq. (10) can be positive",
+            source: "Eq. (10), (11), Sec. III",
+            paper: "might produce a positive value",
+            unit: "the cases of eq10-m3-v-can-rise (cases where some term of Eq. 10 was positive)",
+            test: Test::AtLeast { bound: 1.0 },
+            how: Macro(|m| survey(m.m3_eq10_terms, "a term of Eq. (10) was positive")),
+            reading: Some("Eq. (10) read term by term, as Eq. (11) asks each term to be negative"),
         },
         Spec {
             id: "eq7-m3-reversible-v-decreasing",
             claim: "For M >= 3 with the balancing condition Eq. (7), V never increases",
             source: "Eq. (7), (11), Sec. III",
             paper: "dV/dt < 0",
-            unit: "random reversible 3-task K (cases where V rose)",
+            unit: "random reversible K, M = 3..6, 100 cases each (cases where V rose)",
             test: Test::AtMost { bound: 0.0 },
-            how: Macro(|m| survey(m.m3_reversible_survey)),
+            how: Macro(|m| survey(m.m3_reversible_survey, "V rose")),
             reading: None,
+        },
+        Spec {
+            id: "sec3-micro-v-non-increasing",
+            claim: "The swarm converges to the target distribution: V of the micro mean does not rise",
+            source: "Sec. III (Eq. 8, 11), Sec. V",
+            paper: "converge almost certainly",
+            unit: "largest rise of the 50-step mean of V(micro mean x), baseline, x̄ = fitted equilibrium, over the monitor's noise tolerance",
+            test: Test::AtMost { bound: 1.0 },
+            how: Macro(|m| m.micro_v_rise.map(Measured::plain)),
+            reading: Some("x̄ = the equilibrium of the K fitted to the run; tolerance = 6 robust sd of V's noise / sqrt(50) (macro_model::lyapunov::auto_tolerance)"),
         },
     ]
 }
@@ -796,7 +823,9 @@ mod tests {
             m2_fitted_v_rise: Some(0.0),
             m2_survey: Some((0, 100)),
             m3_survey: Some((7, 100)),
+            m3_eq10_terms: Some((3, 100)),
             m3_reversible_survey: Some((0, 100)),
+            micro_v_rise: Some(0.5),
             eq5_rate_ratio: Some((0.5, 0.1)),
             notes: vec![],
         };
@@ -806,7 +835,9 @@ mod tests {
             "eq13-v-decreasing-m2-fitted",
             "eq13-v-decreasing-m2-survey",
             "eq10-m3-v-can-rise",
+            "eq10-m3-terms-can-be-positive",
             "eq7-m3-reversible-v-decreasing",
+            "sec3-micro-v-non-increasing",
         ] {
             assert_eq!(claim(&t, id).verdict, Verdict::Holds, "{id}");
         }

@@ -11,7 +11,11 @@ use calibration::{
     fit_constant_rates, macro_agreement, window_rates, Bootstrap, ConstantFit, ConstantFitOptions,
     Observations, RunRow, StepWindow, TaskGraph, TimeModel, Transition,
 };
-use reports::macro_figs::{micro_vs_macro, MicroMacro, TaskFraction};
+use macro_model::claims::{survey, Family, SurveyConfig, TargetChoice};
+use macro_model::lyapunov::{monitor_macro, monitor_micro, v, MicroOptions, MonitorOptions, Target};
+use macro_model::solve::{exact, Trajectory};
+use macro_model::RateMatrix;
+use reports::macro_figs::{lyapunov, micro_vs_macro, MicroMacro, TaskFraction, VTrace};
 use reports::sweep::{rates_sweep, RateCurve, RateSweep};
 use reports::trace::MeanSd;
 use reports::Rgb;
@@ -29,7 +33,7 @@ pub struct MacroOut {
 
 /// The tasks, in index order (0 harvesting, 1 storing).
 const TASKS: [&str; 2] = ["harvesting", "storing"];
-/// Edges of the fitted graph, in the order of `TaskGraph::complete(2)`.
+/// Bootstrap of the rate intervals (replicates, seed).
 const BOOTSTRAP: Bootstrap = Bootstrap { replicates: 200, seed: 1 };
 
 /// A run's counts and task changes as calibration's observations.
@@ -78,10 +82,9 @@ pub fn run(runs: &Runs) -> Result<MacroOut> {
         Some(base) => baseline_part(base, &mut out),
     }
     sweep_part(runs, &mut out);
-    // TODO(macro_model): V(t) of micro and macro (lyapunov.svg) and the
-    // Section III surveys (M = 2, M = 3) once macro_model's API is committed.
-    out.skipped.push("lyapunov: waits for the macro_model crate".into());
-    out.findings.notes.push("the Lyapunov monitor waits for the macro_model crate".into());
+    if let Err(e) = surveys(&mut out.findings) {
+        out.findings.notes.push(format!("the Section III survey failed: {e:#}"));
+    }
     Ok(out)
 }
 
@@ -102,6 +105,132 @@ fn baseline_part(base: &RunData, out: &mut MacroOut) {
         Ok(r) => out.findings.eq5_rate_ratio = r,
         Err(e) => out.findings.notes.push(format!("Eq. (5) estimate failed: {e:#}")),
     }
+    match lyapunov_part(base, &k, &mut out.findings) {
+        Ok(f) => out.figures.push(f),
+        Err(e) => {
+            out.skipped.push(format!("lyapunov: {e:#}"));
+            out.findings.notes.push(format!("the Lyapunov monitor failed: {e:#}"));
+        }
+    }
+}
+
+/// Per-repeat task fractions [x_h, x_s] at every step.
+fn fractions(run: &RunData) -> Vec<Vec<[f64; 2]>> {
+    run.repeats
+        .iter()
+        .map(|r| {
+            r.n_harvesting
+                .iter()
+                .zip(&r.n_storing)
+                .map(|(&h, &s)| if h + s > 0.0 { [h / (h + s), s / (h + s)] } else { [0.0, 0.0] })
+                .collect()
+        })
+        .collect()
+}
+
+/// V (Eq. 8) of each repeat's fractions against `target`, mean and sd
+/// across repeats.
+fn micro_v(per_repeat: &[Vec<[f64; 2]>], target: &Target) -> MeanSd {
+    let vs: Vec<Vec<f64>> = per_repeat.iter().map(|r| r.iter().map(|x| v(x, target)).collect()).collect();
+    MeanSd::across(&vs.iter().map(Vec::as_slice).collect::<Vec<_>>())
+}
+
+/// The macro monitor on the fitted K (Eq. 13 for M = 2), the micro monitor
+/// on the baseline's mean fractions, and V(t) of both on a log axis.
+fn lyapunov_part(base: &RunData, fit: &ConstantFit, findings: &mut MacroFindings) -> Result<FigureOut> {
+    let k =
+        RateMatrix::from_k_rows(&[vec![fit.k[(0, 0)], fit.k[(0, 1)]], vec![fit.k[(1, 0)], fit.k[(1, 1)]]])?;
+    let x_bar = macro_model::spectrum::equilibrium(&k)?.x_bar;
+    let target = Target::new(x_bar.clone())?;
+    let per_repeat = fractions(base);
+    let n = base.t.len();
+    let mean: Vec<Vec<f64>> = (0..n)
+        .map(|s| {
+            (0..2)
+                .map(|i| per_repeat.iter().map(|r| r[s][i]).sum::<f64>() / per_repeat.len() as f64)
+                .collect()
+        })
+        .collect();
+    // The macro model from the micro start (all harvesting), sampled at every step.
+    let solution = exact(&k, &mean[0], &base.t)?;
+    let series = monitor_macro(&k, &solution.trajectory, &target, MonitorOptions::new(0.0, 1e-6)?)?;
+    let r = &series.report;
+    findings.m2_fitted_v_rise =
+        Some(if r.initial > 0.0 { r.max_increase / r.initial } else { r.max_increase });
+    let micro = monitor_micro(
+        &Trajectory::new(base.t.clone(), mean)?,
+        &target,
+        MicroOptions { window: 50, tolerance: None, epsilon: 1e-3 },
+    )?;
+    let tol = micro.report.tolerance;
+    findings.micro_v_rise = Some(if tol > 0.0 { micro.report.max_increase / tol } else { f64::INFINITY });
+    let a = &base.scenario.arena;
+    let x_s = a.cache_outer_radius / (a.cache_outer_radius + a.harvest_outer_radius);
+    let appendix = Target::new(vec![1.0 - x_s, x_s])?;
+    let traces = [
+        VTrace {
+            label: "macro, dx/dt = K x (fitted K), x̄ = its equilibrium".into(),
+            t: base.t.clone(),
+            v: MeanSd { mean: series.v.clone(), sd: None },
+            colour: Some(Rgb::BLACK),
+        },
+        VTrace {
+            label: "micro, each repeat (mean ± sd), x̄ = fitted equilibrium".into(),
+            t: base.t.clone(),
+            v: micro_v(&per_repeat, &target),
+            colour: Some(Rgb::STORING),
+        },
+        VTrace {
+            label: "micro, each repeat (mean ± sd), x̄ = Appendix A (Eq. 24)".into(),
+            t: base.t.clone(),
+            v: micro_v(&per_repeat, &appendix),
+            colour: Some(Rgb::HARVESTING),
+        },
+    ];
+    Ok(FigureOut {
+        id: "lyapunov".into(),
+        caption: format!(
+            "forager: V(t) of Eq. (8) for the baseline run. Macro (black): largest rise {:.2e} of V(0) = {:.3}. \
+             Micro (blue, red): V of each repeat's fractions, mean ± sd; the smoothed V of the mean fractions \
+             rose by {:.2e} at most against a noise tolerance of {:.2e}. x̄ fitted: x_s = {:.3}; Appendix A: x_s = {:.3}",
+            findings.m2_fitted_v_rise.unwrap_or(f64::NAN),
+            r.initial,
+            micro.report.max_increase,
+            tol,
+            x_bar[1],
+            x_s
+        ),
+        svg: lyapunov("baseline", &traces)?,
+    })
+}
+
+/// Seed of the Section III surveys (one stream per family and M).
+const SURVEY_SEED: u64 = 20_261_214;
+
+/// Section III on the macro model alone: random rate matrices, V towards
+/// each K's own equilibrium (macro_model::claims::survey).
+fn surveys(findings: &mut MacroFindings) -> Result<()> {
+    // agent_sim's named generator (Pcg64Mcg seeded from (seed, index)) keeps
+    // the surveys reproducible without a generator of our own.
+    let run = |m: usize, cases: usize, family: Family, stream: u32| {
+        let mut rng = agent_sim::repeat_rng(SURVEY_SEED, stream);
+        survey(SurveyConfig::new(m, cases, family, TargetChoice::Stationary), &mut rng)
+    };
+    let two = run(2, 200, Family::StronglyConnected, 2)?;
+    findings.m2_survey = Some((two.increasing_cases, 200));
+    let (mut rose, mut terms, mut rev, mut n) = (0, 0, 0, 0);
+    for m in 3..=6 {
+        let sc = run(m, 100, Family::StronglyConnected, m as u32)?;
+        let re = run(m, 100, Family::Reversible, 100 + m as u32)?;
+        rose += sc.increasing_cases;
+        terms += sc.eq10_positive_term_cases;
+        rev += re.increasing_cases;
+        n += 100;
+    }
+    findings.m3_survey = Some((rose, n));
+    findings.m3_eq10_terms = Some((terms, n));
+    findings.m3_reversible_survey = Some((rev, n));
+    Ok(())
 }
 
 fn micro_macro_figure(base: &RunData, obs: &Observations, k: &ConstantFit) -> Result<FigureOut> {
