@@ -223,6 +223,82 @@ pub fn exec(args: Args) -> Result<()> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use clap::Parser;
+
+    /// The three commands of this module, as `main.rs` wires them.
+    #[derive(Debug, clap::Parser)]
+    struct Cli {
+        #[command(subcommand)]
+        command: Command,
+    }
+
+    #[derive(Debug, clap::Subcommand)]
+    enum Command {
+        Reproduce(Args),
+        Report(crate::cmd::report::Args),
+        Snapshot(crate::cmd::snapshot::Args),
+    }
+
+    #[test]
+    fn command_lines_parse_or_are_refused() {
+        let ok: &[&[&str]] = &[
+            &["reproduce", "--out", "r"],
+            &["reproduce", "--out", "r", "--quick", "--repeats", "5", "--jobs", "2"],
+            &["report", "--from", "a", "--from", "b", "--out", "r"],
+            &["report", "--from", "a", "b", "--out", "r"],
+            &["snapshot", "--preset", "baseline", "--out", "x.svg"],
+            &[
+                "snapshot",
+                "--scenario",
+                "s.toml",
+                "--step",
+                "5",
+                "--every",
+                "2",
+                "--animate",
+                "--out",
+                "x.svg",
+            ],
+            &[
+                "snapshot",
+                "--preset",
+                "baseline",
+                "--repeat",
+                "3",
+                "--size",
+                "400",
+                "--frame-seconds",
+                "0.5",
+                "--out",
+                "x",
+            ],
+        ];
+        for line in ok {
+            let r = Cli::try_parse_from(std::iter::once("forager").chain(line.iter().copied()));
+            assert!(r.is_ok(), "{line:?}: {r:?}");
+        }
+        let bad: &[&[&str]] = &[
+            &["reproduce"],
+            &["reproduce", "--out"],
+            &["reproduce", "--out", "r", "--repeats", "-1"],
+            &["reproduce", "--out", "r", "--jobs", "many"],
+            &["report", "--out", "r"],
+            &["report", "--from", "a"],
+            &["snapshot", "--out", "x.svg"],
+            &["snapshot", "--preset", "a", "--scenario", "b", "--out", "x"],
+            &["snapshot", "--preset", "a", "--step", "x", "--out", "x"],
+        ];
+        for line in bad {
+            let r = Cli::try_parse_from(std::iter::once("forager").chain(line.iter().copied()));
+            assert!(r.is_err(), "{line:?} parsed: {r:?}");
+        }
+        let Ok(Cli { command: Command::Reproduce(a) }) =
+            Cli::try_parse_from(["forager", "reproduce", "--out", "r"])
+        else {
+            panic!("reproduce did not parse")
+        };
+        assert_eq!((a.repeats, a.quick, a.jobs), (None, false, 0));
+    }
 
     #[test]
     fn quick_plan_scales_events_and_keeps_every_preset() {
