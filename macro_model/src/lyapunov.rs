@@ -401,21 +401,105 @@ pub fn monitor_micro(series: &Trajectory, target: &Target, options: MicroOptions
     Ok(MicroLyapunov { v_raw, v_smoothed, dv_dt: dv, noise_sd, tolerance_auto, report: monitor.report() })
 }
 
+/// A pointwise noise band for V of a measured series, and the rise of V
+/// that the band cannot explain.
+///
+/// With standard errors $s_i(t)$ of the fractions (e.g. the across-repeat
+/// sd over $\sqrt{R}$), each $x_i(t)$ lies in $[x_i - z s_i, x_i + z s_i]$;
+/// $V_{lo}(t)$ and $V_{hi}(t)$ are the smallest and largest Eq 8 terms over
+/// those intervals, summed (each moving-averaged over `window`; 1 keeps the
+/// band pointwise, which avoids smearing a steep transient into it). V has
+/// risen beyond its noise if for some $s < t$ the band at $t$ lies wholly
+/// above the band at $s$: `significant_increase` =
+/// $\max_t \bigl(V_{lo}(t) - \min_{s \le t} V_{hi}(s)\bigr)^+$. Unlike a
+/// single tolerance this needs no assumption that the noise is
+/// uncorrelated in time (task fractions of a micro run are strongly
+/// autocorrelated) and scales with the level of V.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct NoiseBand {
+    /// The band half-width in standard errors.
+    pub z: f64,
+    /// $V_{lo}(t)$, smoothed.
+    pub v_low: Vec<f64>,
+    /// $V_{hi}(t)$, smoothed.
+    pub v_high: Vec<f64>,
+    /// The largest rise of the band's floor above the running minimum of
+    /// its ceiling (0 if none).
+    pub significant_increase: f64,
+    /// When the ceiling had that minimum.
+    pub from: Option<f64>,
+    /// When the floor was that high.
+    pub at: Option<f64>,
+    /// Whether V is non-increasing within its noise: no rise beyond
+    /// rounding ($10^{-12}\max(1, \max V_{hi})$).
+    pub monotone: bool,
+}
+
+/// The [`NoiseBand`] of a series with per-sample standard errors
+/// `standard_errors[n][i]` of $x_i(t_n)$.
+pub fn noise_band(
+    series: &Trajectory,
+    standard_errors: &[Vec<f64>],
+    target: &Target,
+    z: f64,
+    window: usize,
+) -> Result<NoiseBand> {
+    target.check("the series' states", series.m())?;
+    if standard_errors.len() != series.len() {
+        return Err(MacroError::DimensionMismatch {
+            what: "the standard errors of the series",
+            expected: series.len(),
+            found: standard_errors.len(),
+        });
+    }
+    if !(z.is_finite() && z >= 0.0) {
+        return Err(MacroError::InvalidParameter { name: "z", value: z, allowed: "must be finite and >= 0" });
+    }
+    let xb = target.x_bar();
+    let (mut low, mut high) = (Vec::with_capacity(series.len()), Vec::with_capacity(series.len()));
+    for (x, se) in series.x.iter().zip(standard_errors) {
+        target.check("a row of standard errors", se.len())?;
+        let (mut v_lo, mut v_hi) = (0.0, 0.0);
+        for i in 0..xb.len() {
+            let half = z * se[i].abs();
+            let (a, b) = ((x[i] - half).max(0.0), (x[i] + half).min(1.0));
+            let far = (a - xb[i]).abs().max((b - xb[i]).abs());
+            let near = if (a..=b).contains(&xb[i]) { 0.0 } else { (a - xb[i]).abs().min((b - xb[i]).abs()) };
+            v_hi += far * far / (2.0 * xb[i]);
+            v_lo += near * near / (2.0 * xb[i]);
+        }
+        low.push(v_lo);
+        high.push(v_hi);
+    }
+    let (v_low, v_high) = (moving_average(&low, window), moving_average(&high, window));
+    let (mut ceiling_min, mut ceiling_t) = (f64::INFINITY, f64::NAN);
+    let (mut rise, mut from, mut at) = (0.0_f64, None, None);
+    for ((t, lo), hi) in series.t.iter().zip(&v_low).zip(&v_high) {
+        if *hi < ceiling_min {
+            (ceiling_min, ceiling_t) = (*hi, *t);
+        }
+        if lo - ceiling_min > rise {
+            (rise, from, at) = (lo - ceiling_min, Some(ceiling_t), Some(*t));
+        }
+    }
+    // Moving sums round; a rise at the level of rounding is no rise.
+    let rounding = 1e-12 * v_high.iter().copied().fold(1.0, f64::max);
+    let monotone = rise <= rounding;
+    Ok(NoiseBand { z, v_low, v_high, significant_increase: rise, from, at, monotone })
+}
+
 /// The centred moving average over `window` samples (an even window is
 /// widened by one so it is centred); near the ends the window shrinks
 /// symmetrically, so the first and last values are kept as they are.
 pub fn moving_average(values: &[f64], window: usize) -> Vec<f64> {
+    // Direct sums, not prefix-sum differences: those round by the size of
+    // the whole series' total, which shows where V is small.
     let half = window / 2;
     let n = values.len();
-    let mut prefix = Vec::with_capacity(n + 1);
-    prefix.push(0.0);
-    for v in values {
-        prefix.push(prefix.last().copied().unwrap_or(0.0) + v);
-    }
     (0..n)
         .map(|i| {
             let h = half.min(i).min(n - 1 - i);
-            (prefix[i + h + 1] - prefix[i - h]) / (2 * h + 1) as f64
+            values[i - h..=i + h].iter().sum::<f64>() / (2 * h + 1) as f64
         })
         .collect()
 }
@@ -568,6 +652,32 @@ mod tests {
         let peak = d * d * (1.0 / 1.2 + 1.0 / 0.8);
         let rise = r.report.max_increase;
         assert!(rise <= peak && rise > 0.8 * peak, "rise {rise} vs raw peak {peak}");
+    }
+
+    #[test]
+    fn the_noise_band_separates_a_real_rise_from_wobble_within_the_errors() {
+        let tb = target(&[0.5, 0.5]);
+        let t: Vec<f64> = (0..5).map(f64::from).collect();
+        // x_1 wobbles by 0.02 around the target with standard error 0.01:
+        // with z = 2 the bands overlap, so no significant rise.
+        let wobble = [0.5, 0.52, 0.5, 0.48, 0.52];
+        let series = Trajectory::new(t.clone(), wobble.iter().map(|x| vec![1.0 - x, *x]).collect()).unwrap();
+        let se = vec![vec![0.01, 0.01]; 5];
+        let band = noise_band(&series, &se, &tb, 2.0, 1).unwrap();
+        assert!(band.monotone && band.significant_increase == 0.0, "{band:?}");
+        // By hand at x_1 = 0.52, se 0.01, z 2: interval [0.50, 0.54] holds the
+        // target, so V_lo = 0; V_hi = 2 * 0.04^2 / (2 * 0.5) = 0.0032.
+        assert_eq!(band.v_low[1], 0.0);
+        assert!((band.v_high[1] - 0.0032).abs() < 1e-15);
+        // A move away to x_1 = 0.6 after sitting on the target is significant:
+        // floor at t = 4 is 2 * 0.08^2 = 0.0128, ceiling at t = 0 is 2 * 0.02^2 = 0.0008.
+        let away = [0.5, 0.5, 0.5, 0.55, 0.6];
+        let series = Trajectory::new(t, away.iter().map(|x| vec![1.0 - x, *x]).collect()).unwrap();
+        let band = noise_band(&series, &se, &tb, 2.0, 1).unwrap();
+        assert!(!band.monotone);
+        assert!((band.significant_increase - (0.0128 - 0.0008)).abs() < 1e-12, "{band:?}");
+        assert_eq!((band.from, band.at), (Some(0.0), Some(4.0)));
+        assert!(noise_band(&series, &se[..2], &tb, 2.0, 1).is_err());
     }
 
     #[test]

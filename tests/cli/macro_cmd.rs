@@ -1,1 +1,263 @@
-//! End-to-end tests of `forager macro` (being built).
+//! End-to-end tests of `forager macro`: hand-computed two-task checks, a
+//! rates.json in calibrate's format, bad input, and the Lyapunov monitor on
+//! a hand-written and on a real `forager simulate` folder.
+
+use crate::common::{assert_bad_input, run, stderr, TempDir};
+use serde_json::Value;
+use std::path::Path;
+
+fn summary(dir: &str) -> Value {
+    let text = std::fs::read_to_string(Path::new(dir).join("summary.json")).expect("summary.json");
+    serde_json::from_str(&text).expect("summary.json is JSON")
+}
+
+/// trajectory.csv as a header and rows of numbers.
+fn trajectory(dir: &str) -> (Vec<String>, Vec<Vec<f64>>) {
+    let text = std::fs::read_to_string(Path::new(dir).join("trajectory.csv")).expect("trajectory.csv");
+    let mut lines = text.lines();
+    let header = lines.next().unwrap().split(',').map(str::to_string).collect();
+    let rows = lines.map(|l| l.split(',').map(|v| v.parse::<f64>().unwrap()).collect()).collect();
+    (header, rows)
+}
+
+fn num(v: &Value) -> f64 {
+    v.as_f64().unwrap_or_else(|| panic!("not a number: {v}"))
+}
+
+/// k_01 = 0.3, k_10 = 0.2 from x0 = (1, 0): x_1(t) = 0.6 (1 - e^{-t/2}),
+/// equilibrium (0.4, 0.6), gap 0.5, V(t) = 0.75 e^{-t}.
+#[test]
+fn two_task_k_matches_the_hand_computed_solution() {
+    let tmp = TempDir::new("macro-2");
+    let out = tmp.join("out");
+    let o = run(&[
+        "macro",
+        "--k",
+        "-0.3,0.2;0.3,-0.2",
+        "--x0",
+        "1,0",
+        "--t-end",
+        "10",
+        "--dt",
+        "0.5",
+        "--out",
+        &out,
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let (header, rows) = trajectory(&out);
+    assert_eq!(header, ["t", "x_0", "x_1", "V", "dVdt"]);
+    assert_eq!(rows.len(), 21);
+    for row in &rows {
+        let t = row[0];
+        let x1 = 0.6 * (1.0 - (-t / 2.0).exp());
+        assert!((row[2] - x1).abs() < 1e-13, "t = {t}: {} vs {x1}", row[2]);
+        assert!((row[1] + row[2] - 1.0).abs() < 1e-12);
+        assert!((row[3] - 0.75 * (-t).exp()).abs() < 1e-13, "V at t = {t}");
+        assert!((row[4] + 0.75 * (-t).exp()).abs() < 1e-13, "dV/dt at t = {t}");
+    }
+    let s = summary(&out);
+    let eq: Vec<f64> = s["equilibrium"].as_array().unwrap().iter().map(num).collect();
+    assert!((eq[0] - 0.4).abs() < 1e-14 && (eq[1] - 0.6).abs() < 1e-14, "{eq:?}");
+    assert!((num(&s["spectral_gap"]) - 0.5).abs() < 1e-13);
+    assert_eq!(s["detailed_balance"], Value::Bool(true));
+    let l = &s["lyapunov"];
+    assert_eq!(l["monotone"], Value::Bool(true));
+    assert_eq!(num(&l["max_increase"]), 0.0);
+    // V < 1e-3 once e^{-t} < 1/750, t > 6.62: the first grid point is 7.
+    assert_eq!(num(&l["time_below_epsilon"]), 7.0);
+    assert!((num(&l["final"]) - 0.75 * (-10.0f64).exp()).abs() < 1e-14);
+    assert!(num(&s["mass_error_max"]) < 1e-12);
+    assert!(num(&s["cross_check"]["max_abs_diff"]) < 1e-9);
+}
+
+/// A target that is not K's equilibrium: the trajectory passes (0.5, 0.5)
+/// at t = 2 ln 6, where V = 0, and V climbs back to V(0.4, 0.6) = 0.02.
+#[test]
+fn a_target_that_is_not_the_equilibrium_makes_v_rise_and_the_summary_says_so() {
+    let tmp = TempDir::new("macro-target");
+    let out = tmp.join("out");
+    let o = run(&[
+        "macro",
+        "--k",
+        "-0.3,0.2;0.3,-0.2",
+        "--x0",
+        "1,0",
+        "--target",
+        "0.5,0.5",
+        "--t-end",
+        "40",
+        "--dt",
+        "0.1",
+        "--out",
+        &out,
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let s = summary(&out);
+    assert_eq!(s["target_source"], "--target");
+    let l = &s["lyapunov"];
+    assert_eq!(l["monotone"], Value::Bool(false));
+    assert!((num(&l["max_increase"]) - 0.02).abs() < 1e-5, "{l}");
+    assert!((num(&l["max_increase_from"]) - 2.0 * 6f64.ln()).abs() < 0.06, "{l}");
+    assert_eq!(l["time_below_epsilon"], Value::Null);
+}
+
+/// rates.json as `forager calibrate` writes it (K row-major, macro
+/// convention): the one-way 3-cycle at rate 1 has a uniform equilibrium,
+/// eigenvalues -3/2 +- i sqrt(3)/2 (gap 1.5) and breaks Eq 7, yet V falls.
+#[test]
+fn a_rates_file_in_calibrates_format_is_read() {
+    let tmp = TempDir::new("macro-rates");
+    let rates = tmp.join("rates.json");
+    std::fs::write(
+        &rates,
+        r#"{"tasks": ["a", "b", "c"], "K": [[-1, 0, 1], [1, -1, 0], [0, 1, -1]],
+            "rates": [{"from": 0, "to": 1, "value": 1, "ci95": [0.9, 1.1]}],
+            "equilibrium": {"fitted": [0.33, 0.33, 0.34]}, "fit": {"residual": 0}, "solver": {"status": "Solved", "iterations": 3}}"#,
+    )
+    .unwrap();
+    let out = tmp.join("out");
+    let o = run(&["macro", "--rates", &rates, "--x0", "1,0,0", "--t-end", "8", "--out", &out]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let s = summary(&out);
+    for x in s["equilibrium"].as_array().unwrap() {
+        assert!((num(x) - 1.0 / 3.0).abs() < 1e-14);
+    }
+    assert!((num(&s["spectral_gap"]) - 1.5).abs() < 1e-12);
+    assert_eq!(s["detailed_balance"], Value::Bool(false));
+    assert_eq!(s["lyapunov"]["monotone"], Value::Bool(true));
+    assert_eq!(num(&s["dt"]), 0.008);
+    let (header, rows) = trajectory(&out);
+    assert_eq!(header, ["t", "x_0", "x_1", "x_2", "V", "dVdt"]);
+    assert_eq!(rows.len(), 1001);
+}
+
+#[test]
+fn bad_input_names_the_flag_exits_2_and_writes_nothing() {
+    let tmp = TempDir::new("macro-bad");
+    let out = tmp.join("out");
+    let no_k = tmp.join("no-k.json");
+    std::fs::write(&no_k, r#"{"tasks": ["harvesting", "storing"]}"#).unwrap();
+    let k = "-0.3,0.2;0.3,-0.2";
+    let cases: Vec<(Vec<&str>, &str)> = vec![
+        (vec!["--k", "-0.3,-0.2;0.3,0.2", "--x0", "1,0", "--t-end", "1"], "--k: rate k_10 = -0.2"),
+        (vec!["--k", "-0.3,0.2;0.2,-0.2", "--x0", "1,0", "--t-end", "1"], "column 0 of K sums to"),
+        (vec!["--k", "-0.3,0.2;0.3", "--x0", "1,0", "--t-end", "1"], "--k: row 2 has 1 entries"),
+        (vec!["--k", k, "--x0", "0.5,0.3,0.2", "--t-end", "1"], "--x0: has 3 entries but K (--k) is 2 x 2"),
+        (vec!["--k", k, "--x0", "0.5,0.4", "--t-end", "1"], "--x0: x0 sums to 0.9"),
+        (vec!["--k", k, "--x0", "1.5,-0.5", "--t-end", "1"], "--x0: x0[1] = -0.5"),
+        (vec!["--k", k, "--x0", "1,0", "--target", "1,0", "--t-end", "1"], "--target: target x_bar[1] = 0"),
+        (vec!["--k", k, "--x0", "1,0", "--target", "0.2,0.3,0.5", "--t-end", "1"], "--target: has 3 entries"),
+        (vec!["--k", "-1,0;1,0", "--x0", "1,0", "--t-end", "1"], "not strongly connected"),
+        (vec!["--k", k, "--x0", "1,0", "--t-end", "-1"], "--t-end -1"),
+        (vec!["--k", k, "--x0", "1,0", "--t-end", "1", "--dt", "2"], "--dt 2"),
+        (vec!["--k", k, "--x0", "1,0", "--t-end", "1", "--epsilon", "0"], "--epsilon 0"),
+        (vec!["--k", k, "--x0", "1,0", "--t-end", "1", "--tolerance", "-1"], "--tolerance -1"),
+        (vec!["--rates", "/nonexistent/rates.json", "--x0", "1,0", "--t-end", "1"], "cannot read"),
+        (vec!["--rates", &no_k, "--x0", "1,0", "--t-end", "1"], "no field \"K\""),
+        (vec!["--from", "/nonexistent/sim"], "--from /nonexistent/sim: not a folder"),
+        (vec!["--from", tmp.path().to_str().unwrap()], "cannot read timeseries.csv"),
+    ];
+    for (args, needle) in cases {
+        let mut line = vec!["macro"];
+        line.extend(&args);
+        line.extend(["--out", &out]);
+        let o = run(&line);
+        assert_bad_input(&o, needle);
+        assert!(!Path::new(&out).exists(), "{args:?} left output behind");
+    }
+    let leftovers: Vec<_> = std::fs::read_dir(tmp.path())
+        .unwrap()
+        .filter_map(|e| e.ok())
+        .filter(|e| e.file_name().to_string_lossy().contains("partial"))
+        .collect();
+    assert!(leftovers.is_empty(), "staging folders left: {leftovers:?}");
+}
+
+/// A hand-written simulate folder: 3 steps, 10 robots, Appendix A
+/// x_s = 0.375. V(x_s) = (x_s - 0.375)^2 (1/0.75 + 1/1.25) = 2.1333 (x_s - 0.375)^2.
+#[test]
+fn from_a_hand_written_simdir_v_is_computed_against_appendix_a() {
+    let tmp = TempDir::new("macro-from-hand");
+    let sim = tmp.path().join("sim");
+    std::fs::create_dir_all(&sim).unwrap();
+    std::fs::write(
+        sim.join("timeseries.csv"),
+        "step,n_harvesting_mean,n_harvesting_sd,n_storing_mean,n_storing_sd,cache_objects_mean,cache_objects_sd,task_changes_mean,nest_deliveries_mean\n\
+         0,10,0,0,0,0,0,0,0\n1,8,0.5,2,0.5,1,0,2,0\n2,6,0.5,4,0.5,2,0,4,1\n3,6,0.5,4,0.5,2,0,4,2\n",
+    )
+    .unwrap();
+    std::fs::write(
+        sim.join("summary.json"),
+        r#"{"scenario": "hand", "repeats": 4, "steps": 3, "seed": 1, "robots": 10,
+            "steady_state": {"from_step": 2, "to_step": 3, "storing_fraction": {"mean": 0.4, "sd": 0}},
+            "appendix_a": {"n_storing": 3.75, "storing_fraction": 0.375}}"#,
+    )
+    .unwrap();
+    std::fs::write(
+        sim.join("scenario.toml"),
+        "[arena]\nnest_radius = 1.0\ncache_outer_radius = 3.0\nharvest_outer_radius = 5.0\n\n\
+         [swarm]\nrobots = 10\nspeed = 0.1\nstoring_speed_factor = 4.0\n",
+    )
+    .unwrap();
+    let out = tmp.join("out");
+    let o = run(&["macro", "--from", sim.to_str().unwrap(), "--window", "1", "--out", &out]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let (header, rows) = trajectory(&out);
+    assert_eq!(header, ["t", "x_0", "x_1", "V", "dVdt", "V_smoothed", "V_low", "V_high"]);
+    let c = 1.0 / 0.75 + 1.0 / 1.25;
+    for (row, x_s) in rows.iter().zip([0.0, 0.2, 0.4, 0.4]) {
+        assert!((row[2] - x_s).abs() < 1e-15);
+        let v = c * (x_s - 0.375) * (x_s - 0.375);
+        assert!((row[3] - v).abs() < 1e-14, "V at t = {}: {} vs {v}", row[0], row[3]);
+        assert_eq!(row[3], row[5], "window 1 leaves V as it is");
+    }
+    // dV/dt at t = 1 by central differences: dx_s/dt = (0.4 - 0) / 2 = 0.2,
+    // dV/dt = 2 c (0.2 - 0.375) 0.2 (Eq 9 for two tasks).
+    assert!((rows[1][4] - 2.0 * c * (0.2 - 0.375) * 0.2).abs() < 1e-14);
+    let s = summary(&out);
+    assert_eq!(s["target"], serde_json::json!([0.625, 0.375]));
+    assert_eq!(s["target_source"], "summary.json appendix_a (Eq 24)");
+    assert_eq!(s["equilibrium"], serde_json::json!([0.6, 0.4]));
+    assert_eq!(s["spectral_gap"], Value::Null);
+    // se = 0.5 / 10 / sqrt(4) = 0.025, band +- 0.075 around 0.4 holds 0.375,
+    // so V's floor is 0 from t = 2 on: no significant rise although V itself
+    // went 0.0013 (t = 2) after 0.065 (t = 1), i.e. it fell.
+    let l = &s["lyapunov"];
+    assert_eq!(l["monotone"], Value::Bool(true), "{l}");
+    assert_eq!(num(&l["significant_increase"]), 0.0);
+    // V < 1e-3 never holds: V = 2.1333 * 0.025^2 = 0.00133 at the end.
+    assert_eq!(l["time_below_epsilon"], Value::Null);
+    // Predictions: Eq 24 = 0.375; travel-time balance with storers 4x faster
+    // = (3/0.4) / (3/0.4 + 5/0.1) = 0.1304; the micro 0.4 is nearer Eq 24.
+    let p = &s["predictions"];
+    assert_eq!(num(&p["eq24_storing_fraction"]), 0.375);
+    assert!((num(&p["travel_time_storing_fraction"]) - 7.5 / 57.5).abs() < 1e-12);
+    assert_eq!(p["nearest"], "eq24");
+}
+
+/// `forager macro --from` on a real (short) baseline run: V(0) = 0.3 since
+/// all robots start harvesting, x_s = 0 against x_bar_s = 0.375.
+#[test]
+fn from_a_real_baseline_run_writes_the_v_series_and_a_verdict() {
+    let tmp = TempDir::new("macro-from-sim");
+    let sim = tmp.join("sim");
+    let o = run(&["simulate", "--preset", "baseline", "--steps", "400", "--repeats", "4", "--out", &sim]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let out = tmp.join("out");
+    let o = run(&["macro", "--from", &sim, "--out", &out]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let (header, rows) = trajectory(&out);
+    assert_eq!(&header[..5], ["t", "x_0", "x_1", "V", "dVdt"]);
+    assert_eq!(rows.len(), 401);
+    assert!((rows[0][3] - 0.3).abs() < 1e-15, "V(0) = {}", rows[0][3]);
+    for row in &rows {
+        assert!((row[1] + row[2] - 1.0).abs() < 1e-12);
+        assert!(row[3] >= 0.0 && row[6] <= row[3] + 1e-15 && row[3] <= row[7] + 1e-15, "band {row:?}");
+    }
+    let s = summary(&out);
+    assert_eq!(s["target"], serde_json::json!([0.625, 0.375]));
+    let l = &s["lyapunov"];
+    assert!(l["monotone"].is_boolean() && l["max_increase"].is_number() && l["final"].is_number());
+    assert!((num(&l["initial"]) - 0.3).abs() < 1e-15 && num(&l["final"]) < 0.3, "{l}");
+    assert!(s["predictions"]["micro_storing_fraction"].is_number());
+}
