@@ -70,6 +70,13 @@ pub fn exec(args: Args) -> Result<()> {
                 .next()
                 .and_then(|x| x.parse().ok())
                 .ok_or_else(|| bad_input(format!("{}/sweep.csv: bad row `{line}`", d.display())))?;
+            if index >= first.points.len() {
+                return Err(bad_input(format!(
+                    "{}/sweep.csv: point {index} is outside the sweep's {} points",
+                    d.display(),
+                    first.points.len()
+                )));
+            }
             if rows.insert(index, (line.to_string(), d.clone())).is_some() {
                 return Err(bad_input(format!("point {index} appears in more than one folder")));
             }
