@@ -3,6 +3,7 @@
 
 mod calibrate;
 mod common;
+mod heldout;
 mod macro_cmd;
 mod reproduce;
 mod simulate;
