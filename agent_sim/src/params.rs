@@ -18,6 +18,22 @@ pub const MAX_ENTITIES: u64 = 10_000_000;
 pub const MAX_STEPS: u64 = 100_000_000;
 /// Largest number of repeats accepted in one run.
 pub const MAX_REPEATS: u32 = 100_000;
+/// Largest number of recorded steps, `run.repeats x (run.steps + 1)`. Every
+/// recorded step is a row in memory (48 bytes) and in `runs.csv` (about 30
+/// bytes), so the bound keeps a whole run's records near 1.5 GiB.
+pub const MAX_RECORDED_STEPS: u64 = 20_000_000;
+/// Largest amount of work accepted, `swarm.robots x run.steps x
+/// run.repeats` robot-steps: at the paper's size a robot-step takes tens of
+/// nanoseconds, so 10^12 is most of a day on one core. The bound turns a
+/// typo (an extra zero or three) into a message instead of a run that never
+/// ends.
+pub const MAX_ROBOT_STEPS: u64 = 1_000_000_000_000;
+/// Largest spatial grid accepted, in cells (the simulation keeps three grids
+/// over the arena's bounding square, 8 bytes per cell each; see
+/// [`CheckedScenario::grid_cells`]). 25 million cells is about 600 MiB.
+pub const MAX_GRID_CELLS: u64 = 25_000_000;
+/// Longest scenario name accepted, in bytes.
+pub const MAX_NAME_LEN: usize = 128;
 
 /// A whole experiment: the arena, the swarm, the task-allocation policy, the
 /// run length and timed events.
@@ -265,6 +281,49 @@ impl CheckedScenario {
     pub fn known_target(&self) -> f64 {
         self.scenario.policy.known_target.unwrap_or_else(|| self.appendix_a_n_storing())
     }
+
+    /// The number of cells of each spatial grid the stepper builds: the
+    /// arena's bounding square of half side `harvest_outer_radius +
+    /// robot_diameter` cut into cells of side `max(camera_range / 3,
+    /// ir_range + robot_diameter)` (the layout of `Stepper::new`).
+    pub fn grid_cells(&self) -> u64 {
+        grid_cells(&self.scenario)
+    }
+}
+
+/// [`CheckedScenario::grid_cells`] for any scenario with finite, positive
+/// sizes (saturating for absurd ones).
+fn grid_cells(s: &Scenario) -> u64 {
+    let half = s.arena.harvest_outer_radius + s.swarm.robot_diameter;
+    let cell = (s.swarm.camera_range / 3.0).max(s.swarm.ir_range + s.swarm.robot_diameter);
+    // `as` saturates, so an absurd arena gives u64::MAX, never a wrap.
+    let dim = ((2.0 * half / cell).ceil() as u64).max(1);
+    dim.saturating_mul(dim)
+}
+
+/// Kidnaps that are allowed but probably not meant: every robot starts as a
+/// harvester (Section V), so a kidnap of the harvesters at step 0 removes
+/// the whole swarm and one of the storers at step 0 removes nobody; kidnaps
+/// of both tasks at one step remove every robot then alive.
+fn kidnap_warnings(events: &[Event]) -> Vec<String> {
+    let mut warnings = Vec::new();
+    let kidnaps = || events.iter().enumerate().filter(|(_, e)| e.action == EventAction::Kidnap);
+    for (i, e) in kidnaps() {
+        if e.step == 0 && e.task == Task::HARVESTING {
+            warnings
+                .push(format!("events[{i}]: kidnapping every harvester at step 0 removes the whole swarm"));
+        } else if e.step == 0 && e.task == Task::STORING {
+            warnings.push(format!(
+                "events[{i}]: kidnapping the storers at step 0 removes nobody (every robot starts harvesting)"
+            ));
+        } else if let Some((j, _)) = kidnaps().find(|(j, o)| *j > i && o.step == e.step && o.task != e.task) {
+            warnings.push(format!(
+                "events[{i}] and events[{j}]: kidnapping both tasks at step {} removes the whole swarm",
+                e.step
+            ));
+        }
+    }
+    warnings
 }
 
 fn finite(field: &str, v: f64) -> Result<f64, ConfigError> {
@@ -303,7 +362,22 @@ fn count(field: &str, v: u64, lo: u64, hi: u64) -> Result<u64, ConfigError> {
 
 impl Scenario {
     /// Validates every field and the cross-field rules.
+    ///
+    /// Besides each field's range, three budgets stop a typo from exhausting
+    /// memory or time before the first step: [`MAX_GRID_CELLS`],
+    /// [`MAX_RECORDED_STEPS`] and [`MAX_ROBOT_STEPS`]. A kidnap that removes
+    /// every robot (or none) is allowed and reported in
+    /// [`CheckedScenario::warnings`].
     pub fn check(self) -> Result<CheckedScenario, ConfigError> {
+        if self.name.len() > MAX_NAME_LEN || self.name.chars().any(char::is_control) {
+            return Err(ConfigError::new(
+                "name",
+                format!(
+                    "must be at most {MAX_NAME_LEN} bytes of printable text, got {} bytes",
+                    self.name.len()
+                ),
+            ));
+        }
         let a = &self.arena;
         positive("arena.nest_radius", a.nest_radius)?;
         positive("arena.cache_outer_radius", a.cache_outer_radius)?;
@@ -372,8 +446,18 @@ impl Scenario {
                 format!("must be in [0, pi] rad, got {}", s.wander_turn),
             ));
         }
+        let cells = grid_cells(&self);
+        if cells > MAX_GRID_CELLS {
+            return Err(ConfigError::new(
+                "arena.harvest_outer_radius",
+                format!(
+                    "the arena is too large for its sensor ranges: the spatial grid would need {cells} \
+                     cells (at most {MAX_GRID_CELLS}); shrink the arena or raise swarm.camera_range"
+                ),
+            ));
+        }
         let p = &self.policy;
-        finite("policy.theta_min", p.theta_min)?;
+        non_negative("policy.theta_min", p.theta_min)?;
         finite("policy.theta_max", p.theta_max)?;
         if p.theta_min > p.theta_max {
             return Err(ConfigError::new(
@@ -391,7 +475,35 @@ impl Scenario {
         let r = &self.run;
         count("run.steps", r.steps, 1, MAX_STEPS)?;
         count("run.repeats", u64::from(r.repeats), 1, u64::from(MAX_REPEATS))?;
+        let recorded = u64::from(r.repeats).saturating_mul(r.steps + 1);
+        if recorded > MAX_RECORDED_STEPS {
+            return Err(ConfigError::new(
+                "run.steps",
+                format!(
+                    "run.repeats x (run.steps + 1) = {recorded} recorded steps is more than \
+                     {MAX_RECORDED_STEPS}; run fewer steps or repeats"
+                ),
+            ));
+        }
+        let work = s.robots.saturating_mul(r.steps).saturating_mul(u64::from(r.repeats));
+        if work > MAX_ROBOT_STEPS {
+            return Err(ConfigError::new(
+                "swarm.robots",
+                format!(
+                    "swarm.robots x run.steps x run.repeats = {work} robot-steps is more than \
+                     {MAX_ROBOT_STEPS}; run a smaller swarm, fewer steps or fewer repeats"
+                ),
+            ));
+        }
         let mut warnings = Vec::new();
+        if let Some(t) = p.known_target {
+            if t > s.robots as f64 {
+                warnings.push(format!(
+                    "policy.known_target = {t} is more than the {} robots; every robot will lean to storing",
+                    s.robots
+                ));
+            }
+        }
         for (i, e) in self.events.iter().enumerate() {
             if e.step > r.steps {
                 return Err(ConfigError::new(
@@ -399,12 +511,93 @@ impl Scenario {
                     format!("must be inside the run, 0..={}, got {}", r.steps, e.step),
                 ));
             }
-            if e.action == EventAction::Kidnap && e.task == Task::HARVESTING && e.step == 0 {
-                warnings.push(format!(
-                    "events[{i}]: kidnapping every harvester at step 0 removes the whole swarm"
-                ));
-            }
         }
+        warnings.extend(kidnap_warnings(&self.events));
         Ok(CheckedScenario { scenario: self, warnings })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn field_of(s: Scenario) -> String {
+        s.check().expect_err("should be rejected").field
+    }
+
+    #[test]
+    fn the_papers_grid_is_tiny_and_a_huge_arena_is_refused() {
+        let c = Scenario::default().check().unwrap();
+        // Half side 5 + 0.12 m in cells of max(3/3, 0.2 + 0.12) = 1 m: 11 x 11.
+        assert_eq!(c.grid_cells(), 121);
+        let mut s = Scenario::default();
+        s.arena.harvest_outer_radius = 1.0e5;
+        // (2 x 100000.12 / 1).ceil() = 200001 cells a side.
+        assert_eq!(grid_cells(&s), 200_001 * 200_001);
+        assert_eq!(field_of(s.clone()), "arena.harvest_outer_radius");
+        // A camera wide enough makes the same arena acceptable.
+        s.swarm.camera_range = 300.0;
+        assert_eq!(grid_cells(&s), 2001 * 2001);
+        s.check().unwrap();
+    }
+
+    #[test]
+    fn run_budgets_refuse_typos_but_keep_the_papers_runs() {
+        let mut s = Scenario::default();
+        s.run.steps = 2_000_000;
+        s.run.repeats = 2;
+        s.clone().check().unwrap();
+        s.run.repeats = 10;
+        // 10 x 2000001 recorded steps > 2e7.
+        assert_eq!(field_of(s.clone()), "run.steps");
+        let mut s = Scenario::default();
+        s.swarm.robots = MAX_ENTITIES;
+        s.run.steps = 200_000;
+        s.run.repeats = 1;
+        // 1e7 x 2e5 = 2e12 robot-steps > 1e12.
+        assert_eq!(field_of(s), "swarm.robots");
+    }
+
+    #[test]
+    fn negative_thresholds_and_unprintable_names_are_refused() {
+        let mut s = Scenario::default();
+        s.policy.theta_min = -1.0;
+        assert_eq!(field_of(s), "policy.theta_min");
+        let s = Scenario { name: "two\nlines".into(), ..Scenario::default() };
+        assert_eq!(field_of(s), "name");
+        let s = Scenario { name: "x".repeat(MAX_NAME_LEN + 1), ..Scenario::default() };
+        assert_eq!(field_of(s), "name");
+    }
+
+    #[test]
+    fn kidnaps_that_empty_the_swarm_are_allowed_but_reported() {
+        let kidnap = |step, task| Event { step, action: EventAction::Kidnap, task };
+        let warned = |events: Vec<Event>| {
+            Scenario { events, ..Scenario::default() }.check().unwrap().warnings().to_vec()
+        };
+        assert!(warned(vec![kidnap(1000, Task::STORING)]).is_empty());
+        let w = warned(vec![kidnap(0, Task::HARVESTING)]);
+        assert!(w.len() == 1 && w[0].contains("whole swarm"), "{w:?}");
+        let w = warned(vec![kidnap(0, Task::STORING)]);
+        assert!(w.len() == 1 && w[0].contains("removes nobody"), "{w:?}");
+        let w = warned(vec![
+            kidnap(500, Task::STORING),
+            kidnap(700, Task::HARVESTING),
+            kidnap(500, Task::HARVESTING),
+        ]);
+        assert_eq!(
+            w,
+            vec!["events[0] and events[2]: kidnapping both tasks at step 500 removes the whole swarm"]
+        );
+    }
+
+    #[test]
+    fn a_known_target_beyond_the_swarm_is_reported() {
+        let mut s = Scenario::default();
+        s.policy.known_target = Some(51.0);
+        let c = s.clone().check().unwrap();
+        assert!(c.warnings()[0].contains("policy.known_target"), "{:?}", c.warnings());
+        s.policy.known_target = Some(50.0);
+        assert!(s.check().unwrap().warnings().is_empty());
     }
 }

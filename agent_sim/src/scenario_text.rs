@@ -54,47 +54,204 @@ fn edit_distance(a: &str, b: &str) -> usize {
     prev[b.len()]
 }
 
-/// Folds a multi-line TOML error into one line: `line L: message`.
-fn one_line(text: &str, err: &toml::de::Error) -> String {
-    let msg = err.message().trim().replace('\n', " ");
-    match err.span() {
-        Some(span) => {
-            let line = text[..span.start.min(text.len())].matches('\n').count() + 1;
-            format!("line {line}: {msg}")
+/// Longest piece of user input echoed in a message, in characters.
+const MAX_ECHO: usize = 60;
+
+/// `s` made safe to echo on one line: control characters escaped (a newline
+/// becomes `\n`), and cut to [`MAX_ECHO`] characters with an ellipsis.
+fn echo(s: &str) -> String {
+    let mut out = String::new();
+    for (i, c) in s.chars().enumerate() {
+        if i == MAX_ECHO {
+            out.push_str("...");
+            break;
         }
+        if c.is_control() {
+            out.extend(c.escape_default());
+        } else {
+            out.push(c);
+        }
+    }
+    out
+}
+
+/// A message on one line: whitespace runs (newlines included) folded to one
+/// space, other control characters escaped.
+fn flatten(msg: &str) -> String {
+    let mut out = String::new();
+    for word in msg.split_whitespace() {
+        if !out.is_empty() {
+            out.push(' ');
+        }
+        out.extend(word.chars().flat_map(|c| {
+            let e: Vec<char> = if c.is_control() { c.escape_default().collect() } else { vec![c] };
+            e
+        }));
+    }
+    out
+}
+
+/// Longest message from the TOML parser kept, in characters (serde echoes
+/// the offending value, which can be a whole file).
+const MAX_MESSAGE: usize = 400;
+
+/// `msg` cut to [`MAX_MESSAGE`] characters.
+fn capped(msg: String) -> String {
+    match msg.char_indices().nth(MAX_MESSAGE) {
+        Some((at, _)) => format!("{}...", &msg[..at]),
         None => msg,
     }
 }
 
-/// Adds a suggestion to serde's `unknown field` messages.
-fn with_suggestion(msg: String, text: &str, err: &toml::de::Error) -> String {
-    if !msg.contains("unknown field") {
-        return msg;
+/// The 1-based line of byte offset `at` (any offset, even inside a
+/// character or past the end).
+fn line_of(text: &str, at: usize) -> usize {
+    text.as_bytes()[..at.min(text.len())].iter().filter(|&&b| b == b'\n').count() + 1
+}
+
+/// Where in a scenario file a byte offset falls.
+#[derive(Debug, Default, PartialEq)]
+struct Location {
+    /// The table's name (`swarm`; `events` for any `[[events]]`).
+    table: String,
+    /// The table as shown (`swarm`; `events[1]` for the second `[[events]]`).
+    shown: String,
+    /// The key of the offset's line, if it has one.
+    key: Option<String>,
+    /// 1-based line number.
+    line: usize,
+}
+
+impl Location {
+    /// `section.key` (or as much of it as is known).
+    fn field(&self) -> String {
+        match (&self.key, self.shown.is_empty()) {
+            (Some(k), true) => k.clone(),
+            (Some(k), false) => format!("{}.{k}", self.shown),
+            (None, _) => self.shown.clone(),
+        }
     }
+}
+
+/// The table header on `line`, if it is one: (name, array of tables?).
+fn header(line: &str) -> Option<(String, bool)> {
+    let l = line.trim();
+    if let Some(h) = l.strip_prefix("[[") {
+        return Some((h.split("]]").next().unwrap_or("").trim().trim_matches('"').to_string(), true));
+    }
+    let h = l.strip_prefix('[')?;
+    Some((h.split(']').next().unwrap_or("").trim().trim_matches('"').to_string(), false))
+}
+
+/// The line holding byte offset `at`.
+fn line_text(text: &str, at: usize) -> String {
+    let bytes = text.as_bytes();
+    let at = at.min(bytes.len());
+    let start = bytes[..at].iter().rposition(|&b| b == b'\n').map_or(0, |i| i + 1);
+    let end = bytes[at..].iter().position(|&b| b == b'\n').map_or(bytes.len(), |i| at + i);
+    String::from_utf8_lossy(&bytes[start..end]).into_owned()
+}
+
+/// Finds the table and the key around byte offset `at` (any offset, even
+/// inside a character or past the end).
+fn locate(text: &str, at: usize) -> Location {
+    let bytes = text.as_bytes();
+    let at = at.min(bytes.len());
+    let start = bytes[..at].iter().rposition(|&b| b == b'\n').map_or(0, |i| i + 1);
+    let before = String::from_utf8_lossy(&bytes[..start]);
+    let line = line_text(text, at);
+    let mut loc = Location { line: line_of(text, at), ..Location::default() };
+    let mut arrays: Vec<(String, usize)> = Vec::new();
+    for l in before.lines().chain(std::iter::once(line.as_str())) {
+        if let Some((name, array)) = header(l) {
+            loc.shown = if array {
+                let n = match arrays.iter_mut().find(|(a, _)| *a == name) {
+                    Some((_, n)) => {
+                        *n += 1;
+                        *n
+                    }
+                    None => {
+                        arrays.push((name.clone(), 0));
+                        0
+                    }
+                };
+                format!("{name}[{n}]")
+            } else {
+                name.clone()
+            };
+            loc.table = name;
+        }
+    }
+    if header(&line).is_none() {
+        loc.key = line
+            .split_once('=')
+            .map(|(k, _)| k.trim().trim_matches(|c| c == '"' || c == '\'').to_string())
+            .filter(|k| !k.is_empty());
+    }
+    loc
+}
+
+/// The fields of an `[[events]]` table, for suggestions.
+const EVENT_KEYS: [&str; 3] = ["step", "action", "task"];
+
+/// The top-level tables, for suggestions.
+const TABLES: [&str; 5] = ["arena", "swarm", "policy", "run", "events"];
+
+/// The best guess at what an unknown `key` in `table` meant.
+fn suggest(table: &str, key: &str) -> Option<String> {
+    let near = |candidates: &[&str]| {
+        candidates
+            .iter()
+            .map(|c| (edit_distance(c, key), *c))
+            .min()
+            .filter(|(d, _)| *d <= 2)
+            .map(|(_, c)| c.to_string())
+    };
+    match table {
+        "" if !key.contains('.') => near(&TABLES).or_else(|| closest_key(key)),
+        "events" => near(&EVENT_KEYS).map(|k| format!("events.{k}")),
+        _ => closest_key(&format!("{table}.{key}")),
+    }
+}
+
+/// A TOML error as one line naming the field: `section.key: line L: message`,
+/// with a suggestion for an unknown key.
+fn describe(text: &str, err: &toml::de::Error) -> String {
+    let msg = capped(flatten(err.message()));
     let Some(span) = err.span() else { return msg };
-    let key = text.get(span.clone()).unwrap_or("").trim().trim_matches('"');
-    let section = text[..span.start.min(text.len())]
-        .lines()
-        .rev()
-        .find_map(|l| {
-            let l = l.trim();
-            l.strip_prefix('[').map(|s| s.trim_matches(|c| c == '[' || c == ']').to_string())
-        })
-        .unwrap_or_default();
-    let full = if section.is_empty() { key.to_string() } else { format!("{section}.{key}") };
-    match closest_key(&full) {
-        Some(k) => format!("{full}: unknown key ({msg}); did you mean `{k}`?"),
-        None => format!("{full}: unknown key ({msg})"),
+    let mut loc = locate(text, span.start);
+    let line = loc.line;
+    if msg.contains("unknown field") {
+        // The span is the key itself (a dotted key's last part).
+        let key = text.get(span.clone()).unwrap_or("").trim().trim_matches(|c| c == '"' || c == '\'');
+        if let Some((name, _)) = header(&line_text(text, span.start)) {
+            // An unknown table: `[swarmm]` is the key `swarmm` of the top
+            // level, `[swarm.extra]` the key `extra` of `swarm`.
+            loc.table = name.rsplit_once('.').map(|(t, _)| t.to_string()).unwrap_or_default();
+            loc.shown = loc.table.clone();
+        }
+        if !key.is_empty() {
+            loc.key = Some(key.to_string());
+        }
+        let field = echo(&loc.field());
+        let hint = loc
+            .key
+            .as_deref()
+            .and_then(|k| suggest(&loc.table, k))
+            .map(|k| format!("; did you mean `{k}`?"))
+            .unwrap_or_default();
+        return format!("{field}: unknown key (line {line}: {msg}){hint}");
+    }
+    match echo(&loc.field()) {
+        field if field.is_empty() => format!("line {line}: {msg}"),
+        field => format!("{field}: line {line}: {msg}"),
     }
 }
 
 impl Scenario {
     /// Parses a scenario from TOML; unknown keys are rejected.
     pub fn from_toml_str(text: &str) -> Result<Scenario, Error> {
-        toml::from_str::<Scenario>(text).map_err(|e| {
-            let msg = one_line(text, &e);
-            Error::Parse(with_suggestion(msg, text, &e))
-        })
+        toml::from_str::<Scenario>(text).map_err(|e| Error::Parse(describe(text, &e)))
     }
 
     /// The scenario as TOML (every field, defaults included).
@@ -107,14 +264,14 @@ impl Scenario {
     pub fn with_set(&self, assignment: &str) -> Result<Scenario, Error> {
         let (path, raw) = assignment
             .split_once('=')
-            .ok_or_else(|| ConfigError::new(assignment, "a --set must look like section.key=value"))?;
+            .ok_or_else(|| ConfigError::new(&echo(assignment), "a --set must look like section.key=value"))?;
         let path = path.trim();
-        let (section, key) = path
-            .split_once('.')
-            .ok_or_else(|| ConfigError::new(path, "a --set path must be section.key (e.g. swarm.robots)"))?;
+        let (section, key) = path.split_once('.').ok_or_else(|| {
+            ConfigError::new(&echo(path), "a --set path must be section.key (e.g. swarm.robots)")
+        })?;
         if !known_keys().iter().any(|k| k == path) {
             let hint = closest_key(path).map(|k| format!("; did you mean `{k}`?")).unwrap_or_default();
-            return Err(ConfigError::new(path, format!("unknown key{hint}")).into());
+            return Err(ConfigError::new(&echo(path), format!("unknown key{hint}")).into());
         }
         let raw = raw.trim();
         let value = match format!("v = {raw}").parse::<toml::Table>() {
@@ -130,8 +287,10 @@ impl Scenario {
             _ => return Err(ConfigError::new(path, "not a section").into()),
         }
         table.try_into::<Scenario>().map_err(|e| {
-            let msg = e.message().trim().replace('\n', " ");
-            Error::Config(ConfigError::new(path, format!("bad value `{raw}`: {msg}")))
+            Error::Config(ConfigError::new(
+                path,
+                format!("bad value `{}`: {}", echo(raw), capped(flatten(e.message()))),
+            ))
         })
     }
 }
@@ -153,6 +312,44 @@ mod tests {
         assert!(err.contains("swarm.robot"), "{err}");
         assert!(err.contains("swarm.robots"), "{err}");
         assert!(!err.contains('\n'));
+    }
+
+    #[test]
+    fn errors_name_the_field_as_section_key() {
+        let err = |text: &str| Scenario::from_toml_str(text).unwrap_err().to_string();
+        assert!(err("[swarm]\nrobots = nan\n").starts_with("swarm.robots: line 2: invalid type"));
+        assert!(err("[swarm]\nrobots = 5\nrobots = 6\n").starts_with("swarm.robots: line 3: duplicate key"));
+        let e =
+            err("[[events]]\nstep = 1\naction = \"kidnap\"\ntask = \"storing\"\n[[events]]\ntask = \"x\"\n");
+        assert!(e.starts_with("events[1].task: line 6: unknown task `x`"), "{e}");
+        let e = err("[swarmm]\nrobots = 3\n");
+        assert!(e.starts_with("swarmm: unknown key") && e.ends_with("did you mean `swarm`?"), "{e}");
+        let e = err("[[events]]\nstpe = 3\n");
+        assert!(
+            e.starts_with("events[0].stpe: unknown key") && e.ends_with("did you mean `events.step`?"),
+            "{e}"
+        );
+        assert!(err("[swarm\nrobots=").starts_with("swarm: line 1: unclosed table"));
+    }
+
+    #[test]
+    fn locate_accepts_any_offset() {
+        let text = "[arena]\n\"nést\" = 2\n[[events]]\n[[events]]\nstep = 1";
+        for at in 0..=text.len() + 3 {
+            locate(text, at);
+        }
+        let loc = locate(text, 12);
+        assert_eq!((loc.field(), loc.line), ("arena.nést".to_string(), 2));
+        assert_eq!(locate(text, text.len()).field(), "events[1].step");
+        assert_eq!(line_of(text, usize::MAX), 5);
+    }
+
+    #[test]
+    fn echoed_input_is_one_short_printable_line() {
+        assert_eq!(echo("a\nb\u{0}"), "a\\nb\\u{0}");
+        assert_eq!(echo(&"x".repeat(100)), format!("{}...", "x".repeat(MAX_ECHO)));
+        assert_eq!(flatten("one\n  two\tthree\u{7}"), "one two three\\u{7}");
+        assert_eq!(capped("é".repeat(MAX_MESSAGE + 1)).chars().count(), MAX_MESSAGE + 3);
     }
 
     #[test]
