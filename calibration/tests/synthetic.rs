@@ -59,7 +59,7 @@ fn macro_exact_trajectories_give_back_k_to_1e_6() {
         assert!((&fit.k - &k).amax() < 1e-6, "fitted {} true {}", fit.k, k);
         assert!(fit.generator_violation < 1e-9);
         // The Euler reading of the same data is off by O(k^2): it is a
-        // different estimand, not a bug (documented in NOTES-calibration.md).
+        // different estimand, not a bug (documented in MODEL.md §4).
         let euler =
             fit_constant_rates_to_trajectory(&xs, &ConstantFitOptions::new(TaskGraph::complete(m))).unwrap();
         assert!((&euler.k - &k).amax() > 1e-6);

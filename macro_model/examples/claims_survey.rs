@@ -1,4 +1,4 @@
-//! Prints the survey of Section III's Lyapunov claims that NOTES-macro.md
+//! Prints the survey of Section III's Lyapunov claims that MODEL.md §3
 //! quotes: `cargo run -p macro_model --example claims_survey -- [CASES] [SEED]`.
 
 use macro_model::claims::{survey, Family, SurveyConfig, TargetChoice};

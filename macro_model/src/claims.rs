@@ -2,7 +2,7 @@
 //!
 //! The survey draws strongly connected K, start points $x_0$ and targets
 //! $\bar x$, solves Eq 2 exactly and records whether V (Eq 8) ever rose.
-//! It is what NOTES-macro.md's numbers come from and what the reports'
+//! It is what MODEL.md §3's numbers come from and what the reports'
 //! claims table can rerun. Every draw comes from the caller's RNG.
 
 use crate::error::{MacroError, Result};

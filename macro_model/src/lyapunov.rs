@@ -106,7 +106,7 @@ pub struct Eq10Term {
 /// The terms of Eq 10 over the edges of K's graph. Their sum equals $\dot V$
 /// only when Eq 7 (detailed balance with $\bar x$) holds; Eq 11 asks each
 /// term to be negative, which is sufficient but, for M >= 3, not what
-/// happens (see NOTES-macro.md: the sum is
+/// happens (see MODEL.md §3: the sum is
 /// $-\sum_{i<j} k_{ij}\bar x_i (x_i/\bar x_i - x_j/\bar x_j)^2$ while single
 /// terms can be positive).
 pub fn eq10_terms(k: &RateMatrix, x: &[f64], target: &Target) -> Vec<Eq10Term> {

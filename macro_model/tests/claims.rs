@@ -1,5 +1,5 @@
 //! Section III's claims about V (Eq 8), checked over random rate matrices.
-//! What they found is written up in NOTES-macro.md.
+//! What they found is written up in MODEL.md §3.
 
 use macro_model::claims::{survey, Family, SurveyConfig, TargetChoice};
 use macro_model::graph::TransitionGraph;
@@ -289,7 +289,7 @@ fn a_single_eq10_term_can_be_positive_while_v_decreases() {
     assert!((dissipation(&k, &x, &target) + 0.261).abs() < 1e-12);
 }
 
-/// The survey behind NOTES-macro.md, on a smaller seeded sample: no rise of
+/// The survey behind MODEL.md §3, on a smaller seeded sample: no rise of
 /// V towards the stationary distribution for any M, reversible or not;
 /// rises for random targets at every M, some not forced by V(x0) < V(x*).
 #[test]

@@ -1,7 +1,7 @@
 //! The claims table: one row per claim the paper makes, each with its test
 //! and tolerance fixed here, in code, before any data is read.
 //!
-//! Tolerances follow four rules written down once (NOTES-reproduce.md):
+//! Tolerances follow four rules written down once (MODEL.md §6):
 //! - "about X" (a number the paper reads off its figures): within 25 %
 //!   relative of X;
 //! - a proportion the paper states in per cent ("40 %", "30 %"): within

@@ -132,7 +132,7 @@ impl RunData {
     /// Eq. (24) is drawn for N at the start; after a kidnapping it is drawn
     /// again, from the event on, for N = the mean number of robots left
     /// (the fraction r_s / (r_s + r_h) does not change; see
-    /// NOTES-reproduce.md).
+    /// MODEL.md §6).
     pub fn trace(&self, label: &str) -> Result<ScenarioTrace> {
         let a = &self.scenario.arena;
         let (r_s, r_h) = (a.cache_outer_radius, a.harvest_outer_radius);
