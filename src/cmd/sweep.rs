@@ -6,15 +6,23 @@
 //! output). With `--shard K/N` only points p with p mod N = K-1 run; `forager
 //! merge` joins shards into the same bytes as the whole sweep (but for each
 //! point's `summary.json` `performance` block, which is wall time).
+//!
+//! Without `--resume` the whole folder is staged and swapped in at the end
+//! (an interrupted sweep leaves the previous output or none). With
+//! `--resume` each point is its own unit: a point folder is staged and
+//! renamed in as soon as it is complete, a point whose folder is already
+//! complete (its five files present, its `scenario.toml` the one it would
+//! run, its CSV files exactly what its rows rebuild) is reused, and
+//! `sweep.csv` then `sweep.json` are written last, so a folder without
+//! `sweep.json` is a sweep in progress that `--resume` continues.
 
 use crate::error::bad_input;
-use crate::output::Staged;
+use crate::output::{write_file_atomic, Staged, MARKER};
 use crate::scenario_args::{check, pool, ScenarioArgs};
 use crate::simout;
-use agent_sim::{CheckedScenario, RepeatRecord, Scenario};
+use agent_sim::{CheckedScenario, Recorder, RepeatRecord, Scenario, StepStats, Task, TaskChange};
 use anyhow::{Context, Result};
 use serde::{Deserialize, Serialize};
-use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
@@ -34,6 +42,15 @@ pub struct Args {
     /// Worker threads (0 = one per core). Outputs are the same for any value.
     #[arg(long, default_value_t = 0)]
     pub jobs: usize,
+    /// Check the model's invariants after every step of every run (food and
+    /// robots conserved, thresholds in range); a violation fails the sweep.
+    #[arg(long)]
+    pub check_invariants: bool,
+    /// Continue the sweep in --out: reuse every point whose complete output
+    /// is already there, run the others, each point written as soon as it
+    /// is done (without it, the folder is replaced whole at the end).
+    #[arg(long)]
+    pub resume: bool,
     /// Output folder.
     #[arg(long)]
     pub out: PathBuf,
@@ -156,6 +173,50 @@ pub fn csv_header(vary: &[Vary]) -> String {
     )
 }
 
+/// The row of `sweep.csv` for a point.
+fn csv_row(
+    vary: &[Vary],
+    point: &Point,
+    params: &CheckedScenario,
+    records: &[RepeatRecord],
+) -> Result<String> {
+    let summary = simout::summarise(params, records, 0.0);
+    let (k_hs, k_sh) = steady_rates(params, records)?;
+    let ss = &summary.steady_state;
+    eprintln!(
+        "sweep {} ({}): n_storing {:.2}, cache objects {:.2}",
+        point.dir,
+        describe(vary, point),
+        ss.n_storing.mean,
+        ss.cache_objects.mean
+    );
+    Ok(format!(
+        "{},{},{},{},{},{},{},{},{}\n",
+        point.index,
+        point.dir,
+        point.values.join(","),
+        ss.n_storing.mean,
+        ss.n_storing.sd,
+        ss.cache_objects.mean,
+        ss.storing_fraction.mean,
+        opt(k_hs),
+        opt(k_sh)
+    ))
+}
+
+/// Runs one point, writing its simulate output into `dir`.
+fn run_point(
+    args: &Args,
+    pool: &rayon::ThreadPool,
+    params: &CheckedScenario,
+    dir: &Path,
+) -> Result<Vec<RepeatRecord>> {
+    let start = Instant::now();
+    let records = pool.install(|| agent_sim::run_all(params, args.check_invariants))?;
+    simout::write_all(dir, params, &records, start.elapsed().as_secs_f64())?;
+    Ok(records)
+}
+
 /// Runs `forager sweep`.
 pub fn exec(args: Args) -> Result<()> {
     let base = args.scenario.resolve()?;
@@ -165,45 +226,9 @@ pub fn exec(args: Args) -> Result<()> {
     // Check every point before running any.
     let all: Vec<CheckedScenario> =
         points.iter().map(|p| point_scenario(&base, &vary, p)).collect::<Result<_>>()?;
-    let staged = Staged::new(&args.out)?;
-    std::fs::create_dir_all(staged.path().join("points"))?;
+    let mine: Vec<usize> =
+        points.iter().filter(|p| shard.is_none_or(|(k, n)| p.index % n == k - 1)).map(|p| p.index).collect();
     let pool = pool(args.jobs)?;
-    let mut csv = csv_header(&vary);
-    for (point, params) in points.iter().zip(&all) {
-        if let Some((k, n)) = shard {
-            if point.index % n != k - 1 {
-                continue;
-            }
-        }
-        let start = Instant::now();
-        let records = pool.install(|| agent_sim::run_all(params, false))?;
-        let wall = start.elapsed().as_secs_f64();
-        let dir = staged.path().join("points").join(&point.dir);
-        std::fs::create_dir_all(&dir)?;
-        let summary = simout::write_all(&dir, params, &records, wall)?;
-        let (k_hs, k_sh) = steady_rates(params, &records)?;
-        let ss = &summary.steady_state;
-        writeln!(
-            csv,
-            "{},{},{},{},{},{},{},{},{}",
-            point.index,
-            point.dir,
-            point.values.join(","),
-            ss.n_storing.mean,
-            ss.n_storing.sd,
-            ss.cache_objects.mean,
-            ss.storing_fraction.mean,
-            opt(k_hs),
-            opt(k_sh)
-        )?;
-        eprintln!(
-            "sweep {} ({}): n_storing {:.2}, cache objects {:.2}",
-            point.dir,
-            describe(&vary, point),
-            ss.n_storing.mean,
-            ss.cache_objects.mean
-        );
-    }
     let meta = SweepMeta {
         forager_version: env!("CARGO_PKG_VERSION").into(),
         base_scenario: base.to_toml_string(),
@@ -211,14 +236,178 @@ pub fn exec(args: Args) -> Result<()> {
         points,
         shard: args.shard.clone(),
     };
+    if args.resume {
+        return resume(&args, &pool, &meta, &all, &mine);
+    }
+    let staged = Staged::new(&args.out)?;
+    staged.subdir("points")?;
+    let mut csv = csv_header(&meta.vary);
+    for &i in &mine {
+        let point = &meta.points[i];
+        let dir = staged.subdir(&format!("points/{}", point.dir))?;
+        let records = run_point(&args, &pool, &all[i], &dir)?;
+        csv.push_str(&csv_row(&meta.vary, point, &all[i], &records)?);
+    }
     write_meta(staged.path(), &meta, &csv)?;
     staged.commit()?;
     Ok(())
 }
 
-/// Writes `sweep.json` and `sweep.csv` into `dir`.
+/// Checks that `out` can hold a resumed sweep (absent, empty, or a sweep
+/// folder) and creates it.
+fn resume_folder(out: &Path) -> Result<()> {
+    let shown = out.display();
+    if out.is_file() {
+        return Err(bad_input(format!("--out {shown}: is a file; expected a sweep folder")));
+    }
+    if out.is_dir() {
+        let mut names = Vec::new();
+        for entry in std::fs::read_dir(out).with_context(|| format!("reading {shown}"))? {
+            names.push(entry?.file_name().to_string_lossy().into_owned());
+        }
+        if !names.is_empty() && !names.iter().any(|n| n == MARKER) {
+            return Err(bad_input(format!(
+                "--out {shown}: an existing folder that is not a forager output (no {MARKER}); \
+                 refusing to write into it"
+            )));
+        }
+        let allowed = [MARKER, "sweep.json", "sweep.csv", "points"];
+        if let Some(other) = names.iter().find(|n| !n.starts_with('.') && !allowed.contains(&n.as_str())) {
+            return Err(bad_input(format!(
+                "--out {shown}: not a sweep output folder (it holds `{other}`); --resume continues a sweep only"
+            )));
+        }
+    }
+    std::fs::create_dir_all(out.join("points"))
+        .map_err(|e| bad_input(format!("--out {shown}: cannot create: {e}")))?;
+    if !out.join(MARKER).is_file() {
+        write_file_atomic(&out.join(MARKER), format!("forager {}\n", env!("CARGO_PKG_VERSION")).as_bytes())?;
+    }
+    Ok(())
+}
+
+/// `forager sweep --resume`: one staged unit per point, then the sweep files.
+fn resume(
+    args: &Args,
+    pool: &rayon::ThreadPool,
+    meta: &SweepMeta,
+    all: &[CheckedScenario],
+    mine: &[usize],
+) -> Result<()> {
+    let out = &args.out;
+    resume_folder(out)?;
+    let mut in_progress = false;
+    let (mut reused, mut ran) = (0, 0);
+    let mut csv = csv_header(&meta.vary);
+    for &i in mine {
+        let point = &meta.points[i];
+        let target = out.join("points").join(&point.dir);
+        let records = match complete_point(&target, &all[i]) {
+            Some(records) => {
+                reused += 1;
+                records
+            }
+            None => {
+                if !in_progress {
+                    // From here on the folder is a sweep in progress.
+                    for f in ["sweep.json", "sweep.csv"] {
+                        remove_if_present(&out.join(f))?;
+                    }
+                    in_progress = true;
+                }
+                let staged = Staged::nested(&target)?;
+                let records = run_point(args, pool, &all[i], staged.path())?;
+                staged.commit()?;
+                ran += 1;
+                records
+            }
+        };
+        csv.push_str(&csv_row(&meta.vary, point, &all[i], &records)?);
+    }
+    // Points of another grid or shard would make the folder a mix.
+    let wanted: Vec<&str> = mine.iter().map(|&i| meta.points[i].dir.as_str()).collect();
+    for entry in std::fs::read_dir(out.join("points"))? {
+        let entry = entry?;
+        if !wanted.contains(&entry.file_name().to_string_lossy().as_ref()) {
+            let p = entry.path();
+            if p.is_dir() { std::fs::remove_dir_all(&p) } else { std::fs::remove_file(&p) }
+                .with_context(|| format!("removing {}", p.display()))?;
+        }
+    }
+    write_meta(out, meta, &csv)?;
+    eprintln!("sweep --resume: {reused} points reused, {ran} run -> {}", out.display());
+    Ok(())
+}
+
+fn remove_if_present(p: &Path) -> Result<()> {
+    match std::fs::remove_file(p) {
+        Err(e) if e.kind() != std::io::ErrorKind::NotFound => {
+            Err(e).with_context(|| format!("removing {}", p.display()))
+        }
+        _ => Ok(()),
+    }
+}
+
+/// The records of a point whose output in `dir` is complete for `params`:
+/// every simulate file present, `scenario.toml` the one it would run, and
+/// the CSV files exactly what the rows they hold rebuild. `None` otherwise.
+fn complete_point(dir: &Path, params: &CheckedScenario) -> Option<Vec<RepeatRecord>> {
+    let read = |f: &str| std::fs::read_to_string(dir.join(f)).ok();
+    if read("scenario.toml")? != params.scenario().to_toml_string() {
+        return None;
+    }
+    serde_json::from_str::<serde_json::Value>(&read("summary.json")?).ok()?;
+    let runs = read("runs.csv")?;
+    let transitions = read("transitions.csv")?;
+    let records = records_from_csv(params, &runs, &transitions)?;
+    let same = simout::runs_csv(&records) == runs
+        && simout::transitions_csv(&records) == transitions
+        && simout::timeseries_csv(&records) == read("timeseries.csv")?;
+    same.then_some(records)
+}
+
+/// Rebuilds the repeat records from `runs.csv` and `transitions.csv` (the
+/// counts `summary.json`, `timeseries.csv` and the rates are made of).
+fn records_from_csv(params: &CheckedScenario, runs: &str, transitions: &str) -> Option<Vec<RepeatRecord>> {
+    let run = &params.scenario().run;
+    let fields = |line: &str| -> Option<Vec<u64>> { line.split(',').map(|x| x.parse().ok()).collect() };
+    let mut records: Vec<RepeatRecord> =
+        (0..run.repeats).map(|repeat| RepeatRecord { repeat, record: Recorder::default() }).collect();
+    for line in runs.lines().skip(1) {
+        let f = fields(line)?;
+        let [repeat, step, h, s, cache, changes, deliveries] = f[..] else { return None };
+        let rec = &mut records.get_mut(usize::try_from(repeat).ok()?)?.record;
+        rec.series.push(StepStats {
+            step,
+            n_harvesting: u32::try_from(h).ok()?,
+            n_storing: u32::try_from(s).ok()?,
+            cache_objects: u32::try_from(cache).ok()?,
+            task_changes: changes,
+            nest_deliveries: deliveries,
+            ..StepStats::default()
+        });
+    }
+    let task = |i: u64| Task::parse(&i.to_string());
+    for line in transitions.lines().skip(1) {
+        let f = fields(line)?;
+        let [repeat, step, robot, from, to] = f[..] else { return None };
+        let rec = &mut records.get_mut(usize::try_from(repeat).ok()?)?.record;
+        rec.transitions.push(TaskChange {
+            step,
+            robot: u32::try_from(robot).ok()?,
+            from: task(from)?,
+            to: task(to)?,
+        });
+    }
+    let full = records.iter().all(|r| r.record.series.len() as u64 == run.steps + 1);
+    full.then_some(records)
+}
+
+/// Writes `sweep.csv` then `sweep.json` into `dir`, each atomically;
+/// `sweep.json` last, as it marks the folder complete.
 pub fn write_meta(dir: &Path, meta: &SweepMeta, csv: &str) -> Result<()> {
-    std::fs::write(dir.join("sweep.json"), serde_json::to_string_pretty(meta)? + "\n")?;
-    std::fs::write(dir.join("sweep.csv"), csv).context("writing sweep.csv")?;
+    write_file_atomic(&dir.join("sweep.csv"), csv.as_bytes()).context("writing sweep.csv")?;
+    write_file_atomic(&dir.join("sweep.json"), (serde_json::to_string_pretty(meta)? + "\n").as_bytes())
+        .context("writing sweep.json")?;
     Ok(())
 }

@@ -1,9 +1,11 @@
 //! End-to-end tests of the `forager` command line: one test binary, a module
 //! per area.
 
+mod bad_input;
 mod calibrate;
 mod common;
 mod heldout;
+mod interrupt;
 mod macro_cmd;
 mod reproduce;
 mod simulate;
