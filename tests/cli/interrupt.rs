@@ -138,8 +138,9 @@ fn an_interrupted_sweep_leaves_no_output_and_a_resumed_one_keeps_its_finished_po
     let o = run(&[&SWEEP[..], &grid[..], &["--resume", "--out", &out]].concat());
     assert!(o.status.success(), "{}", stderr(&o));
     assert!(stderr(&o).contains("1 points reused, 1 run"), "{}", stderr(&o));
+    // The reference runs on two threads: the bytes do not depend on --jobs.
     let reference = dir.join("R");
-    let o = run(&[&SWEEP[..], &grid[..], &["--out", &reference]].concat());
+    let o = run(&[&SWEEP[..5], &["--jobs", "2"], &grid[..], &["--out", &reference]].concat());
     assert!(o.status.success(), "{}", stderr(&o));
     assert_eq!(tree(Path::new(&out), true), tree(Path::new(&reference), true));
 }
