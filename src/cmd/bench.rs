@@ -118,8 +118,11 @@ fn paper_set(args: &Args) -> Result<Report> {
     pool(args.jobs)?.install(|| -> Result<()> {
         use rayon::prelude::*;
         // Every (preset, repeat) pair is one job, so both cores stay busy.
-        let jobs: Vec<(usize, u32)> =
-            all.iter().enumerate().flat_map(|(k, p)| (0..p.scenario().run.repeats).map(move |r| (k, r))).collect();
+        let jobs: Vec<(usize, u32)> = all
+            .iter()
+            .enumerate()
+            .flat_map(|(k, p)| (0..p.scenario().run.repeats).map(move |r| (k, r)))
+            .collect();
         jobs.par_iter().for_each(|&(k, r)| {
             let mut rec = agent_sim::Recorder::default();
             agent_sim::run_repeat(&all[k], r, &mut rec);

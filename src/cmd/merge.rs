@@ -64,7 +64,15 @@ pub fn exec(args: Args) -> Result<()> {
         if lines.next().map(|h| format!("{h}\n")) != Some(header.clone()) {
             return Err(bad_input(format!("{}/sweep.csv: unexpected header", d.display())));
         }
+        let columns = header.trim_end().split(',').count();
         for line in lines {
+            if line.split(',').count() != columns {
+                return Err(bad_input(format!(
+                    "{}/sweep.csv: row `{line}` has {} columns, the header {columns} (truncated file?)",
+                    d.display(),
+                    line.split(',').count()
+                )));
+            }
             let index: usize = line
                 .split(',')
                 .next()

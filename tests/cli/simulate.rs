@@ -160,7 +160,19 @@ fn bad_input_is_one_line_exit_2_and_writes_nothing() {
 fn fixed_seed_output_is_pinned() {
     let dir = TempDir::new("sim-golden");
     let out = dir.join("g");
-    let o = run(&["simulate", "--preset", "kidnap-1000", "--repeats", "2", "--steps", "1100", "--seed", "7", "--out", &out]);
+    let o = run(&[
+        "simulate",
+        "--preset",
+        "kidnap-1000",
+        "--repeats",
+        "2",
+        "--steps",
+        "1100",
+        "--seed",
+        "7",
+        "--out",
+        &out,
+    ]);
     assert!(o.status.success(), "{}", stderr(&o));
     let golden = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/golden");
     for f in ["timeseries.csv", "transitions.csv"] {
