@@ -24,7 +24,6 @@ const KNOWN: &[(&str, &str, &str)] = &[
     ("calibrate", "sim-bad-scenario", "the TOML error of scenario.toml spans 6 lines"),
     ("calibrate", "--xbar 0.5,0.6", "an --xbar that does not sum to 1 is accepted (exit 0)"),
     ("calibrate", "--bootstrap 1000000000000", "aborts: allocates 24 TB (--bootstrap not bounded)"),
-    ("merge", "sweep-truncated-csv", "a truncated sweep.csv row is copied (exit 0)"),
     ("report", "sim-truncated-timeseries", "a truncated timeseries.csv is drawn (exit 0)"),
     ("report", "sim-nan-runs", "panics in reproduce/figures.rs on a runs.csv with NaN"),
 ];
