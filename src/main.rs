@@ -11,9 +11,9 @@ mod simout;
 
 /// forager: check self-organised task-allocation claims (Lee, Vaughan & Kim).
 ///
-/// Exit status: 0 success, 1 failure while running, 2 bad input.
+/// Exit status: 0 success, 1 failure while running, 2 bad input, 130 interrupted.
 #[derive(Debug, Parser)]
-#[command(name = "forager", version, about, long_about = None, after_help = "Exit status: 0 success, 1 failure while running, 2 bad input.")]
+#[command(name = "forager", version, about, long_about = None, after_help = "Exit status: 0 success, 1 failure while running, 2 bad input, 130 interrupted (no output written).")]
 pub struct Cli {
     #[command(subcommand)]
     command: Command,

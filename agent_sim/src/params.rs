@@ -289,13 +289,25 @@ impl CheckedScenario {
     pub fn grid_cells(&self) -> u64 {
         grid_cells(&self.scenario)
     }
+
+    /// The spatial grids' half-extent and cell side, in m: cells of a third
+    /// of the camera range (1 m in the paper), so a camera query reads 7x7
+    /// cells and an IR query 3x3, whatever the swarm size.
+    pub fn grid_layout(&self) -> (f64, f64) {
+        grid_layout(&self.scenario)
+    }
+}
+
+fn grid_layout(s: &Scenario) -> (f64, f64) {
+    let half = s.arena.harvest_outer_radius + s.swarm.robot_diameter;
+    let cell = (s.swarm.camera_range / 3.0).max(s.swarm.ir_range + s.swarm.robot_diameter);
+    (half, cell)
 }
 
 /// [`CheckedScenario::grid_cells`] for any scenario with finite, positive
 /// sizes (saturating for absurd ones).
 fn grid_cells(s: &Scenario) -> u64 {
-    let half = s.arena.harvest_outer_radius + s.swarm.robot_diameter;
-    let cell = (s.swarm.camera_range / 3.0).max(s.swarm.ir_range + s.swarm.robot_diameter);
+    let (half, cell) = grid_layout(s);
     // `as` saturates, so an absurd arena gives u64::MAX, never a wrap.
     let dim = ((2.0 * half / cell).ceil() as u64).max(1);
     dim.saturating_mul(dim)

@@ -214,10 +214,7 @@ impl Stepper {
     pub fn new(params: &CheckedScenario) -> Self {
         let s = params.scenario();
         let c = Consts::new(params);
-        let half = s.arena.harvest_outer_radius + s.swarm.robot_diameter;
-        // Cells of a third of the camera range (1 m in the paper): a camera
-        // query reads 7x7 cells, an IR query 3x3, whatever the swarm size.
-        let cell = (s.swarm.camera_range / 3.0).max(c.ir_reach);
+        let (half, cell) = params.grid_layout();
         Self {
             consts: c,
             robots_grid: Grid::new(half, cell),
