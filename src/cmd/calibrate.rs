@@ -94,6 +94,12 @@ pub fn exec(args: Args) -> Result<()> {
     if args.window == 0 {
         return Err(bad_input("--window 0: the moving window needs a half-width of at least 1 step"));
     }
+    if args.bootstrap > MAX_BOOTSTRAP {
+        return Err(bad_input(format!(
+            "--bootstrap {}: at most {MAX_BOOTSTRAP} replicates are allowed",
+            args.bootstrap
+        )));
+    }
     if args.surface {
         surface(&args)
     } else {
@@ -155,6 +161,21 @@ fn csv_reader(path: &Path, dir: &Path) -> Result<csv::Reader<std::fs::File>> {
     Ok(csv::ReaderBuilder::new().has_headers(true).from_reader(file))
 }
 
+/// A TOML error on one line: where it is and what is wrong (the error's
+/// Display spans several lines with a source excerpt).
+fn one_line(text: &str, e: &toml::de::Error) -> String {
+    let what = e.message().lines().map(str::trim).filter(|l| !l.is_empty()).collect::<Vec<_>>().join("; ");
+    match e.span() {
+        Some(span) => {
+            let before = &text[..span.start.min(text.len())];
+            let line = before.matches('\n').count() + 1;
+            let column = before.len() - before.rfind('\n').map_or(0, |i| i + 1) + 1;
+            format!("line {line}, column {column}: {what}")
+        }
+        None => what,
+    }
+}
+
 fn file_name(p: &Path) -> String {
     p.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default()
 }
@@ -184,8 +205,9 @@ pub fn read_simdir(dir: &Path) -> Result<SimDir> {
     }
     let text = std::fs::read_to_string(dir.join("scenario.toml"))
         .with_context(|| format!("reading {}", dir.join("scenario.toml").display()))?;
-    let scenario: toml::Table = toml::from_str(&text)
-        .map_err(|e| not_simulate_output(dir, &format!("scenario.toml does not parse: {e}")))?;
+    let scenario: toml::Table = toml::from_str(&text).map_err(|e| {
+        not_simulate_output(dir, &format!("scenario.toml does not parse: {}", one_line(&text, &e)))
+    })?;
 
     let runs_path = dir.join("runs.csv");
     let mut rd = csv_reader(&runs_path, dir)?;
@@ -239,11 +261,28 @@ pub fn read_simdir(dir: &Path) -> Result<SimDir> {
         });
     }
     let tasks: Vec<String> = task_cols.into_iter().map(|(_, t)| t).collect();
-    let obs = Observations::new(tasks.len(), &runs, &transitions)
-        .map_err(|e| classify(e, &format!("--from {}", dir.display())))?;
-    let summary = std::fs::read_to_string(dir.join("summary.json"))
-        .ok()
-        .and_then(|t| serde_json::from_str::<Value>(&t).ok());
+    let obs = Observations::new(tasks.len(), &runs, &transitions).map_err(|e| {
+        // Name the file the inconsistency is in.
+        let file = match e {
+            CalibrationError::RaggedRuns { .. } | CalibrationError::NoData { .. } => "runs.csv",
+            _ => "transitions.csv (against runs.csv)",
+        };
+        classify(e, &format!("--from {}: {file}", dir.display()))
+    })?;
+    let summary_path = dir.join("summary.json");
+    let summary = if summary_path.exists() {
+        let text = std::fs::read_to_string(&summary_path)
+            .map_err(|e| not_simulate_output(dir, &format!("cannot read summary.json: {e}")))?;
+        let doc = serde_json::from_str::<Value>(&text).map_err(|e| {
+            not_simulate_output(
+                dir,
+                &format!("summary.json is not valid JSON ({e}); remove it or rerun simulate"),
+            )
+        })?;
+        Some(doc)
+    } else {
+        None
+    };
     Ok(SimDir { path: dir.to_path_buf(), scenario, tasks, obs, summary })
 }
 
@@ -305,6 +344,13 @@ fn estimate_json(e: &RateEstimate) -> Value {
     })
 }
 
+/// How far the entries of an explicit --xbar may sum from 1.
+const XBAR_SUM_TOLERANCE: f64 = 1e-6;
+
+/// Most bootstrap replicates: each one refits K, and the replicates are
+/// kept for the intervals, so the count bounds both time and memory.
+const MAX_BOOTSTRAP: usize = 100_000;
+
 fn parse_xbar(text: &str, tasks: usize) -> Result<Vec<f64>> {
     let v: Vec<f64> =
         text.split(',').map(|t| t.trim().parse::<f64>()).collect::<Result<_, _>>().map_err(|_| {
@@ -313,7 +359,13 @@ fn parse_xbar(text: &str, tasks: usize) -> Result<Vec<f64>> {
             ))
         })?;
     if v.len() != tasks || v.iter().any(|x| !(*x > 0.0 && x.is_finite())) {
-        return Err(bad_input(format!("--xbar {text}: expected {tasks} positive fractions")));
+        return Err(bad_input(format!("--xbar {text}: expected {tasks} finite fractions > 0 summing to 1")));
+    }
+    let sum: f64 = v.iter().sum();
+    if (sum - 1.0).abs() > XBAR_SUM_TOLERANCE {
+        return Err(bad_input(format!(
+            "--xbar {text}: the fractions sum to {sum}; they must sum to 1 (within {XBAR_SUM_TOLERANCE:e})"
+        )));
     }
     Ok(v)
 }
@@ -905,5 +957,7 @@ mod tests {
         assert!(parse_xbar("0.6", 2).is_err());
         assert!(parse_xbar("1,-1", 2).is_err());
         assert!(parse_xbar("a,b", 2).is_err());
+        assert!(parse_xbar("0.5,0.6", 2).is_err());
+        assert_eq!(parse_xbar("0.5,0.5000000001", 2).unwrap(), vec![0.5, 0.5000000001]);
     }
 }

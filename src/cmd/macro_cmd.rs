@@ -24,6 +24,10 @@ use std::path::{Path, PathBuf};
 /// Relative tolerance of the detailed-balance test (Eq 7) in the summary.
 const DETAILED_BALANCE_TOLERANCE: f64 = 1e-9;
 
+/// Most output samples (--t-end / --dt) a solution may have: bounds the
+/// memory of the trajectory (a few hundred bytes a sample).
+const MAX_SAMPLES: usize = 10_000_000;
+
 /// Options of `forager macro`.
 ///
 /// Tasks are 0-based indices; for the foraging model 0 = harvesting,
@@ -239,6 +243,13 @@ fn exec_macro(args: &Args, tolerance: Option<f64>) -> Result<()> {
     let dt = args.dt.unwrap_or(t_end / 1000.0);
     if !(dt.is_finite() && dt > 0.0 && dt <= t_end) {
         return Err(bad_input(format!("--dt {dt}: must be a finite number > 0 and <= --t-end {t_end}")));
+    }
+    // Both are finite and > 0 here, so the ratio is a number or +inf.
+    let samples = t_end / dt;
+    if samples > MAX_SAMPLES as f64 {
+        return Err(bad_input(format!(
+            "--dt {dt:?} with --t-end {t_end:?}: gives {samples:e} output samples; at most {MAX_SAMPLES} are allowed (raise --dt or lower --t-end)"
+        )));
     }
     let eq = equilibrium(&k).map_err(flagged(&flag))?;
     let (target, target_source) = match &args.target {

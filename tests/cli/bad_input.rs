@@ -18,14 +18,6 @@ use std::path::{Path, PathBuf};
 /// Rows known to be mishandled, for their owners to fix: (command, a piece
 /// of the command line that picks the row out, what goes wrong).
 const KNOWN: &[(&str, &str, &str)] = &[
-    ("macro", "--dt 1e-300", "panics: capacity overflow (t_end/dt samples not bounded)"),
-    ("calibrate", "sim-truncated-runs", "exit 2 but the message does not name runs.csv"),
-    ("calibrate", "sim-truncated-summary", "a truncated summary.json is ignored (exit 0)"),
-    ("calibrate", "sim-bad-scenario", "the TOML error of scenario.toml spans 6 lines"),
-    ("calibrate", "--xbar 0.5,0.6", "an --xbar that does not sum to 1 is accepted (exit 0)"),
-    ("calibrate", "--bootstrap 1000000000000", "aborts: allocates 24 TB (--bootstrap not bounded)"),
-    ("report", "sim-truncated-timeseries", "a truncated timeseries.csv is drawn (exit 0)"),
-    ("report", "sim-nan-runs", "panics in reproduce/figures.rs on a runs.csv with NaN"),
 ];
 
 /// One row: a whole command line and a word the message must contain.

@@ -103,7 +103,19 @@ impl RunData {
             .map(str::to_string)
             .unwrap_or_else(|| scenario.name.clone());
         let (t, repeats) = read_runs(&dir.join("runs.csv"))?;
+        let last = t.len() as u64 - 1;
+        if last != scenario.run.steps {
+            return Err(bad_input(format!(
+                "{}: has steps 0..={last} but scenario.toml has run.steps = {}; the file is truncated or from another run",
+                dir.join("runs.csv").display(),
+                scenario.run.steps
+            )));
+        }
         let transitions = read_transitions(&dir.join("transitions.csv"))?;
+        let timeseries = dir.join("timeseries.csv");
+        if timeseries.exists() {
+            check_timeseries(&timeseries, t.len())?;
+        }
         Ok(RunData { name, scenario, scenario_toml, t, repeats, transitions })
     }
 
@@ -174,15 +186,79 @@ fn column_indices(path: &Path, rdr: &mut csv::Reader<std::fs::File>, wanted: &[&
         .collect()
 }
 
-fn numbers(path: &Path, row: usize, rec: &csv::StringRecord, idx: &[usize]) -> Result<Vec<f64>> {
+/// The line of `rec` in its file (the header is line 1).
+fn line_of(rec: &csv::StringRecord, row: usize) -> u64 {
+    rec.position().map_or(row as u64 + 2, |p| p.line())
+}
+
+/// The cells `idx` of `rec` as counts: whole numbers >= 0 (every column of
+/// runs.csv and transitions.csv is one; NaN, inf and fractions are refused).
+fn counts(
+    path: &Path,
+    row: usize,
+    rec: &csv::StringRecord,
+    idx: &[usize],
+    names: &[&str],
+) -> Result<Vec<f64>> {
     idx.iter()
-        .map(|&i| {
+        .zip(names)
+        .map(|(&i, name)| {
             let cell = rec.get(i).unwrap_or("").trim();
-            cell.parse::<f64>().map_err(|_| {
-                bad_input(format!("{}: row {}: `{cell}` is not a number", path.display(), row + 2))
-            })
+            match cell.parse::<f64>() {
+                Ok(v) if v.is_finite() && v >= 0.0 && v.fract() == 0.0 => Ok(v),
+                _ => Err(bad_input(format!(
+                    "{} line {}: `{name}` = `{cell}` is not a count; expected a whole number >= 0",
+                    path.display(),
+                    line_of(rec, row)
+                ))),
+            }
         })
         .collect()
+}
+
+/// Checks that `timeseries.csv` is whole: every row has the header's fields,
+/// every cell is a finite number and the steps are 0..=steps, one row each
+/// (`samples` = steps + 1, from runs.csv). A truncated file is refused
+/// rather than drawn beside runs.csv.
+fn check_timeseries(path: &Path, samples: usize) -> Result<()> {
+    let mut rdr = csv_reader(path)?;
+    let idx = column_indices(path, &mut rdr, &["step"])?;
+    let fields = rdr.headers().map_err(|e| bad_input(format!("{}: {e}", path.display())))?.len();
+    let mut rows = 0usize;
+    for (row, rec) in rdr.records().enumerate() {
+        let rec = rec.map_err(|e| bad_input(format!("{}: {e}", path.display())))?;
+        let line = line_of(&rec, row);
+        if rec.len() != fields {
+            return Err(bad_input(format!(
+                "{} line {line}: has {} fields, the header {fields}; the file is truncated or ragged",
+                path.display(),
+                rec.len()
+            )));
+        }
+        if let Some(cell) = rec.iter().find(|c| !c.trim().parse::<f64>().is_ok_and(f64::is_finite)) {
+            return Err(bad_input(format!(
+                "{} line {line}: `{cell}` is not a finite number",
+                path.display()
+            )));
+        }
+        let step = counts(path, row, &rec, &idx, &["step"])?[0];
+        if step != rows as f64 {
+            return Err(bad_input(format!(
+                "{} line {line}: step {step}, expected {rows}; the steps must run 0, 1, 2, ... without gaps",
+                path.display()
+            )));
+        }
+        rows += 1;
+    }
+    if rows != samples {
+        return Err(bad_input(format!(
+            "{}: has steps 0..={} but runs.csv has steps 0..={}; the file is truncated",
+            path.display(),
+            rows as i64 - 1,
+            samples as i64 - 1
+        )));
+    }
+    Ok(())
 }
 
 /// `runs.csv` into steps and per-repeat traces (repeats in ascending order).
@@ -194,7 +270,7 @@ fn read_runs(path: &Path) -> Result<(Vec<f64>, Vec<RepeatTrace>)> {
     let mut by_repeat: std::collections::BTreeMap<u64, Vec<[f64; 6]>> = Default::default();
     for (row, rec) in rdr.records().enumerate() {
         let rec = rec.map_err(|e| bad_input(format!("{}: {e}", path.display())))?;
-        let v = numbers(path, row, &rec, &idx)?;
+        let v = counts(path, row, &rec, &idx, &COLS)?;
         by_repeat.entry(v[0] as u64).or_default().push([v[1], v[2], v[3], v[4], v[5], v[6]]);
     }
     let mut t: Option<Vec<f64>> = None;
@@ -222,16 +298,24 @@ fn read_runs(path: &Path) -> Result<(Vec<f64>, Vec<RepeatTrace>)> {
         });
     }
     let t = t.ok_or_else(|| bad_input(format!("{}: no rows", path.display())))?;
+    if let Some(i) = (0..t.len()).find(|&i| t[i] != i as f64) {
+        return Err(bad_input(format!(
+            "{}: step {} where {i} was expected; each repeat must have the steps 0, 1, 2, ... without gaps",
+            path.display(),
+            t[i]
+        )));
+    }
     Ok((t, repeats))
 }
 
 fn read_transitions(path: &Path) -> Result<Vec<TransitionRow>> {
     let mut rdr = csv_reader(path)?;
-    let idx = column_indices(path, &mut rdr, &["repeat", "step", "robot", "from", "to"])?;
+    const COLS: [&str; 5] = ["repeat", "step", "robot", "from", "to"];
+    let idx = column_indices(path, &mut rdr, &COLS)?;
     let mut out = Vec::new();
     for (row, rec) in rdr.records().enumerate() {
         let rec = rec.map_err(|e| bad_input(format!("{}: {e}", path.display())))?;
-        let v = numbers(path, row, &rec, &idx)?;
+        let v = counts(path, row, &rec, &idx, &COLS)?;
         out.push(TransitionRow {
             repeat: v[0] as u32,
             step: v[1] as u64,

@@ -134,8 +134,12 @@ pub fn fig2(run: &RunData) -> Result<String> {
         robot_diameter: run.scenario.swarm.robot_diameter,
         ..ArenaStyle::default()
     };
-    let a = snapshot_svg(&fr[0], &style(format!("Fig. 2(a) (forager): {}, initial state", run.name)))?;
-    let b = snapshot_svg(&fr[1], &style(format!("Fig. 2(b) (forager): {}, last step", run.name)))?;
+    // With last = 0 the recorder keeps one frame for both steps.
+    let (Some(start), Some(end)) = (fr.first(), fr.last().filter(|_| fr.len() == 2 || last == 0)) else {
+        anyhow::bail!("re-simulating {} gave {} frames for steps 0 and {last}", run.name, fr.len());
+    };
+    let a = snapshot_svg(start, &style(format!("Fig. 2(a) (forager): {}, initial state", run.name)))?;
+    let b = snapshot_svg(end, &style(format!("Fig. 2(b) (forager): {}, last step", run.name)))?;
     side_by_side(&[a, b])
 }
 
