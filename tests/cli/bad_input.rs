@@ -17,8 +17,7 @@ use std::path::{Path, PathBuf};
 
 /// Rows known to be mishandled, for their owners to fix: (command, a piece
 /// of the command line that picks the row out, what goes wrong).
-const KNOWN: &[(&str, &str, &str)] = &[
-];
+const KNOWN: &[(&str, &str, &str)] = &[];
 
 /// One row: a whole command line and a word the message must contain.
 struct Case {

@@ -17,8 +17,17 @@ fn surface_predicts_unseen_arena_sizes_and_speeds() {
     let dir = TempDir::new("heldout");
     let sweep = dir.join("sweep");
     let o = run(&[
-        "sweep", "--preset", "baseline", "--vary", "arena.harvest_outer_radius=5,7,10,15", "--vary",
-        "swarm.storing_speed_factor=0.5,1,4", "--repeats", "6", "--out", &sweep,
+        "sweep",
+        "--preset",
+        "baseline",
+        "--vary",
+        "arena.harvest_outer_radius=5,7,10,15",
+        "--vary",
+        "swarm.storing_speed_factor=0.5,1,4",
+        "--repeats",
+        "6",
+        "--out",
+        &sweep,
     ]);
     assert!(o.status.success(), "{}", stderr(&o));
     let model = dir.join("model.json");
@@ -32,13 +41,28 @@ fn surface_predicts_unseen_arena_sizes_and_speeds() {
         let pred: serde_json::Value = serde_json::from_str(&stdout(&o)).unwrap();
         let predicted = pred["n_storing"].as_f64().unwrap();
         let out = dir.join(&format!("sim-{radius}-{speed}"));
-        let o = run(&["simulate", "--preset", "baseline", "--set", &r, "--set", &s, "--repeats", "10", "--out", &out]);
+        let o = run(&[
+            "simulate",
+            "--preset",
+            "baseline",
+            "--set",
+            &r,
+            "--set",
+            &s,
+            "--repeats",
+            "10",
+            "--out",
+            &out,
+        ]);
         assert!(o.status.success(), "{}", stderr(&o));
         let simulated = json(&dir.path().join(format!("sim-{radius}-{speed}/summary.json")))["steady_state"]
             ["n_storing"]["mean"]
             .as_f64()
             .unwrap();
         let rel = (predicted - simulated).abs() / simulated;
-        assert!(rel <= 0.20, "r_h {radius}, speed {speed}: predicted {predicted:.2}, simulated {simulated:.2} ({rel:.3})");
+        assert!(
+            rel <= 0.20,
+            "r_h {radius}, speed {speed}: predicted {predicted:.2}, simulated {simulated:.2} ({rel:.3})"
+        );
     }
 }
