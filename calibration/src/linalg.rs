@@ -105,14 +105,14 @@ pub fn trajectory(k: &DMatrix<f64>, time: TimeModel, x0: &DVector<f64>, steps: u
 /// outer radius of the cache (storing) area and $r_h$ the outer radius of
 /// the harvesting area. Returns the task fractions [harvesting, storing].
 pub fn appendix_a_fractions(r_s: f64, r_h: f64) -> Result<[f64; 2], CalibrationError> {
-    if !(r_s > 0.0 && r_h > 0.0 && r_s.is_finite() && r_h.is_finite()) {
-        return Err(CalibrationError::InvalidOption {
+    // One Eq 24 for the toolkit: macro_model's, at N = 1.
+    let storing = macro_model::appendix_a::eq24_n_storing(r_s, r_h, 1.0).map_err(|_| {
+        CalibrationError::InvalidOption {
             name: "radii".into(),
             value: format!("r_s = {r_s}, r_h = {r_h}"),
             allowed: "positive finite radii".into(),
-        });
-    }
-    let storing = r_s / (r_s + r_h);
+        }
+    })?;
     Ok([1.0 - storing, storing])
 }
 
