@@ -78,13 +78,13 @@ pub fn plan(repeats: Option<u32>, quick: bool) -> Result<Vec<agent_sim::CheckedS
 
 /// One preset: simulate, write `runs/<name>/`, keep the run in memory.
 /// (One function per run, so that a later `--resume` can skip finished ones.)
-fn run_one(params: &agent_sim::CheckedScenario, runs_dir: &Path) -> Result<RunData> {
+fn run_one(params: &agent_sim::CheckedScenario, staged: &Staged) -> Result<RunData> {
     let name = &params.scenario().name;
     let start = Instant::now();
     let records = agent_sim::run_all(params, false).with_context(|| format!("running {name}"))?;
     let wall = start.elapsed().as_secs_f64();
-    let dir = runs_dir.join(name);
-    std::fs::create_dir_all(&dir).with_context(|| format!("creating {}", dir.display()))?;
+    // Under the staging lock, so that Ctrl-C cannot race the folder's creation.
+    let dir = staged.subdir(&format!("runs/{name}"))?;
     simout::write_all(&dir, params, &records, wall)?;
     Ok(RunData::from_records(params, &records))
 }
@@ -186,8 +186,7 @@ pub(crate) fn intro(runs: &Runs, quick: bool, skipped: &[String]) -> Vec<String>
 pub fn exec(args: Args) -> Result<()> {
     let plan = plan(args.repeats, args.quick)?;
     let staged = Staged::new(&args.out)?;
-    let runs_dir = staged.path().join("runs");
-    std::fs::create_dir_all(&runs_dir).context("creating runs/")?;
+    staged.subdir("runs")?;
     let start = Instant::now();
     let bar = progress(plan.len() as u64 + 1);
     let pool = pool(args.jobs)?;
@@ -195,7 +194,7 @@ pub fn exec(args: Args) -> Result<()> {
         let mut runs = Runs::new();
         for params in &plan {
             bar.set_message(params.scenario().name.clone());
-            let run = run_one(params, &runs_dir)?;
+            let run = run_one(params, &staged)?;
             runs.insert(run.name.clone(), run);
             bar.inc(1);
         }
