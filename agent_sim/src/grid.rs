@@ -47,9 +47,13 @@ impl Grid {
 
     #[inline]
     fn coord(&self, v: f64) -> usize {
-        // `as` truncates towards zero and saturates negatives (and NaN) to 0,
-        // which is floor for every coordinate that can land in a cell.
-        (((v + self.half_extent) * self.inv_cell) as usize).min(self.dim - 1)
+        // `as` truncates towards zero and saturates (NaN to 0), which is floor
+        // for every coordinate that can land in a cell. Through i32: the
+        // saturating f64 -> u64 conversion cost 8% of a step (callgrind), the
+        // i32 one is a single instruction and a clamp; the grid's side is far
+        // below i32::MAX cells (validation caps the cell count).
+        let c = ((v + self.half_extent) * self.inv_cell) as i32;
+        (c.max(0) as usize).min(self.dim - 1)
     }
 
     /// Empties the grid before a rebuild.
