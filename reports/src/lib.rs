@@ -13,8 +13,8 @@
 //!   band), [`RefLine`], [`VLine`]; [`panels::render`] draws any of them
 //!   to an SVG string with plotters (text as `<text>`, no font files).
 //! - [`trace`]: [`trace::ScenarioTrace`], every quantity the paper plots for
-//!   one scenario, built from per-repeat counts; [`run_folder`] reads one
-//!   from a `forager simulate` folder.
+//!   one scenario, built from per-repeat counts (the binary reads
+//!   `forager simulate` folders and builds them).
 //! - one module per figure family: [`paper_figs`] (Figs. 3-10),
 //!   [`arena`] (Fig. 2 snapshot and animated SVG), [`macro_figs`] (micro
 //!   vs macro, V(t) on a log axis), [`sweep`] (fitted rates vs a swept
@@ -48,7 +48,6 @@ pub mod markup;
 pub mod page;
 pub mod panels;
 pub mod paper_figs;
-pub mod run_folder;
 pub mod sweep;
 pub mod synthetic;
 pub mod trace;

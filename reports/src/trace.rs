@@ -5,8 +5,8 @@
 //! plots against time (mean and sd across repeats) and the Appendix A
 //! reference values. Build it from per-repeat traces with
 //! [`ScenarioTrace::from_repeats`] (fractions computed per repeat, exact
-//! even when the swarm size changes, as in the kidnapping run of Fig. 10),
-//! or read a `forager simulate` folder with [`crate::run_folder`].
+//! even when the swarm size changes, as in the kidnapping run of Fig. 10).
+//! The binary's `report` reads `forager simulate` folders into it.
 
 use crate::error::{ReportError, Result};
 use serde::{Deserialize, Serialize};

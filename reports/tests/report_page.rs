@@ -6,10 +6,8 @@ use common::*;
 use reports::claims::{Claim, ClaimsTable, Test, Verdict};
 use reports::page::{strip_prologue, Embed, PageFigure, ReportPage, ScenarioText};
 use reports::paper_figs::fig7;
-use reports::run_folder::read_run_folder;
 use reports::synthetic::scenario;
 use reports::ReportError;
-use std::path::PathBuf;
 
 fn table() -> ClaimsTable {
     ClaimsTable {
@@ -148,105 +146,4 @@ fn page_refuses_figures_outside_its_folder() {
 fn prologue_is_stripped() {
     assert_eq!(strip_prologue("<?xml version=\"1.0\"?>\n<!DOCTYPE svg>\n<svg/>"), "<svg/>");
     assert_eq!(strip_prologue("<svg/>"), "<svg/>");
-}
-
-struct TempDir(PathBuf);
-impl TempDir {
-    fn new(name: &str) -> TempDir {
-        let p = std::env::temp_dir().join(format!("reports-test-{}-{name}", std::process::id()));
-        let _ = std::fs::remove_dir_all(&p);
-        std::fs::create_dir_all(&p).unwrap();
-        TempDir(p)
-    }
-}
-impl Drop for TempDir {
-    fn drop(&mut self) {
-        let _ = std::fs::remove_dir_all(&self.0);
-    }
-}
-
-fn write_common(dir: &std::path::Path, robots: u32, objects: u32) {
-    std::fs::write(
-        dir.join("scenario.toml"),
-        format!("[arena]\nnest_radius = 1.0\ncache_outer_radius = 3.0\nharvest_outer_radius = 5.0\n[swarm]\nrobots = {robots}\nobjects = {objects}\n"),
-    )
-    .unwrap();
-    std::fs::write(
-        dir.join("summary.json"),
-        r#"{"scenario": "baseline", "repeats": 2, "appendix_a": {"n_storing": 1.5}}"#,
-    )
-    .unwrap();
-}
-
-#[test]
-fn run_folder_from_runs_csv_by_hand() {
-    let d = TempDir::new("runs");
-    write_common(&d.0, 4, 4);
-    // rows deliberately out of order; repeat 1 loses a robot at step 1
-    std::fs::write(
-        d.0.join("runs.csv"),
-        "repeat,step,n_harvesting,n_storing,cache_objects,task_changes,nest_deliveries\n\
-         1,1,2,1,3,1,0\n0,0,4,0,0,0,0\n0,1,2,2,1,2,1\n1,0,4,0,0,0,0\n",
-    )
-    .unwrap();
-    let rf = read_run_folder(&d.0, None).unwrap();
-    assert_eq!(rf.name, "baseline");
-    assert!(rf.scenario_toml.contains("robots = 4"));
-    let tr = &rf.trace;
-    assert_eq!(tr.label, "baseline");
-    assert_eq!(tr.t, vec![0.0, 1.0]);
-    assert_eq!(tr.n_storing.mean, vec![0.0, 1.5]);
-    // sample sd of {2, 1} = sqrt(0.5)
-    assert!((tr.n_storing.sd.as_ref().unwrap()[1] - 0.5f64.sqrt()).abs() < 1e-12);
-    // fractions per repeat: 2/4 and 1/3
-    assert!((tr.fraction_storing.mean[1] - (0.5 + 1.0 / 3.0) / 2.0).abs() < 1e-12);
-    assert_eq!(tr.cache_objects.mean, vec![0.0, 2.0]);
-    let a = &tr.appendix_a[0];
-    assert_eq!((a.n_storing, a.robots, a.cache_objects), (1.5, 4.0, Some(1.5)));
-    let relabelled = read_run_folder(&d.0, Some("50 robots")).unwrap();
-    assert_eq!(relabelled.trace.label, "50 robots");
-}
-
-#[test]
-fn run_folder_falls_back_to_timeseries_csv() {
-    let d = TempDir::new("ts");
-    write_common(&d.0, 4, 2);
-    std::fs::write(
-        d.0.join("timeseries.csv"),
-        "step,n_harvesting_mean,n_harvesting_sd,n_storing_mean,n_storing_sd,cache_objects_mean,cache_objects_sd,task_changes_mean,nest_deliveries_mean\n\
-         0,4,0,0,0,0,0,0,0\n1,3,0.5,1,0.5,2,1,1,0\n",
-    )
-    .unwrap();
-    let tr = read_run_folder(&d.0, None).unwrap().trace;
-    assert_eq!(tr.fraction_storing.mean, vec![0.0, 0.25]);
-    assert_eq!(tr.fraction_storing.sd.unwrap(), vec![0.0, 0.125]);
-    assert_eq!(tr.task_changes.sd, None);
-    assert_eq!(tr.appendix_a[0].cache_objects, None, "robots != objects: Eq. (22) does not apply");
-}
-
-#[test]
-fn run_folder_errors_name_file_and_column() {
-    let d = TempDir::new("bad");
-    write_common(&d.0, 4, 4);
-    std::fs::write(d.0.join("runs.csv"), "repeat,step,n_harvesting\n0,0,4\n").unwrap();
-    match read_run_folder(&d.0, None) {
-        Err(ReportError::Parse { path, message }) => {
-            assert!(path.ends_with("runs.csv"));
-            assert!(message.contains("n_storing"), "{message}");
-        }
-        other => panic!("{other:?}"),
-    }
-    std::fs::write(
-        d.0.join("runs.csv"),
-        "repeat,step,n_harvesting,n_storing,cache_objects,task_changes,nest_deliveries\n0,0,4,x,0,0,0\n",
-    )
-    .unwrap();
-    match read_run_folder(&d.0, None) {
-        Err(ReportError::Parse { message, .. }) => {
-            assert!(message.contains("row 2") && message.contains("n_storing"), "{message}")
-        }
-        other => panic!("{other:?}"),
-    }
-    std::fs::remove_file(d.0.join("summary.json")).unwrap();
-    assert!(matches!(read_run_folder(&d.0, None), Err(ReportError::Io { .. })));
 }
