@@ -119,10 +119,14 @@ impl Grid {
     }
 
     /// The closest point within `radius` of (x, y) accepted by `keep`, as
-    /// (id, dx, dy, dist). Ties go to the smaller id.
+    /// (id, dx, dy, dist). Ties go to the smaller id, so the answer does not
+    /// depend on the order in which cells are read.
     ///
-    /// Searches square rings of cells outwards and stops as soon as no
-    /// unvisited cell can hold a closer point.
+    /// Reads the 3x3 block of cells around (x, y) first: every point outside
+    /// it lies at least one cell plus the distance to the own cell's edge
+    /// away, so a hit closer than that is final. Only otherwise does it read
+    /// the whole square of side 2 `radius` (row by row, each row one
+    /// contiguous run of the cell-ordered arrays).
     pub fn nearest(
         &self,
         x: f64,
@@ -130,61 +134,46 @@ impl Grid {
         radius: f64,
         mut keep: impl FnMut(u32) -> bool,
     ) -> Option<(u32, f64, f64, f64)> {
+        let r2 = radius * radius;
         let mut best: Option<(u32, f64, f64, f64)> = None;
-        let cx = self.coord(x) as isize;
-        let cy = self.coord(y) as isize;
-        // Distance from (x, y) to the edge of its own cell: every point of
-        // ring k+1 lies at least k * cell + margin away.
+        let mut scan =
+            |x0: usize, x1: usize, y0: usize, y1: usize, best: &mut Option<(u32, f64, f64, f64)>| {
+                for gy in y0..=y1 {
+                    let row = gy * self.dim;
+                    let (a, b) = (self.start[row + x0] as usize, self.start[row + x1 + 1] as usize);
+                    for k in a..b {
+                        let dx = self.xs[k] - x;
+                        let dy = self.ys[k] - y;
+                        let d2 = dx * dx + dy * dy;
+                        if d2 > r2 {
+                            continue;
+                        }
+                        let id = self.ids[k];
+                        let better = match *best {
+                            None => true,
+                            Some((bid, _, _, bd2)) => d2 < bd2 || (d2 == bd2 && id < bid),
+                        };
+                        if better && keep(id) {
+                            *best = Some((id, dx, dy, d2));
+                        }
+                    }
+                }
+            };
+        let (cx, cy) = (self.coord(x), self.coord(y));
+        let last = self.dim - 1;
+        scan(cx.saturating_sub(1), (cx + 1).min(last), cy.saturating_sub(1), (cy + 1).min(last), &mut best);
+        // Distance from (x, y) to the edge of its own cell (0 if outside it).
         let fx = x + self.half_extent - cx as f64 * self.cell;
         let fy = y + self.half_extent - cy as f64 * self.cell;
         let margin = fx.min(self.cell - fx).min(fy).min(self.cell - fy).max(0.0);
-        let max_ring = (radius * self.inv_cell).ceil() as isize + 1;
-        let r2 = radius * radius;
-        let dim = self.dim as isize;
-        let mut scan = |a: usize, b: usize, best: &mut Option<(u32, f64, f64, f64)>| {
-            for k in a..b {
-                let dx = self.xs[k] - x;
-                let dy = self.ys[k] - y;
-                let d2 = dx * dx + dy * dy;
-                if d2 > r2 {
-                    continue;
-                }
-                let id = self.ids[k];
-                let better = match *best {
-                    None => true,
-                    Some((bid, _, _, bd2)) => d2 < bd2 || (d2 == bd2 && id < bid),
-                };
-                if better && keep(id) {
-                    *best = Some((id, dx, dy, d2));
-                }
-            }
-        };
-        for ring in 0..=max_ring {
-            let (x0, x1) = ((cx - ring).max(0), (cx + ring).min(dim - 1));
-            for gy in [cy - ring, cy + ring] {
-                if gy >= 0 && gy < dim && x0 <= x1 {
-                    let row = (gy * dim) as usize;
-                    let (a, b) = (self.start[row + x0 as usize], self.start[row + x1 as usize + 1]);
-                    scan(a as usize, b as usize, &mut best);
-                }
-                if ring == 0 {
-                    break;
-                }
-            }
-            for gy in (cy - ring + 1).max(0)..=(cy + ring - 1).min(dim - 1) {
-                for gx in [cx - ring, cx + ring] {
-                    if ring > 0 && gx >= 0 && gx < dim {
-                        let c = (gy * dim + gx) as usize;
-                        scan(self.start[c] as usize, self.start[c + 1] as usize, &mut best);
-                    }
-                }
-            }
-            if let Some((_, _, _, d2)) = best {
-                let reach = ring as f64 * self.cell + margin;
-                if reach * reach >= d2 {
-                    break;
-                }
-            }
+        let sure = self.cell + margin;
+        let sure2 = sure * sure;
+        let done = r2 <= sure2 || best.is_some_and(|(_, _, _, d2)| d2 <= sure2);
+        if !done {
+            best = None;
+            let (x0, x1) = (self.coord(x - radius), self.coord(x + radius));
+            let (y0, y1) = (self.coord(y - radius), self.coord(y + radius));
+            scan(x0, x1, y0, y1, &mut best);
         }
         best.map(|(id, dx, dy, d2)| (id, dx, dy, d2.sqrt()))
     }
