@@ -110,8 +110,10 @@ pub struct RepeatRecord {
 /// with `check_invariants`, fails on the first violated invariant.
 pub fn run_all(params: &CheckedScenario, check_invariants: bool) -> Result<Vec<RepeatRecord>, Error> {
     let repeats = params.scenario().run.repeats;
+    // One repeat per rayon task, so an idle thread can always steal the next.
     (0..repeats)
         .into_par_iter()
+        .with_max_len(1)
         .map(|repeat| {
             let mut obs = (Recorder::default(), InvariantChecker::default());
             if check_invariants {

@@ -118,12 +118,15 @@ fn paper_set(args: &Args) -> Result<Report> {
     pool(args.jobs)?.install(|| -> Result<()> {
         use rayon::prelude::*;
         // Every (preset, repeat) pair is one job, so both cores stay busy.
+        // One job per rayon task: with rayon's default splitting a thread
+        // ran the last 25-50 jobs as one sequential chunk no other thread
+        // could steal from, and the other sat idle for a third of the run.
         let jobs: Vec<(usize, u32)> = all
             .iter()
             .enumerate()
             .flat_map(|(k, p)| (0..p.scenario().run.repeats).map(move |r| (k, r)))
             .collect();
-        jobs.par_iter().for_each(|&(k, r)| {
+        jobs.par_iter().with_max_len(1).for_each(|&(k, r)| {
             let mut rec = agent_sim::Recorder::default();
             agent_sim::run_repeat(&all[k], r, &mut rec);
         });
