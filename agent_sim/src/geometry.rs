@@ -67,6 +67,114 @@ pub fn bearing(x: f64, y: f64) -> f64 {
     y.atan2(x)
 }
 
+/// A direction as a unit vector (cos, sin). The stepper turns headings by
+/// rotating these instead of adding angles, so a step needs no atan2 and,
+/// for the small turns of noise, wander and motion, no libm call.
+pub type Dir = (f64, f64);
+
+/// The direction of (x, y) seen from the origin; (1, 0) at the origin
+/// (where `atan2(0, 0) = 0`).
+#[inline]
+pub fn dir_of(x: f64, y: f64) -> Dir {
+    let r = norm(x, y);
+    if r > 0.0 {
+        (x / r, y / r)
+    } else {
+        (1.0, 0.0)
+    }
+}
+
+/// The direction at angle `a` (rad).
+#[inline]
+pub fn dir_at(a: f64) -> Dir {
+    let (s, c) = sin_cos(a);
+    (c, s)
+}
+
+/// The angle of a direction, in (-pi, pi].
+#[inline]
+pub fn angle_of(d: Dir) -> f64 {
+    d.1.atan2(d.0)
+}
+
+/// `d` turned by `a` rad (counter-clockwise for a > 0).
+#[inline]
+pub fn rotate(d: Dir, a: f64) -> Dir {
+    let (s, c) = sin_cos(a);
+    rotate_by(d, s, c)
+}
+
+/// `d` turned by the angle whose sine and cosine are `s` and `c`.
+#[inline]
+pub fn rotate_by(d: Dir, s: f64, c: f64) -> Dir {
+    (d.0 * c - d.1 * s, d.1 * c + d.0 * s)
+}
+
+// Taylor coefficients of sin and cos: on |a| <= pi/4 the first omitted terms
+// (a^19/19!, a^20/20!) are below 1e-19, far under an ulp.
+const SIN: [f64; 8] = [
+    -1.0 / 6.0,
+    1.0 / 120.0,
+    -1.0 / 5040.0,
+    1.0 / 362_880.0,
+    -1.0 / 39_916_800.0,
+    1.0 / 6_227_020_800.0,
+    -1.0 / 1_307_674_368_000.0,
+    1.0 / 355_687_428_096_000.0,
+];
+const COS: [f64; 9] = [
+    -1.0 / 2.0,
+    1.0 / 24.0,
+    -1.0 / 720.0,
+    1.0 / 40_320.0,
+    -1.0 / 3_628_800.0,
+    1.0 / 479_001_600.0,
+    -1.0 / 87_178_291_200.0,
+    1.0 / 20_922_789_888_000.0,
+    -1.0 / 6_402_373_705_728_000.0,
+];
+
+// Estrin's scheme (independent multiply-adds in a tree) rather than Horner's
+// chain: the stepper's cost here is latency, not arithmetic. Plain
+// multiplies and adds: `mul_add` would be a libm call without FMA in the
+// target (forager builds for baseline x86-64).
+#[inline(always)]
+fn sin_cos_kernel(a: f64) -> (f64, f64) {
+    let z = a * a;
+    let z2 = z * z;
+    let z4 = z2 * z2;
+    let s = (SIN[0] + SIN[1] * z + (SIN[2] + SIN[3] * z) * z2)
+        + (SIN[4] + SIN[5] * z + (SIN[6] + SIN[7] * z) * z2) * z4;
+    let c = (COS[0] + COS[1] * z + (COS[2] + COS[3] * z) * z2)
+        + (COS[4] + COS[5] * z + (COS[6] + COS[7] * z) * z2) * z4
+        + COS[8] * (z4 * z4);
+    (a + a * z * s, 1.0 + z * c)
+}
+
+#[cold]
+#[inline(never)]
+fn sin_cos_libm(a: f64) -> (f64, f64) {
+    a.sin_cos()
+}
+
+/// (sin a, cos a), within 2 ulp of libm's: by polynomial for |a| <= pi/2
+/// (directly up to pi/4, through the double angle above), by libm beyond.
+/// The stepper's turns are almost all small, and libm's `sin_cos` with its
+/// range reduction cost a sixth of a step (perf).
+#[inline(always)]
+pub fn sin_cos(a: f64) -> (f64, f64) {
+    use std::f64::consts::{FRAC_PI_2, FRAC_PI_4};
+    let m = a.abs();
+    if m <= FRAC_PI_4 {
+        sin_cos_kernel(a)
+    } else if m <= FRAC_PI_2 {
+        let (s, c) = sin_cos_kernel(0.5 * a);
+        (2.0 * s * c, (c - s) * (c + s))
+    } else {
+        sin_cos_libm(a)
+    }
+}
+
 /// A point drawn uniformly by area in the ring r_in <= r <= r_out, from two
 /// uniform numbers in [0, 1).
 #[inline]
@@ -113,5 +221,35 @@ mod tests {
         assert!(x.abs() < 1e-12 && y > 0.0);
         let (x, y) = uniform_in_ring(3.0, 5.0, 0.0, 0.0);
         assert!((x - 3.0).abs() < 1e-12 && y.abs() < 1e-12);
+    }
+
+    #[test]
+    fn sin_cos_agrees_with_libm() {
+        // Dense over the polynomial range and its edges, sparse beyond.
+        let mut worst = 0.0f64;
+        for k in -200_000..=200_000 {
+            let a = k as f64 * 1e-5 * std::f64::consts::FRAC_PI_2;
+            let (s, c) = sin_cos(a);
+            worst = worst.max((s - a.sin()).abs()).max((c - a.cos()).abs());
+        }
+        assert!(worst <= 3.0 * f64::EPSILON, "worst error {worst:e}");
+        for a in [-7.0, -3.0, -1.6, 1.6, 2.5, 40.0, f64::NAN] {
+            let (s, c) = sin_cos(a);
+            assert!(s.total_cmp(&a.sin()).is_eq() && c.total_cmp(&a.cos()).is_eq(), "{a}");
+        }
+        assert_eq!(sin_cos(0.0), (0.0, 1.0));
+    }
+
+    #[test]
+    fn directions_rotate_like_angles() {
+        let d = dir_at(0.3);
+        let r = rotate(d, 0.4);
+        assert!((angle_of(r) - 0.7).abs() < 1e-15);
+        assert!((norm(r.0, r.1) - 1.0).abs() < 1e-15);
+        let r = rotate(dir_at(3.0), 0.5);
+        assert!((angle_of(r) - wrap_angle(3.5)).abs() < 1e-14);
+        assert_eq!(dir_of(0.0, 0.0), (1.0, 0.0));
+        let (x, y) = dir_of(-3.0, 4.0);
+        assert!((x + 0.6).abs() < 1e-16 && (y - 0.8).abs() < 1e-16);
     }
 }

@@ -16,8 +16,10 @@ pub struct Robots {
     pub x: Vec<f64>,
     /// y position in m.
     pub y: Vec<f64>,
-    /// Heading in rad.
-    pub heading: Vec<f64>,
+    /// Heading as a unit vector: its x component, cos(heading).
+    pub dir_x: Vec<f64>,
+    /// Heading as a unit vector: its y component, sin(heading).
+    pub dir_y: Vec<f64>,
     /// The task the robot is doing.
     pub task: Vec<Task>,
     /// The item carried, or [`NONE`].
@@ -38,6 +40,11 @@ impl Robots {
     /// Number of robot slots (alive or not).
     pub fn len(&self) -> usize {
         self.x.len()
+    }
+
+    /// Robot `i`'s heading in rad, in (-pi, pi].
+    pub fn heading(&self, i: usize) -> f64 {
+        crate::geometry::angle_of((self.dir_x[i], self.dir_y[i]))
     }
 
     /// True when there are no robot slots.
@@ -110,7 +117,8 @@ impl SwarmState {
         let mut robots = Robots {
             x: Vec::with_capacity(n),
             y: Vec::with_capacity(n),
-            heading: Vec::with_capacity(n),
+            dir_x: Vec::with_capacity(n),
+            dir_y: Vec::with_capacity(n),
             task: vec![Task::HARVESTING; n],
             carrying: vec![NONE; n],
             theta: vec![s.policy.theta_min; n],
@@ -128,7 +136,9 @@ impl SwarmState {
             );
             robots.x.push(x);
             robots.y.push(y);
-            robots.heading.push(std::f64::consts::TAU * rng.random::<f64>() - std::f64::consts::PI);
+            let (s, c) = (std::f64::consts::TAU * rng.random::<f64>() - std::f64::consts::PI).sin_cos();
+            robots.dir_x.push(c);
+            robots.dir_y.push(s);
         }
         let mut items = Items { x: Vec::with_capacity(m), y: Vec::with_capacity(m), carrier: vec![NONE; m] };
         for _ in 0..m {
@@ -177,7 +187,7 @@ impl SwarmState {
     ///   = M, none lying in the nest, carrier and carried agree one to one;
     /// - robots: alive + removed = N, each alive robot in exactly one known
     ///   task, thresholds inside [theta_min, theta_max], positions inside the
-    ///   wall and finite.
+    ///   wall and finite, heading vectors of unit length.
     pub fn check_invariants(&self, params: &CheckedScenario) -> Result<(), String> {
         let s = params.scenario();
         let m = s.swarm.objects as usize;
@@ -226,6 +236,10 @@ impl SwarmState {
             let r = norm(self.robots.x[i], self.robots.y[i]);
             if !r.is_finite() || r > wall + 1e-9 {
                 return Err(format!("robot {i} at radius {r} outside the wall at {wall}"));
+            }
+            let len = norm(self.robots.dir_x[i], self.robots.dir_y[i]);
+            if !((1.0 - 1e-9)..=(1.0 + 1e-9)).contains(&len) {
+                return Err(format!("robot {i} heading vector has length {len}, not 1"));
             }
         }
         Ok(())

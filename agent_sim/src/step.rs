@@ -12,7 +12,9 @@
 //!
 //! The stepper owns only scratch (spatial grids and plan buffers).
 
-use crate::geometry::{bearing, norm, uniform_in_ring, wrap_angle, zone_of, Zone};
+use crate::geometry::{
+    bearing, dir_of, norm, rotate, rotate_by, sin_cos, uniform_in_ring, zone_of, Dir, Zone,
+};
 use crate::grid::Grid;
 use crate::params::{CheckedScenario, DropRule, PolicyKind};
 use crate::policy::{respond, switches, Observation};
@@ -21,7 +23,7 @@ use crate::task::Task;
 use rand::{Rng, RngExt};
 use rand_pcg::Pcg64Mcg;
 use rayon::prelude::*;
-use std::f64::consts::{FRAC_PI_2, PI};
+use std::f64::consts::FRAC_PI_2;
 
 /// A task change, as written to `transitions.csv`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -77,7 +79,8 @@ enum Action {
 struct Plan {
     x: f64,
     y: f64,
-    heading: f64,
+    /// The new heading, as a unit vector.
+    dir: Dir,
     action: Action,
     /// The new threshold and whether the robot changes task, when it decided.
     decision: Option<(f64, bool)>,
@@ -87,7 +90,7 @@ struct Plan {
 
 impl Default for Plan {
     fn default() -> Self {
-        Self { x: 0.0, y: 0.0, heading: 0.0, action: Action::None, decision: None, active: false }
+        Self { x: 0.0, y: 0.0, dir: (1.0, 0.0), action: Action::None, decision: None, active: false }
     }
 }
 
@@ -325,7 +328,8 @@ impl Stepper {
             }
             r.x[i] = plan.x;
             r.y[i] = plan.y;
-            r.heading[i] = plan.heading;
+            r.dir_x[i] = plan.dir.0;
+            r.dir_y[i] = plan.dir.1;
             match plan.action {
                 Action::None => {}
                 Action::Grip { item, drop_radius } => {
@@ -421,15 +425,18 @@ impl View<'_> {
         }
         let c = self.c;
         let mut rng = robot_rng(self.key, i);
-        let (x, y, h) = (r.x[i], r.y[i], r.heading[i]);
+        let (x, y, h) = (r.x[i], r.y[i], (r.dir_x[i], r.dir_y[i]));
         let rad = norm(x, y);
         let zone = zone_of(&self.p.scenario().arena, rad);
         let task = r.task[i];
         let laden = r.carrying[i] != NONE;
-        let stay = |action| Plan { x, y, heading: h, action, decision: None, active: true };
+        let stay = |action| Plan { x, y, dir: h, action, decision: None, active: true };
         let speed = if task == Task::STORING { c.storing_speed } else { c.speed };
-        let inward = || wrap_angle(bearing(x, y) + PI);
-        let outward = || bearing(x, y);
+        let outward = || dir_of(x, y);
+        let inward = || {
+            let (ux, uy) = dir_of(x, y);
+            (-ux, -uy)
+        };
 
         let goal = match (task, laden) {
             (Task::HARVESTING, true) => {
@@ -460,7 +467,7 @@ impl View<'_> {
                                 };
                                 return stay(Action::Grip { item, drop_radius });
                             }
-                            (self.sense_bearing(dy.atan2(dx), &mut rng), d, false)
+                            (self.sense_bearing((dx / d, dy / d), &mut rng), d, false)
                         }
                         None => (h, f64::INFINITY, true),
                     }
@@ -498,7 +505,7 @@ impl View<'_> {
                                 plan.decision = decision;
                                 return plan;
                             }
-                            (self.sense_bearing(dy.atan2(dx), &mut rng), d, false)
+                            (self.sense_bearing((dx / d, dy / d), &mut rng), d, false)
                         }
                         None => (h, f64::INFINITY, true),
                     }
@@ -513,68 +520,78 @@ impl View<'_> {
 
     /// A bearing as the robot measures it: off by up to noise x 90 deg.
     #[inline]
-    fn sense_bearing(&self, b: f64, rng: &mut Pcg64Mcg) -> f64 {
-        b + self.c.noise * FRAC_PI_2 * sym(rng)
+    fn sense_bearing(&self, b: Dir, rng: &mut Pcg64Mcg) -> Dir {
+        rotate(b, self.c.noise * FRAC_PI_2 * sym(rng))
     }
 
     /// Turns the goal into a move: wander turn, ring keeping, obstacle
     /// avoidance, then noisy differential-drive motion and the wall.
-    fn drive(&self, i: usize, goal: (f64, f64, bool), speed: f64, task: Task, rng: &mut Pcg64Mcg) -> Plan {
+    fn drive(&self, i: usize, goal: (Dir, f64, bool), speed: f64, task: Task, rng: &mut Pcg64Mcg) -> Plan {
         let c = self.c;
         let r = &self.s.robots;
         let (x, y) = (r.x[i], r.y[i]);
         let (mut heading, max_step, wandering) = goal;
         if wandering {
-            heading += c.wander * sym(rng);
+            heading = rotate(heading, c.wander * sym(rng));
             // A wandering robot keeps to its task's ring, seen by the ground
             // sensor one step ahead: turn back when the next step leaves it.
-            let (nx, ny) = (x + speed * heading.cos(), y + speed * heading.sin());
+            let (nx, ny) = (x + speed * heading.0, y + speed * heading.1);
             let nr = norm(nx, ny);
             let leaving = if task == Task::STORING { nr >= c.cache || nr < c.nest } else { nr < c.cache };
             if leaving {
-                let back =
-                    if task == Task::STORING && nr >= c.cache { bearing(x, y) + PI } else { bearing(x, y) };
-                heading = back + FRAC_PI_2 * sym(rng);
+                let (ux, uy) = dir_of(x, y);
+                let back = if task == Task::STORING && nr >= c.cache { (-ux, -uy) } else { (ux, uy) };
+                heading = rotate(back, FRAC_PI_2 * sym(rng));
             }
         }
         heading = self.avoid(i, heading, rng);
         // Differential drive with wheel speeds off by up to noise (Section
-        // IV-B); the wheel base is the robot's diameter.
+        // IV-B); the wheel base is the robot's diameter. The robot moves
+        // along its heading turned by half the step's turn (the midpoint
+        // rule) and ends the step turned by all of it.
         let vl = speed * (1.0 + c.noise * sym(rng));
         let vr = speed * (1.0 + c.noise * sym(rng));
         let forward = (0.5 * (vl + vr)).min(max_step);
         let turn = (vr - vl) / c.diameter;
-        let mid = heading + 0.5 * turn;
-        let mut nx = x + forward * mid.cos();
-        let mut ny = y + forward * mid.sin();
-        let mut nh = wrap_angle(heading + turn);
+        let (s, co) = sin_cos(0.5 * turn);
+        let mid = rotate_by(heading, s, co);
+        let mut nx = x + forward * mid.0;
+        let mut ny = y + forward * mid.1;
+        let end = rotate_by(mid, s, co);
+        // Renormalised, so rounding cannot drift the length over a run.
+        let len = norm(end.0, end.1);
+        let mut nd = (end.0 / len, end.1 / len);
         let nr = norm(nx, ny);
         if nr > c.wall {
             nx *= c.wall / nr;
             ny *= c.wall / nr;
-            nh = wrap_angle(2.0 * bearing(nx, ny) + PI - nh);
+            // Mirror at the wall: the angle 2 phi + pi - h, with phi the
+            // bearing of the contact point, i.e. minus the reflection of the
+            // heading in the radial line: (cos 2phi, sin 2phi) from (ux, uy).
+            let (ux, uy) = (nx / c.wall, ny / c.wall);
+            let (c2, s2) = (ux * ux - uy * uy, 2.0 * ux * uy);
+            nd = (-(c2 * nd.0 + s2 * nd.1), -(s2 * nd.0 - c2 * nd.1));
         }
-        Plan { x: nx, y: ny, heading: nh, action: Action::None, decision: None, active: true }
+        Plan { x: nx, y: ny, dir: nd, action: Action::None, decision: None, active: true }
     }
 
     /// Eight IR sensors over the front 180 deg see robots and the wall within
     /// `ir_range` of the robot's edge; the robot turns away from the side
     /// that sees more (Section IV-B).
-    fn avoid(&self, i: usize, heading: f64, rng: &mut Pcg64Mcg) -> f64 {
+    fn avoid(&self, i: usize, heading: Dir, rng: &mut Pcg64Mcg) -> Dir {
         let c = self.c;
         if c.ir_range <= 0.0 {
             return heading;
         }
         let r = &self.s.robots;
         let (x, y) = (r.x[i], r.y[i]);
-        let mut trig: Option<(f64, f64)> = None;
+        let (cos_h, sin_h) = heading;
         let mut sensors = [0.0f64; 8];
         // An obstacle in direction (dx, dy) at distance `dist`, `gap` from
         // the robot's edge: in the robot's frame its bearing b has
         // cos b = ahead / dist, sin b = left / dist; the sensor is picked by
         // comparing sin b with the sines of the sensors' boundaries (no atan2).
         let mut sense = |dx: f64, dy: f64, dist: f64, gap: f64, noise: f64| {
-            let (sin_h, cos_h) = *trig.get_or_insert_with(|| heading.sin_cos());
             let ahead = dx * cos_h + dy * sin_h;
             if ahead < 0.0 || dist <= 0.0 {
                 return;
@@ -619,7 +636,7 @@ impl View<'_> {
         if push.abs() < 1e-9 {
             push = if rng.random::<bool>() { 1.0 } else { -1.0 };
         }
-        heading + FRAC_PI_2 * push.clamp(-1.0, 1.0)
+        rotate(heading, FRAC_PI_2 * push.clamp(-1.0, 1.0))
     }
 
     /// The camera's view: d items lying in the cache ring, n storers (Section
@@ -656,6 +673,7 @@ impl View<'_> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use std::f64::consts::PI;
 
     #[test]
     fn sensor_tables_match_their_angles() {

@@ -38,7 +38,8 @@ fn state(p: &CheckedScenario, robots: &[R], items: &[(f64, f64, u32)]) -> SwarmS
     let rs = Robots {
         x: robots.iter().map(|r| r.x).collect(),
         y: robots.iter().map(|r| r.y).collect(),
-        heading: robots.iter().map(|r| r.heading).collect(),
+        dir_x: robots.iter().map(|r| r.heading.cos()).collect(),
+        dir_y: robots.iter().map(|r| r.heading.sin()).collect(),
         task: robots.iter().map(|r| r.task).collect(),
         carrying: robots.iter().map(|r| r.carrying).collect(),
         theta: vec![s.policy.theta_min; n],
@@ -285,7 +286,7 @@ fn ir_sensors_turn_a_robot_away_from_one_ahead() {
     s.robots.x = vec![0.0, 0.2];
     s.robots.y = vec![3.5, 3.47];
     step(&p, &mut s, &mut Recorder::default());
-    assert!(s.robots.heading[0] > 0.3, "turned left: heading {}", s.robots.heading[0]);
+    assert!(s.robots.heading(0) > 0.3, "turned left: heading {}", s.robots.heading(0));
 }
 
 #[test]
