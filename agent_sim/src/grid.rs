@@ -45,6 +45,12 @@ impl Grid {
         self.cell
     }
 
+    /// The ids of the points in cell order (row by row, each cell's in push
+    /// order), as of the last [`Grid::finish`].
+    pub fn ids(&self) -> &[u32] {
+        &self.ids
+    }
+
     #[inline]
     fn coord(&self, v: f64) -> usize {
         // `as` truncates towards zero and saturates (NaN to 0), which is floor

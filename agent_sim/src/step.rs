@@ -159,8 +159,12 @@ const SENSOR_BOUNDARY_SINES: [f64; 7] = [
     0.974_927_912_181_823_6,
 ];
 
-/// Below this many robots the plan phase runs on one thread (rayon's
-/// overhead would dominate); the results are the same either way.
+/// Below this many robots the plan phase runs on one thread in robot order
+/// (rayon's overhead would dominate). From this many on it runs in parallel
+/// and in the robot grid's cell order, so that neighbours are planned one
+/// after another and their grid queries hit the cache (at 10^6 robots, in
+/// index order, each query missed it). A plan depends only on the previous
+/// state and the robot's index, so the results are the same either way.
 const PARALLEL_MIN_ROBOTS: usize = 4096;
 
 /// Scratch for stepping: spatial grids and plan buffers. Never serialised.
@@ -171,6 +175,8 @@ pub struct Stepper {
     harvest_items: Grid,
     cache_items: Grid,
     plans: Vec<Plan>,
+    /// Plans in the robot grid's cell order (the parallel path).
+    plans_in_cell_order: Vec<Plan>,
     changes: Vec<TaskChange>,
     claimed: Vec<bool>,
     parallel_min: usize,
@@ -224,6 +230,7 @@ impl Stepper {
             harvest_items: Grid::new(half, cell),
             cache_items: Grid::new(half, cell),
             plans: vec![Plan::default(); s.swarm.robots as usize],
+            plans_in_cell_order: Vec::new(),
             changes: Vec::new(),
             claimed: vec![false; s.swarm.objects as usize],
             parallel_min: PARALLEL_MIN_ROBOTS,
@@ -300,7 +307,15 @@ impl Stepper {
             };
             let plans = &mut self.plans;
             if plans.len() >= self.parallel_min {
-                plans.par_iter_mut().enumerate().for_each(|(i, plan)| *plan = view.plan(i));
+                // Every alive robot is in the grid once; the plans of the
+                // others are never read.
+                let order = self.robots_grid.ids();
+                let sorted = &mut self.plans_in_cell_order;
+                sorted.resize(order.len(), Plan::default());
+                sorted.par_iter_mut().zip(order).for_each(|(plan, &i)| *plan = view.plan(i as usize));
+                for (plan, &i) in sorted.iter().zip(order) {
+                    plans[i as usize] = *plan;
+                }
             } else {
                 plans.iter_mut().enumerate().for_each(|(i, plan)| *plan = view.plan(i));
             }

@@ -62,21 +62,30 @@ fn same_seed_same_run_different_seed_different_run() {
     assert_ne!(a, d);
 }
 
+/// The parallel path plans in the robot grid's cell order on two threads;
+/// it must give the very run of the sequential, robot-order path, also
+/// after a kidnap leaves dead robots out of the grid.
 #[test]
 fn parallel_plan_phase_gives_the_same_run_as_sequential() {
-    let mut s = presets::get("double-both").unwrap().scenario;
-    s.run.steps = 200;
-    let p = s.check().unwrap();
-    let run = |parallel_min: usize| -> SwarmState {
-        let mut rng = agent_sim::repeat_rng(p.scenario().run.seed, 0);
-        let mut state = SwarmState::new(&p, &mut rng);
-        let mut stepper = Stepper::new(&p).with_parallel_min(parallel_min);
-        for _ in 0..200 {
-            stepper.step(&p, &mut state, &mut rng, &mut ());
+    for (name, steps) in [("double-both", 200), ("kidnap-1000", 1100)] {
+        let mut s = presets::get(name).unwrap().scenario;
+        s.run.steps = steps;
+        let p = s.check().unwrap();
+        let run = |parallel_min: usize| -> SwarmState {
+            let mut rng = agent_sim::repeat_rng(p.scenario().run.seed, 0);
+            let mut state = SwarmState::new(&p, &mut rng);
+            let mut stepper = Stepper::new(&p).with_parallel_min(parallel_min);
+            for _ in 0..steps {
+                stepper.step(&p, &mut state, &mut rng, &mut ());
+            }
+            state
+        };
+        let pool = rayon::ThreadPoolBuilder::new().num_threads(2).build().unwrap();
+        let parallel = pool.install(|| run(0));
+        let sequential = run(usize::MAX);
+        if name == "kidnap-1000" {
+            assert!(sequential.removed > 0, "the kidnap happened");
         }
-        state
-    };
-    let pool = rayon::ThreadPoolBuilder::new().num_threads(2).build().unwrap();
-    let parallel = pool.install(|| run(0));
-    assert_eq!(parallel, run(usize::MAX));
+        assert_eq!(parallel, sequential, "{name}");
+    }
 }
