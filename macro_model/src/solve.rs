@@ -299,6 +299,12 @@ pub enum StepMethod {
     /// a piecewise-constant K whose windows the steps divide, second order
     /// otherwise, and positivity preserving ($e^{Kh}$ is stochastic).
     ExponentialMidpoint,
+    /// Forward Euler, $x_{n+1} = (I + h K(t_n))\,x_n$: with h = 1 the
+    /// one-step reading of Eq 3 ($K_{ii} = 1 - \sum_j k_{ij}$ is the
+    /// diagonal of $I + K$), under which Eq 5's per-step counts reproduce the
+    /// micro mean fractions step by step. Conserves mass to rounding; stays
+    /// non-negative while every $h \sum_j k_{ij} \le 1$.
+    Euler,
 }
 
 /// A fixed-step integrator for $\dot x = K(t)\,x$ (Eq 2 with time-varying
@@ -360,6 +366,11 @@ impl Stepper {
                     let k1 = schedule.at(t + h);
                     k_evaluations += 3;
                     rk4_step(k0.k(), kh.k(), k1.k(), &x, h)
+                }
+                StepMethod::Euler => {
+                    let k0 = schedule.at(t);
+                    k_evaluations += 1;
+                    &x + k0.k() * &x * h
                 }
                 StepMethod::ExponentialMidpoint => {
                     let kh = schedule.at(t + 0.5 * h);
@@ -452,6 +463,27 @@ mod tests {
         let x_at_2 = &sol.trajectory.x[4];
         assert!((x_at_2[1] - 0.379_272_335_297_134_6).abs() < 1e-12);
         assert!(sol.stats.mass_error_max <= 1e-15);
+    }
+
+    #[test]
+    fn euler_is_the_one_step_chain_and_reads_each_window_at_its_start() {
+        // Constant K, h = 1: x1 = (0.9, 0.1), x2 = x1 + K x1 = (0.83, 0.17).
+        let k = two_task(0.1, 0.2);
+        let sol = Stepper::new(1.0, StepMethod::Euler).unwrap().integrate(&k, &[1.0, 0.0], 0.0, 2.0).unwrap();
+        let want = [[1.0, 0.0], [0.9, 0.1], [0.83, 0.17]];
+        for (x, w) in sol.trajectory.x.iter().zip(want) {
+            assert!((x[0] - w[0]).abs() < 1e-15 && (x[1] - w[1]).abs() < 1e-15, "{x:?} vs {w:?}");
+        }
+        assert_eq!(sol.stats.k_evaluations, 2);
+        // Windows [0, 1) and [1, 2): the step from t = 1 uses the second.
+        let schedule =
+            PiecewiseConstant::new(vec![0.0, 1.0], vec![two_task(0.5, 0.0), two_task(0.0, 1.0)]).unwrap();
+        let sol = Stepper::new(1.0, StepMethod::Euler)
+            .unwrap()
+            .integrate(&schedule, &[1.0, 0.0], 0.0, 2.0)
+            .unwrap();
+        assert_eq!(sol.trajectory.x[1], vec![0.5, 0.5]);
+        assert_eq!(sol.trajectory.x[2], vec![1.0, 0.0]);
     }
 
     #[test]
