@@ -81,7 +81,7 @@ impl TimeArg {
         }
     }
 
-    fn name(self) -> &'static str {
+    pub(super) fn name(self) -> &'static str {
         match self {
             TimeArg::Euler => "euler",
             TimeArg::Exact => "exact",
@@ -293,7 +293,7 @@ fn setup_of(s: &toml::Table) -> Vec<(String, Option<toml::Value>)> {
 
 // ---------------------------------------------------------------- one set-up
 
-fn edge_label(tasks: &[String], i: usize, j: usize) -> String {
+pub(super) fn edge_label(tasks: &[String], i: usize, j: usize) -> String {
     let initials: Vec<char> = tasks.iter().map(|t| t.chars().next().unwrap_or('?')).collect();
     let unique = initials.iter().collect::<std::collections::BTreeSet<_>>().len() == initials.len();
     if unique {

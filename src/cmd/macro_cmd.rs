@@ -5,8 +5,13 @@
 //! `--t-end` (cross-checked by RK4) and monitors V (Eq 8) against
 //! `--target` or K's equilibrium; `--from SIMDIR` monitors V of a
 //! `forager simulate` run's task fractions against Appendix A (Eq 24) or
-//! `--target`. Either way DIR gets `trajectory.csv` and `summary.json`.
+//! `--target`; `--rates-timeseries FILE.csv` solves it with the K(t) a micro
+//! run showed (`forager calibrate`'s rates_timeseries.csv, see
+//! `macro_timeseries.rs`) beside that run. Every way DIR gets
+//! `trajectory.csv` and `summary.json`.
 
+use super::calibrate::TimeArg;
+use super::macro_timeseries::RateColumn;
 use crate::error::bad_input;
 use crate::output::Staged;
 use anyhow::{Context, Result};
@@ -33,7 +38,7 @@ const MAX_SAMPLES: usize = 10_000_000;
 /// Tasks are 0-based indices; for the foraging model 0 = harvesting,
 /// 1 = storing.
 #[derive(Debug, clap::Args)]
-#[command(group(clap::ArgGroup::new("model").required(true).args(["rates", "k", "from"])))]
+#[command(group(clap::ArgGroup::new("model").required(true).args(["rates", "k", "from", "rates_timeseries"])))]
 pub struct Args {
     /// Rate matrix K from `forager calibrate` (its rates.json; the "K" field,
     /// row-major, macro convention as for --k).
@@ -51,14 +56,33 @@ pub struct Args {
     /// from scenario.toml's radii) or --target.
     #[arg(long, value_name = "SIMDIR")]
     pub from: Option<PathBuf>,
+    /// A `forager calibrate` rates_timeseries.csv: solve dx/dt = K(t) x with
+    /// K(t) constant over each step [s-1, s) at that step's rates
+    /// (--rate-column), from the micro fractions at step 0 (or --x0) to the
+    /// last step (or --t-end), beside the micro fractions; V against
+    /// --target or the fitted constant K's equilibrium.
+    #[arg(long, value_name = "FILE.csv")]
+    pub rates_timeseries: Option<PathBuf>,
+    /// Which rates drive K(t) with --rates-timeseries: `window` (Eq 5 over
+    /// the moving window), `step` (Eq 5 per step), `fitted` (the constant
+    /// fit) or `feedback` (the feedback model at the micro observations)
+    /// [default: window].
+    #[arg(long, value_enum)]
+    pub rate_column: Option<RateColumn>,
+    /// How one step maps onto dx/dt = K x with --rates-timeseries, as in
+    /// `forager calibrate`: `euler` (x(s) = (I + K_s) x(s-1)) or `exact`
+    /// (x(s) = exp(K_s) x(s-1)) [default: euler].
+    #[arg(long, value_enum)]
+    pub time_model: Option<TimeArg>,
     /// Initial task fractions x(0), one per task, summing to 1 (required
-    /// with --rates/--k).
+    /// with --rates/--k; with --rates-timeseries [default: the micro
+    /// fractions at step 0]).
     #[arg(
         long,
         value_name = "a,b,...",
         allow_hyphen_values = true,
         conflicts_with = "from",
-        required_unless_present = "from"
+        required_unless_present_any = ["from", "rates_timeseries"]
     )]
     pub x0: Option<String>,
     /// Lyapunov target x_bar, one fraction per task, each > 0 (V divides by
@@ -66,13 +90,14 @@ pub struct Args {
     /// Appendix A].
     #[arg(long, value_name = "a,b,...", allow_hyphen_values = true)]
     pub target: Option<String>,
-    /// End time T of the solution (required with --rates/--k).
+    /// End time T of the solution (required with --rates/--k; with
+    /// --rates-timeseries a whole number of steps [default: the last]).
     #[arg(
         long,
         value_name = "T",
         allow_hyphen_values = true,
         conflicts_with = "from",
-        required_unless_present = "from"
+        required_unless_present_any = ["from", "rates_timeseries"]
     )]
     pub t_end: Option<f64>,
     /// Output time step [default: T / 1000].
@@ -111,6 +136,19 @@ pub fn exec(args: Args) -> Result<()> {
         return Err(bad_input(format!("--epsilon {}: must be a finite number > 0", args.epsilon)));
     }
     let tolerance = parse_tolerance(&args.tolerance)?;
+    if let Some(path) = &args.rates_timeseries {
+        let column = args.rate_column.unwrap_or(RateColumn::Window);
+        return super::macro_timeseries::exec(
+            &args,
+            path,
+            column,
+            args.time_model.unwrap_or(TimeArg::Euler),
+            tolerance,
+        );
+    }
+    if args.rate_column.is_some() || args.time_model.is_some() {
+        return Err(bad_input("--rate-column and --time-model: only with --rates-timeseries"));
+    }
     match &args.from {
         Some(dir) => exec_micro(&args, dir, tolerance),
         None => exec_macro(&args, tolerance),
@@ -128,7 +166,7 @@ fn parse_tolerance(text: &str) -> Result<Option<f64>> {
 }
 
 /// Parses "a,b,c" into numbers; `flag` names the option in messages.
-fn parse_list(flag: &str, text: &str) -> Result<Vec<f64>> {
+pub(super) fn parse_list(flag: &str, text: &str) -> Result<Vec<f64>> {
     text.split(',')
         .enumerate()
         .map(|(n, s)| {
@@ -211,7 +249,7 @@ fn read_rates_file(path: &Path, flag: &str) -> Result<Vec<Vec<f64>>> {
     Ok(rows)
 }
 
-fn parse_target(text: &str, m: usize) -> Result<Target> {
+pub(super) fn parse_target(text: &str, m: usize) -> Result<Target> {
     let x = parse_list("--target", text)?;
     if x.len() != m {
         return Err(bad_input(format!("--target: has {} entries but the model has M = {m} tasks", x.len())));
@@ -220,7 +258,7 @@ fn parse_target(text: &str, m: usize) -> Result<Target> {
 }
 
 /// Maps a model error on user input to bad input naming `flag`.
-fn flagged(flag: &str) -> impl Fn(MacroError) -> anyhow::Error + '_ {
+pub(super) fn flagged(flag: &str) -> impl Fn(MacroError) -> anyhow::Error + '_ {
     move |e| bad_input(format!("{flag}: {e}"))
 }
 
@@ -300,11 +338,7 @@ fn exec_macro(args: &Args, tolerance: Option<f64>) -> Result<()> {
     std::fs::write(staged.file("summary.json"), serde_json::to_string_pretty(&summary)? + "\n")?;
     let out = staged.commit()?;
     let r = &series.report;
-    let verdict = if r.monotone {
-        "non-increasing".to_string()
-    } else {
-        format!("rises by {:.3e} by t = {}", r.max_increase, r.max_increase_at.unwrap_or(f64::NAN))
-    };
+    let verdict = verdict(r);
     eprintln!(
         "macro: M = {m}, equilibrium {:?}, gap {}, V {:.4e} -> {:.4e} ({verdict}) -> {}",
         eq.x_bar,
@@ -342,7 +376,16 @@ fn rk4_cross_check(k: &RateMatrix, x0: &[f64], dt: f64, t_end: f64, exact: &Traj
     }))
 }
 
-fn lyapunov_json(r: &LyapunovReport, auto_rule: &str, tolerance: f64) -> Value {
+/// The monitor's verdict in a few words, for the closing line on stderr.
+pub(super) fn verdict(r: &LyapunovReport) -> String {
+    if r.monotone {
+        "non-increasing".to_string()
+    } else {
+        format!("rises by {:.3e} by t = {}", r.max_increase, r.max_increase_at.unwrap_or(f64::NAN))
+    }
+}
+
+pub(super) fn lyapunov_json(r: &LyapunovReport, auto_rule: &str, tolerance: f64) -> Value {
     json!({
         "monotone": r.monotone,
         "max_increase": r.max_increase,
@@ -370,7 +413,12 @@ fn fmt_num(v: f64) -> String {
 }
 
 /// `t,x_0..x_{M-1},V,dVdt` then any `extra` named columns.
-fn trajectory_csv(traj: &Trajectory, v: &[f64], dv_dt: &[f64], extra: &[(&str, &[f64])]) -> String {
+pub(super) fn trajectory_csv(
+    traj: &Trajectory,
+    v: &[f64],
+    dv_dt: &[f64],
+    extra: &[(&str, &[f64])],
+) -> String {
     let mut out = String::from("t");
     for i in 0..traj.m() {
         write!(out, ",x_{i}").expect("write to String");

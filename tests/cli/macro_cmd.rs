@@ -261,3 +261,169 @@ fn from_a_real_baseline_run_writes_the_v_series_and_a_verdict() {
     assert!((num(&l["initial"]) - 0.3).abs() < 1e-15 && num(&l["final"]) < 0.3, "{l}");
     assert!(s["predictions"]["micro_storing_fraction"].is_number());
 }
+
+/// A hand-written rates_timeseries.csv: tasks a, b; 2 steps. Step 1's k_ba
+/// is empty (nobody in b at step 0) and counts as 0; the fitted constant
+/// K (k_ab = 0.1, k_ba = 0.2) has the equilibrium (2/3, 1/3), so
+/// V(0) = (2/3)/2 (1 - 3/2)^2 + (1/3)/2 = 1/4.
+const HAND_TIMESERIES: &str = "\
+step,x_a_micro,x_b_micro,k_ab,k_ab_window,k_ab_fitted,k_ba,k_ba_window,k_ba_fitted
+0,1,0,,,0.1,,,0.2
+1,0.9,0.1,0.1,0.1,0.1,,,0.2
+2,0.83,0.17,0.1,0.1,0.1,0.2,0.2,0.2
+";
+
+#[test]
+fn rates_timeseries_by_hand_euler_and_exact() {
+    let tmp = TempDir::new("macro-ts-hand");
+    let csv = tmp.join("rates_timeseries.csv");
+    std::fs::write(&csv, HAND_TIMESERIES).unwrap();
+    // Euler: x(1) = (0.9, 0.1), x(2) = x(1) + K x(1) = (0.83, 0.17): the micro means.
+    let out = tmp.join("euler");
+    let o = run(&["macro", "--rates-timeseries", &csv, "--rate-column", "step", "--out", &out]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let (header, rows) = trajectory(&out);
+    assert_eq!(header, ["t", "x_0", "x_1", "V", "dVdt", "x_0_micro", "x_1_micro"]);
+    let want = [[1.0, 0.0], [0.9, 0.1], [0.83, 0.17]];
+    for (row, w) in rows.iter().zip(want) {
+        assert!((row[1] - w[0]).abs() < 1e-15 && (row[2] - w[1]).abs() < 1e-15, "{row:?}");
+        assert_eq!([row[5], row[6]], w);
+    }
+    assert!((rows[0][3] - 0.25).abs() < 1e-15, "V(0) = {}", rows[0][3]);
+    // dV/dt(0) = sum (x - xbar)/xbar (K_1 x): K_1 x(0) = (-0.1, 0.1), so
+    // (1/3)/(2/3) (-0.1) + (-1/3)/(1/3) (0.1) = -0.15.
+    assert!((rows[0][4] + 0.15).abs() < 1e-15, "dV/dt(0) = {}", rows[0][4]);
+    let s = summary(&out);
+    assert_eq!(s["mode"], "rates-timeseries");
+    assert_eq!(s["task_names"], serde_json::json!(["a", "b"]));
+    assert_eq!(s["undefined_rates"], 1);
+    assert_eq!(s["x0_source"], "micro fractions at step 0");
+    assert!(num(&s["agreement"]["max_abs"]) < 1e-15);
+    let t = s["target"].as_array().unwrap();
+    assert!((num(&t[0]) - 2.0 / 3.0).abs() < 1e-12 && (num(&t[1]) - 1.0 / 3.0).abs() < 1e-12);
+    // Exact: x_a(1) = e^{-0.1}; then e^{K_2} with k_ab + k_ba = 0.3 and
+    // equilibrium 2/3: x_a(2) = 2/3 + (e^{-0.1} - 2/3) e^{-0.3}.
+    let out = tmp.join("exact");
+    let o = run(&[
+        "macro",
+        "--rates-timeseries",
+        &csv,
+        "--rate-column",
+        "step",
+        "--time-model",
+        "exact",
+        "--out",
+        &out,
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let (_, rows) = trajectory(&out);
+    let x1 = (-0.1f64).exp();
+    let x2 = 2.0 / 3.0 + (x1 - 2.0 / 3.0) * (-0.3f64).exp();
+    assert!((rows[1][1] - x1).abs() < 1e-14 && (rows[2][1] - x2).abs() < 1e-14, "{rows:?}");
+    assert!((rows[2][1] + rows[2][2] - 1.0).abs() < 1e-15);
+    // --x0, --t-end and --target are honoured.
+    let out = tmp.join("short");
+    let o = run(&[
+        "macro",
+        "--rates-timeseries",
+        &csv,
+        "--x0",
+        "0.5,0.5",
+        "--t-end",
+        "1",
+        "--target",
+        "0.5,0.5",
+        "--out",
+        &out,
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let (_, rows) = trajectory(&out);
+    assert_eq!(rows.len(), 2);
+    assert!((rows[1][1] - 0.45).abs() < 1e-15 && rows[0][3] == 0.0, "{rows:?}");
+    assert_eq!(summary(&out)["target_source"], "--target");
+}
+
+/// On a real run: the per-step Eq 5 rates under the Euler reading give back
+/// the micro mean fractions to rounding (the estimate and the model are one
+/// bookkeeping), and the fitted column reproduces calibrate's own RMS.
+#[test]
+fn rates_timeseries_of_a_real_run_closes_on_the_micro_means() {
+    let tmp = TempDir::new("macro-ts-real");
+    let sim = tmp.join("sim");
+    let o = run(&["simulate", "--preset", "baseline", "--steps", "400", "--repeats", "4", "--out", &sim]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let cal = tmp.join("cal");
+    let o = run(&["calibrate", "--from", &sim, "--bootstrap", "20", "--out", &cal]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let csv = Path::new(&cal).join("rates_timeseries.csv").to_string_lossy().into_owned();
+    let out = tmp.join("step");
+    let o = run(&["macro", "--rates-timeseries", &csv, "--rate-column", "step", "--out", &out]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let s = summary(&out);
+    assert_eq!(s["steps"], 400);
+    assert!(num(&s["agreement"]["max_abs"]) < 1e-12, "{}", s["agreement"]);
+    assert!(num(&s["mass_error_max"]) < 1e-12);
+    let out = tmp.join("fitted");
+    let o = run(&["macro", "--rates-timeseries", &csv, "--rate-column", "fitted", "--out", &out]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let s = summary(&out);
+    let rates: Value =
+        serde_json::from_str(&std::fs::read_to_string(Path::new(&cal).join("rates.json")).unwrap()).unwrap();
+    let rms = num(&rates["fit"]["rms_fraction_error"]);
+    assert!((num(&s["agreement"]["rms"]) - rms).abs() < 1e-12, "{} vs {rms}", s["agreement"]["rms"]);
+    // A constant K monitored against its own equilibrium: V never rises.
+    assert_eq!(s["lyapunov"]["monotone"], true);
+}
+
+#[test]
+fn rates_timeseries_bad_input_names_the_flag_and_writes_nothing() {
+    let tmp = TempDir::new("macro-ts-bad");
+    let out = tmp.join("out");
+    let write = |name: &str, text: &str| {
+        let p = tmp.join(name);
+        std::fs::write(&p, text).unwrap();
+        p
+    };
+    let good = write("good.csv", HAND_TIMESERIES);
+    let no_step = write("no-step.csv", &HAND_TIMESERIES.replacen("step,", "t,", 1));
+    let text = write("text.csv", &HAND_TIMESERIES.replace("2,0.83,0.17,0.1,", "2,0.83,0.17,abc,"));
+    let negative = write("negative.csv", &HAND_TIMESERIES.replace("2,0.83,0.17,0.1,", "2,0.83,0.17,-0.1,"));
+    let gap = write("gap.csv", &HAND_TIMESERIES.replace("\n2,", "\n3,"));
+    let one_task = write("one-task.csv", "step,x_a_micro,k_aa\n0,1,\n1,1,0\n");
+    let only_start =
+        write("only-start.csv", HAND_TIMESERIES.lines().take(2).collect::<Vec<_>>().join("\n").as_str());
+    let cases: Vec<(Vec<&str>, &str)> = vec![
+        (vec!["--rates-timeseries", "/nonexistent/r.csv"], "cannot read"),
+        (vec!["--rates-timeseries", &no_step], "the first column must be \"step\""),
+        (
+            vec!["--rates-timeseries", &text, "--rate-column", "step"],
+            "column k_ab: \"abc\" is not a finite number",
+        ),
+        (vec!["--rates-timeseries", &negative, "--rate-column", "step"], "rate -0.1 is negative"),
+        (vec!["--rates-timeseries", &gap], "step 3 where 2 was expected"),
+        (vec!["--rates-timeseries", &one_task], "at least 2 tasks"),
+        (vec!["--rates-timeseries", &only_start], "no steps after step 0"),
+        (
+            vec!["--rates-timeseries", &good, "--rate-column", "feedback"],
+            "no rate columns k_<from><to>_feedback",
+        ),
+        (vec!["--rates-timeseries", &good, "--t-end", "3"], "--t-end 3: with --rates-timeseries"),
+        (vec!["--rates-timeseries", &good, "--t-end", "1.5"], "--t-end 1.5"),
+        (vec!["--rates-timeseries", &good, "--dt", "0.5"], "--dt: not with --rates-timeseries"),
+        (vec!["--rates-timeseries", &good, "--x0", "0.5,0.2"], "--x0: x0 sums to 0.7"),
+        (vec!["--rates-timeseries", &good, "--x0", "1,0,0"], "--x0: has 3 entries"),
+        (vec!["--rates-timeseries", &good, "--target", "1,0"], "--target: target x_bar[1] = 0"),
+        (
+            vec!["--k", "-0.3,0.2;0.3,-0.2", "--x0", "1,0", "--t-end", "1", "--rate-column", "step"],
+            "--rates-timeseries",
+        ),
+    ];
+    for (args, needle) in cases {
+        let mut line = vec!["macro"];
+        line.extend(&args);
+        line.extend(["--out", &out]);
+        let o = run(&line);
+        assert_bad_input(&o, needle);
+        assert!(!Path::new(&out).exists(), "{args:?} left output behind");
+    }
+}
