@@ -120,6 +120,28 @@ mod tests {
         assert!((r.p_storing - response_probability(6.0, 1.0, 1.0)).abs() < 1e-15);
     }
 
+    proptest::proptest! {
+        /// Eq 15-17's design rule, as Eq 6 realises it with d and n for the
+        /// storing task (Eq 15: x_s / x_bar_s ~ n / d): more demand than
+        /// storers lowers theta (k_hs up), fewer raises it (k_sh up), and
+        /// after the update P_s rises with d and falls with n.
+        #[test]
+        fn eq17_design_rule_signs(theta in 1.0f64..=50.0, d in 0u32..60, n in 0u32..60) {
+            let policy = Policy::default();
+            let at = |d: u32, n: u32| respond(&policy, theta, Observation { demand: d, storers: n }, 0.0);
+            let r = at(d, n);
+            if d > n {
+                proptest::prop_assert!(r.theta <= theta);
+            } else if d < n {
+                proptest::prop_assert!(r.theta >= theta);
+            } else {
+                proptest::prop_assert_eq!(r.theta, theta);
+            }
+            proptest::prop_assert!(at(d + 1, n).p_storing >= r.p_storing);
+            proptest::prop_assert!(at(d, n + 1).p_storing <= r.p_storing);
+        }
+    }
+
     #[test]
     fn decisions_read_p_of_the_other_task() {
         use Decision::*;

@@ -122,6 +122,48 @@ pub fn eq10_terms(k: &RateMatrix, x: &[f64], target: &Target) -> Vec<Eq10Term> {
         .collect()
 }
 
+/// The terms of Eq 14 as printed, per edge $(i, j)$:
+/// $$\Bigl(\frac{1 - \sum_{k \ne i} x_k}{1 - \sum_{k \ne i} \bar x_k}
+///   - \frac{x_i}{\bar x_i}\Bigr)\,k_{ij}\,(x_i - \bar x_i).$$
+/// Under Eq 12 ($\sum x = \sum \bar x = 1$) the first ratio *is*
+/// $x_i/\bar x_i$, so every term vanishes: the printed condition "< 0" can
+/// never hold (MODEL.md §3). The two-group reduction the text describes is
+/// [`eq14_two_group_terms`]. A ratio 0/0 (task i alone, M = 1) is taken as 0.
+pub fn eq14_terms(k: &RateMatrix, x: &[f64], target: &Target) -> Vec<Eq10Term> {
+    let xb = target.x_bar();
+    let (sum_x, sum_xb): (f64, f64) = (x.iter().sum(), xb.iter().sum());
+    k.graph()
+        .edges()
+        .into_iter()
+        .map(|(i, j)| {
+            let (rest, rest_bar) = (1.0 - (sum_x - x[i]), 1.0 - (sum_xb - xb[i]));
+            let ratio = if rest_bar == 0.0 { 0.0 } else { rest / rest_bar };
+            Eq10Term { from: i, to: j, value: (ratio - x[i] / xb[i]) * k.rate(i, j) * (x[i] - xb[i]) }
+        })
+        .collect()
+}
+
+/// Eq 14 read as the text around it explains it, "task assignment is
+/// regulated between the robots performing task i and the other robots":
+/// task i against the lumped rest, as in Eq 13,
+/// $$\Bigl(\frac{1 - x_i}{1 - \bar x_i} - \frac{x_i}{\bar x_i}\Bigr)
+///   \,k_{ij}\,(x_i - \bar x_i) \le 0 .$$
+/// Each term is non-positive by Eq 13's argument, whatever K and
+/// $\bar x$ are; their sum is not $\dot V$ for M >= 3, so it proves nothing
+/// about V (the claims tests show V rising while every term is negative).
+pub fn eq14_two_group_terms(k: &RateMatrix, x: &[f64], target: &Target) -> Vec<Eq10Term> {
+    let xb = target.x_bar();
+    k.graph()
+        .edges()
+        .into_iter()
+        .map(|(i, j)| Eq10Term {
+            from: i,
+            to: j,
+            value: ((1.0 - x[i]) / (1.0 - xb[i]) - x[i] / xb[i]) * k.rate(i, j) * (x[i] - xb[i]),
+        })
+        .collect()
+}
+
 /// forager's identity for $\dot V$ when $\bar x$ is stationary for K
 /// ($K\bar x = 0$), with no detailed balance needed:
 /// $$\dot V = -\tfrac12 \sum_{(i,j) \in E} k_{ij}\,\bar x_i

@@ -3,7 +3,10 @@
 
 use macro_model::claims::{survey, Family, SurveyConfig, TargetChoice};
 use macro_model::graph::TransitionGraph;
-use macro_model::lyapunov::{dissipation, dv_dt_macro, eq10_terms, monitor_macro, v, MonitorOptions, Target};
+use macro_model::lyapunov::{
+    dissipation, dv_dt_macro, eq10_terms, eq14_terms, eq14_two_group_terms, monitor_macro, v, MonitorOptions,
+    Target,
+};
 use macro_model::rates::{Rate, RateMatrix};
 use macro_model::solve::{exact, FnSchedule, StepMethod, Stepper};
 use macro_model::spectrum::{detailed_balance, equilibrium, spectrum};
@@ -132,6 +135,31 @@ proptest! {
         prop_assert!(terms.iter().all(|t| t.value <= 1e-15), "{terms:?}");
         let sum: f64 = terms.iter().map(|t| t.value).sum();
         prop_assert!((sum - rate).abs() <= 1e-12 * (1.0 + rate.abs()), "{sum} vs {rate}");
+    }
+
+    /// Eq 14 as printed: under Eq 12 its bracket is x_i/xb_i - x_i/xb_i, so
+    /// every term is 0 for any K, x and x_bar (M = 2..6).
+    #[test]
+    fn eq14_as_printed_vanishes_under_eq12(
+        (k, x) in strongly_connected_case(2..=6),
+        w in prop::collection::vec(0.01f64..1.0, 6),
+    ) {
+        let target = Target::new(normalise(&w[..k.m()])).unwrap();
+        for t in eq14_terms(&k, &x, &target) {
+            prop_assert!(t.value.abs() <= 1e-12 * k.rate(t.from, t.to).max(1.0) / target.x_bar()[t.from], "{t:?}");
+        }
+    }
+
+    /// Eq 14 read as task i against the rest: every term <= 0, for any K and
+    /// any target, stationary or not (so the terms say nothing about V).
+    #[test]
+    fn eq14_two_group_terms_are_never_positive(
+        (k, x) in strongly_connected_case(2..=6),
+        w in prop::collection::vec(0.01f64..1.0, 6),
+    ) {
+        let target = Target::new(normalise(&w[..k.m()])).unwrap();
+        let terms = eq14_two_group_terms(&k, &x, &target);
+        prop_assert!(terms.iter().all(|t| t.value <= 1e-15), "{terms:?}");
     }
 
     /// Eq 7-11: a reversible K (detailed balance with x_bar) makes V
@@ -287,6 +315,47 @@ fn a_single_eq10_term_can_be_positive_while_v_decreases() {
     // -(0.1 * 1.5^2 + 0.1 * 0.6^2) = -0.261.
     assert!((rate + 0.261).abs() < 1e-12, "{rate}");
     assert!((dissipation(&k, &x, &target) + 0.261).abs() < 1e-12);
+}
+
+/// Eq 14 by hand. As printed, with x off the simplex (sum 1.1) so that the
+/// bracket is not trivially 0: chain 0-1-2, k = 0.3 both ways, x_bar =
+/// (1/2, 1/4, 1/4), y = (0.5, 0.3, 0.3): edge (1, 0) has rest 1 - 0.8 = 0.2
+/// over 1 - 0.75 = 0.25, so (0.8 - 1.2) * 0.3 * 0.05 = -0.006; edges out of
+/// task 0 are 0 (y_0 = xb_0). On the simplex every term is 0.
+#[test]
+fn eq14_as_printed_by_hand() {
+    let k =
+        RateMatrix::from_k_rows(&[vec![-0.3, 0.3, 0.0], vec![0.3, -0.6, 0.3], vec![0.0, 0.3, -0.3]]).unwrap();
+    let target = Target::new(vec![0.5, 0.25, 0.25]).unwrap();
+    let terms = eq14_terms(&k, &[0.5, 0.3, 0.3], &target);
+    for t in &terms {
+        let want = if t.from == 0 { 0.0 } else { -0.006 };
+        assert!((t.value - want).abs() < 1e-15, "{t:?}");
+    }
+    assert!(eq14_terms(&k, &[0.4925, 0.2575, 0.25], &target).iter().all(|t| t.value.abs() < 1e-16));
+}
+
+/// The two-group reading of Eq 14 does not imply convergence: same chain
+/// and x_bar (not stationary: K x_bar = (-0.075, 0.075, 0)), at
+/// x = x_bar + 0.1 K x_bar = (0.4925, 0.2575, 0.25). By hand (exact
+/// fractions): every two-group term <= 0, summing to -2.475e-4, while
+/// dV/dt = sum (x_i - xb_i)/xb_i (K x)_i = 621/200000 = +3.105e-3.
+#[test]
+fn eq14_two_group_terms_are_negative_while_v_rises() {
+    let k =
+        RateMatrix::from_k_rows(&[vec![-0.3, 0.3, 0.0], vec![0.3, -0.6, 0.3], vec![0.0, 0.3, -0.3]]).unwrap();
+    let target = Target::new(vec![0.5, 0.25, 0.25]).unwrap();
+    let x = [0.4925, 0.2575, 0.25];
+    let terms = eq14_two_group_terms(&k, &x, &target);
+    let want = [((0, 1), -6.75e-5), ((1, 0), -9e-5), ((1, 2), -9e-5), ((2, 1), 0.0)];
+    for ((from, to), value) in want {
+        let t = terms.iter().find(|t| (t.from, t.to) == (from, to)).unwrap();
+        assert!((t.value - value).abs() < 1e-17, "{t:?} vs {value}");
+    }
+    let sum: f64 = terms.iter().map(|t| t.value).sum();
+    assert!((sum + 2.475e-4).abs() < 1e-17, "{sum}");
+    let rate = dv_dt_macro(&k, &x, &target);
+    assert!((rate - 3.105e-3).abs() < 1e-15, "{rate}");
 }
 
 /// The survey behind MODEL.md §3, on a smaller seeded sample: no rise of
