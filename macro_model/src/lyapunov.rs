@@ -123,8 +123,8 @@ pub fn eq10_terms(k: &RateMatrix, x: &[f64], target: &Target) -> Vec<Eq10Term> {
 }
 
 /// The terms of Eq 14 as printed, per edge $(i, j)$:
-/// $$\Bigl(\frac{1 - \sum_{k \ne i} x_k}{1 - \sum_{k \ne i} \bar x_k}
-///   - \frac{x_i}{\bar x_i}\Bigr)\,k_{ij}\,(x_i - \bar x_i).$$
+/// $$\Bigl(\frac{1 - \sum_{k \ne i} x_k}{1 - \sum_{k \ne i} \bar x_k} -
+///   \frac{x_i}{\bar x_i}\Bigr)\,k_{ij}\,(x_i - \bar x_i).$$
 /// Under Eq 12 ($\sum x = \sum \bar x = 1$) the first ratio *is*
 /// $x_i/\bar x_i$, so every term vanishes: the printed condition "< 0" can
 /// never hold (MODEL.md §3). The two-group reduction the text describes is
