@@ -231,7 +231,8 @@ impl Stepper {
             cache_items: Grid::new(half, cell),
             plans: vec![Plan::default(); s.swarm.robots as usize],
             plans_in_cell_order: Vec::new(),
-            changes: Vec::new(),
+            // At most one change per robot per step: never grows.
+            changes: Vec::with_capacity(s.swarm.robots as usize),
             claimed: vec![false; s.swarm.objects as usize],
             parallel_min: PARALLEL_MIN_ROBOTS,
         }
