@@ -5,7 +5,7 @@ use std::collections::BTreeMap;
 use std::path::Path;
 
 /// Every claim the table must have (the list), by id.
-const CLAIM_IDS: [&str; 39] = [
+const CLAIM_IDS: [&str; 42] = [
     "fig3a-storing-about-20",
     "fig3b-cache-about-20",
     "eq20-storing-appendix-a",
@@ -44,6 +44,9 @@ const CLAIM_IDS: [&str; 39] = [
     "eq10-m3-v-can-rise",
     "eq10-m3-terms-can-be-positive",
     "eq7-m3-reversible-v-decreasing",
+    "eq14-printed-negative",
+    "eq14-two-group-implies-decrease",
+    "sec3-macro-kt-v-non-increasing",
     "sec3-micro-v-non-increasing",
 ];
 

@@ -78,6 +78,16 @@ pub struct MacroFindings {
     /// the baseline's mean fractions (towards the fitted equilibrium) over
     /// the monitor's noise tolerance.
     pub micro_v_rise: Option<f64>,
+    /// Eq. (14) as printed: (cases where it was not < 0, cases) over random
+    /// K, x and x_bar with M = 3..6.
+    pub eq14_printed_not_negative: Option<(usize, usize)>,
+    /// Eq. (14) read as task i against the rest: (cases where every term
+    /// was <= 0 yet dV/dt > 0, cases), same draws.
+    pub eq14_two_group_misses: Option<(usize, usize)>,
+    /// Sec. III along the rates the swarm showed: the largest rise of V
+    /// along dx/dt = K(t) x, K(t) the baseline's Eq. (5) rates over a
+    /// moving window, towards the fitted equilibrium, relative to V(0).
+    pub kt_v_rise: Option<f64>,
     /// Eq. (5): late / early window estimate of k_hs (harvesting -> storing)
     /// in the baseline run, with its standard error.
     pub eq5_rate_ratio: Option<(f64, f64)>,
@@ -611,6 +621,36 @@ fn specs() -> Vec<Spec> {
             reading: None,
         },
         Spec {
+            id: "eq14-printed-negative",
+            claim: "For M >= 3, with task i regulated against the other robots, Eq. (14) is negative",
+            source: "Eq. (14), Sec. III",
+            paper: "satisfies the convergence condition (< 0)",
+            unit: "random strongly connected K, x and x̄ on the simplex, M = 3..6, 100 cases each (cases where Eq. 14 as printed was not < 0)",
+            test: Test::AtMost { bound: 0.0 },
+            how: Macro(|m| survey(m.eq14_printed_not_negative, "Eq. (14) as printed was not negative")),
+            reading: Some("Eq. (14) as printed: under Eq. (12), 1 - Σ_{k≠i} x_k = x_i and 1 - Σ_{k≠i} x̄_k = x̄_i, so its bracket is 0 (macro_model::lyapunov::eq14_terms)"),
+        },
+        Spec {
+            id: "eq14-two-group-implies-decrease",
+            claim: "Regulating each task against the rest (Eq. 14 as Eq. 13 per task) makes V decrease",
+            source: "Eq. (13), (14), Sec. III",
+            paper: "converges asymptotically",
+            unit: "the draws of eq14-printed-negative (cases where every two-group term was <= 0 yet dV/dt > 0)",
+            test: Test::AtMost { bound: 0.0 },
+            how: Macro(|m| survey(m.eq14_two_group_misses, "every two-group term was <= 0 while V rose")),
+            reading: Some("the text's reduction, ((1 - x_i)/(1 - x̄_i) - x_i/x̄_i) k_ij (x_i - x̄_i) per edge (macro_model::lyapunov::eq14_two_group_terms); x̄ random, not K's equilibrium"),
+        },
+        Spec {
+            id: "sec3-macro-kt-v-non-increasing",
+            claim: "Along dx/dt = K(t) x with the rates the swarm showed, V does not rise",
+            source: "Eq. (2), (5), (8), (11), Sec. III",
+            paper: "dV/dt < 0",
+            unit: "largest rise of V / V(0) along Eq. (2) with K(t) = Eq. (5) over ±25 steps (baseline, Euler steps), x̄ = fitted equilibrium",
+            test: Test::AtMost { bound: 1e-9 },
+            how: Macro(|m| m.kt_v_rise.map(Measured::plain)),
+            reading: Some("as forager macro --rates-timeseries --rate-column window on the baseline's calibration"),
+        },
+        Spec {
             id: "sec3-micro-v-non-increasing",
             claim: "The swarm converges to the target distribution: V of the micro mean does not rise",
             source: "Sec. III (Eq. 8, 11), Sec. V",
@@ -826,6 +866,9 @@ mod tests {
             m3_eq10_terms: Some((3, 100)),
             m3_reversible_survey: Some((0, 100)),
             micro_v_rise: Some(0.5),
+            eq14_printed_not_negative: Some((0, 100)),
+            eq14_two_group_misses: Some((0, 100)),
+            kt_v_rise: Some(0.0),
             eq5_rate_ratio: Some((0.5, 0.1)),
             notes: vec![],
         };
@@ -837,9 +880,18 @@ mod tests {
             "eq10-m3-v-can-rise",
             "eq10-m3-terms-can-be-positive",
             "eq7-m3-reversible-v-decreasing",
+            "eq14-printed-negative",
+            "eq14-two-group-implies-decrease",
+            "sec3-macro-kt-v-non-increasing",
             "sec3-micro-v-non-increasing",
         ] {
             assert_eq!(claim(&t, id).verdict, Verdict::Holds, "{id}");
+        }
+        let printed =
+            MacroFindings { eq14_printed_not_negative: Some((100, 100)), kt_v_rise: Some(0.02), ..m.clone() };
+        let t = table(&Runs::new(), &printed);
+        for id in ["eq14-printed-negative", "sec3-macro-kt-v-non-increasing"] {
+            assert_eq!(claim(&t, id).verdict, Verdict::DoesNotHold, "{id}");
         }
         let none_rose = MacroFindings { m3_survey: Some((0, 100)), ..m };
         assert_eq!(

@@ -8,12 +8,17 @@ use super::data::RunData;
 use super::figures::{FigureOut, Runs};
 use anyhow::Result;
 use calibration::{
-    fit_constant_rates, macro_agreement, window_rates, Bootstrap, ConstantFit, ConstantFitOptions,
-    Observations, RunRow, StepWindow, TaskGraph, TimeModel, Transition,
+    fit_constant_rates, macro_agreement, rate_series, window_rates, Bootstrap, ConstantFit,
+    ConstantFitOptions, Observations, RunRow, StepWindow, TaskGraph, TimeModel, Transition,
 };
-use macro_model::claims::{survey, Family, SurveyConfig, TargetChoice};
-use macro_model::lyapunov::{monitor_macro, monitor_micro, v, MicroOptions, MonitorOptions, Target};
-use macro_model::solve::{exact, Trajectory};
+use macro_model::claims::{
+    random_distribution, random_rate_matrix, survey, Family, SurveyConfig, TargetChoice,
+};
+use macro_model::lyapunov::{
+    dv_dt_macro, eq14_terms, eq14_two_group_terms, monitor_macro, monitor_micro, v, LyapunovMonitor,
+    MicroOptions, MonitorOptions, Target,
+};
+use macro_model::solve::{exact, PiecewiseConstant, StepMethod, Stepper, Trajectory};
 use macro_model::RateMatrix;
 use reports::macro_figs::{lyapunov, micro_vs_macro, MicroMacro, TaskFraction, VTrace};
 use reports::sweep::{rates_sweep, RateCurve, RateSweep};
@@ -105,7 +110,7 @@ fn baseline_part(base: &RunData, out: &mut MacroOut) {
         Ok(r) => out.findings.eq5_rate_ratio = r,
         Err(e) => out.findings.notes.push(format!("Eq. (5) estimate failed: {e:#}")),
     }
-    match lyapunov_part(base, &k, &mut out.findings) {
+    match lyapunov_part(base, &obs, &k, &mut out.findings) {
         Ok(f) => out.figures.push(f),
         Err(e) => {
             out.skipped.push(format!("lyapunov: {e:#}"));
@@ -137,7 +142,12 @@ fn micro_v(per_repeat: &[Vec<[f64; 2]>], target: &Target) -> MeanSd {
 
 /// The macro monitor on the fitted K (Eq. 13 for M = 2), the micro monitor
 /// on the baseline's mean fractions, and V(t) of both on a log axis.
-fn lyapunov_part(base: &RunData, fit: &ConstantFit, findings: &mut MacroFindings) -> Result<FigureOut> {
+fn lyapunov_part(
+    base: &RunData,
+    obs: &Observations,
+    fit: &ConstantFit,
+    findings: &mut MacroFindings,
+) -> Result<FigureOut> {
     let k =
         RateMatrix::from_k_rows(&[vec![fit.k[(0, 0)], fit.k[(0, 1)]], vec![fit.k[(1, 0)], fit.k[(1, 1)]]])?;
     let x_bar = macro_model::spectrum::equilibrium(&k)?.x_bar;
@@ -164,6 +174,14 @@ fn lyapunov_part(base: &RunData, fit: &ConstantFit, findings: &mut MacroFindings
     )?;
     let tol = micro.report.tolerance;
     findings.micro_v_rise = Some(if tol > 0.0 { micro.report.max_increase / tol } else { f64::INFINITY });
+    let (kt_t, kt_v) = measured_k_v(obs, &solution.trajectory.x[0], &target)?;
+    let kt_initial = kt_v.first().copied().unwrap_or(0.0);
+    let kt_rise = kt_v.iter().scan(f64::INFINITY, |low, &v| {
+        *low = low.min(v);
+        Some(v - *low)
+    });
+    let kt_rise = kt_rise.fold(0.0, f64::max);
+    findings.kt_v_rise = Some(if kt_initial > 0.0 { kt_rise / kt_initial } else { kt_rise });
     let a = &base.scenario.arena;
     let x_s = a.cache_outer_radius / (a.cache_outer_radius + a.harvest_outer_radius);
     let appendix = Target::new(vec![1.0 - x_s, x_s])?;
@@ -173,6 +191,12 @@ fn lyapunov_part(base: &RunData, fit: &ConstantFit, findings: &mut MacroFindings
             t: base.t.clone(),
             v: MeanSd { mean: series.v.clone(), sd: None },
             colour: Some(Rgb::BLACK),
+        },
+        VTrace {
+            label: "macro, dx/dt = K(t) x (Eq. 5 rates, ±25 steps), x̄ = fitted equilibrium".into(),
+            t: kt_t,
+            v: MeanSd { mean: kt_v, sd: None },
+            colour: Some(Rgb::GREY),
         },
         VTrace {
             label: "micro, each repeat (mean ± sd), x̄ = fitted equilibrium".into(),
@@ -191,10 +215,12 @@ fn lyapunov_part(base: &RunData, fit: &ConstantFit, findings: &mut MacroFindings
         id: "lyapunov".into(),
         caption: format!(
             "forager: V(t) of Eq. (8) for the baseline run. Macro (black): largest rise {:.2e} of V(0) = {:.3}. \
+             Macro with the measured K(t) (grey): largest rise {:.2e} of V(0). \
              Micro (blue, red): V of each repeat's fractions, mean ± sd; the smoothed V of the mean fractions \
              rose by {:.2e} at most against a noise tolerance of {:.2e}. x̄ fitted: x_s = {:.3}; Appendix A: x_s = {:.3}",
             findings.m2_fitted_v_rise.unwrap_or(f64::NAN),
             r.initial,
+            findings.kt_v_rise.unwrap_or(f64::NAN),
             micro.report.max_increase,
             tol,
             x_bar[1],
@@ -202,6 +228,79 @@ fn lyapunov_part(base: &RunData, fit: &ConstantFit, findings: &mut MacroFindings
         ),
         svg: lyapunov("baseline", &traces)?,
     })
+}
+
+/// Half-width, in steps, of the Eq. (5) window for K(t) (calibrate's default).
+const KT_HALF_WIDTH: usize = 25;
+
+/// V along dx/dt = K(t) x, K(t) the Eq. (5) rates of the run over a moving
+/// window, constant over each step and taken one Euler step at a time (as
+/// `forager macro --rates-timeseries --rate-column window`).
+fn measured_k_v(obs: &Observations, x0: &[f64], target: &Target) -> Result<(Vec<f64>, Vec<f64>)> {
+    let graph = TaskGraph::complete(2);
+    let series = rate_series(obs, &graph, KT_HALF_WIDTH, &Bootstrap { replicates: 0, seed: 1 })?;
+    let ks = series
+        .windowed
+        .iter()
+        .map(|row| {
+            let mut k = [[0.0; 2]; 2];
+            for (e, &(i, j)) in series.edges.iter().enumerate() {
+                // An undefined rate (nobody in task i) is 0, as in --rates-timeseries.
+                let r = row[e].value.unwrap_or(0.0);
+                k[j][i] += r;
+                k[i][i] -= r;
+            }
+            RateMatrix::from_k_rows(&[k[0].to_vec(), k[1].to_vec()])
+        })
+        .collect::<std::result::Result<Vec<_>, _>>()?;
+    let starts = (0..ks.len()).map(|s| s as f64).collect();
+    let schedule = PiecewiseConstant::new(starts, ks)?;
+    let sol =
+        Stepper::new(1.0, StepMethod::Euler)?.integrate(&schedule, x0, 0.0, series.windowed.len() as f64)?;
+    let mut monitor = LyapunovMonitor::new(target.clone(), MonitorOptions::new(0.0, 1e-6)?);
+    let vs = sol
+        .trajectory
+        .t
+        .iter()
+        .zip(&sol.trajectory.x)
+        .map(|(t, x)| monitor.observe(*t, x))
+        .collect::<std::result::Result<Vec<_>, _>>()?;
+    Ok((sol.trajectory.t.clone(), vs))
+}
+
+/// Eq. (14) on random draws: K strongly connected, x and x̄ uniform on the
+/// simplex (x̄ not K's equilibrium), M = 3..6, `cases` each.
+fn eq14_draws(findings: &mut MacroFindings, cases: usize) -> Result<()> {
+    let (mut printed, mut misses, mut n) = (0, 0, 0);
+    for m in 3..=6 {
+        let mut rng = agent_sim::repeat_rng(SURVEY_SEED, 200 + m as u32);
+        for _ in 0..cases {
+            let k = random_rate_matrix(m, Family::StronglyConnected, &mut rng)?;
+            let x = random_distribution(m, &mut rng);
+            let target = Target::new(random_distribution(m, &mut rng))?;
+            // Negative beyond rounding: relative to the size of the terms'
+            // factors, the bracket's x_i/x̄_i times k_ij |x_i - x̄_i|.
+            let xb = target.x_bar();
+            let scale: f64 = eq14_terms(&k, &x, &target)
+                .iter()
+                .map(|t| {
+                    k.rate(t.from, t.to) * (x[t.from] - xb[t.from]).abs() * (1.0 + x[t.from] / xb[t.from])
+                })
+                .sum();
+            let sum: f64 = eq14_terms(&k, &x, &target).iter().map(|t| t.value).sum();
+            if sum >= -1e-9 * scale {
+                printed += 1;
+            }
+            let all_negative = eq14_two_group_terms(&k, &x, &target).iter().all(|t| t.value <= 0.0);
+            if all_negative && dv_dt_macro(&k, &x, &target) > 0.0 {
+                misses += 1;
+            }
+            n += 1;
+        }
+    }
+    findings.eq14_printed_not_negative = Some((printed, n));
+    findings.eq14_two_group_misses = Some((misses, n));
+    Ok(())
 }
 
 /// Seed of the Section III surveys (one stream per family and M).
@@ -230,7 +329,7 @@ fn surveys(findings: &mut MacroFindings) -> Result<()> {
     findings.m3_survey = Some((rose, n));
     findings.m3_eq10_terms = Some((terms, n));
     findings.m3_reversible_survey = Some((rev, n));
-    Ok(())
+    eq14_draws(findings, 100)
 }
 
 fn micro_macro_figure(base: &RunData, obs: &Observations, k: &ConstantFit) -> Result<FigureOut> {
