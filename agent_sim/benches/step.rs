@@ -5,14 +5,7 @@ use agent_sim::{CheckedScenario, Scenario, Stepper, SwarmState};
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
 
 fn scenario(n: u64) -> CheckedScenario {
-    let mut s = Scenario::default();
-    s.swarm.robots = n;
-    s.swarm.objects = n;
-    let k = (n as f64 / 50.0).sqrt();
-    s.arena.nest_radius *= k;
-    s.arena.cache_outer_radius *= k;
-    s.arena.harvest_outer_radius *= k;
-    s.check().unwrap()
+    Scenario::default().density_preserving(n).check().unwrap()
 }
 
 fn step(c: &mut Criterion) {

@@ -373,6 +373,20 @@ fn count(field: &str, v: u64, lo: u64, hi: u64) -> Result<u64, ConfigError> {
 }
 
 impl Scenario {
+    /// This scenario with `robots` robots and as many food items, every
+    /// arena radius grown by sqrt(robots / 50), so that the area per robot,
+    /// and with it what each robot's camera sees, stays the paper's (the
+    /// density-preserving scaling of `forager bench`).
+    pub fn density_preserving(mut self, robots: u64) -> Self {
+        let k = (robots as f64 / 50.0).sqrt();
+        self.swarm.robots = robots;
+        self.swarm.objects = robots;
+        self.arena.nest_radius *= k;
+        self.arena.cache_outer_radius *= k;
+        self.arena.harvest_outer_radius *= k;
+        self
+    }
+
     /// Validates every field and the cross-field rules.
     ///
     /// Besides each field's range, three budgets stop a typo from exhausting
@@ -535,6 +549,16 @@ mod tests {
 
     fn field_of(s: Scenario) -> String {
         s.check().expect_err("should be rejected").field
+    }
+
+    #[test]
+    fn density_preserving_keeps_the_area_per_robot() {
+        // 200 robots = 4 x 50: every radius doubles, so the area 4x.
+        let s = Scenario::default().density_preserving(200);
+        assert_eq!((s.swarm.robots, s.swarm.objects), (200, 200));
+        let a = &s.arena;
+        assert_eq!((a.nest_radius, a.cache_outer_radius, a.harvest_outer_radius), (2.0, 6.0, 10.0));
+        assert_eq!(Scenario::default().density_preserving(50).arena, Scenario::default().arena);
     }
 
     #[test]

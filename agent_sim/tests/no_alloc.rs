@@ -67,14 +67,7 @@ fn a_warm_step_allocates_nothing() {
     // The counter works: a Vec allocates.
     assert!(allocations(|| drop(std::hint::black_box(vec![1u8; 16]))) >= 1);
     for (name, robots) in [("baseline", 50), ("kidnap-1000", 50), ("baseline", 1000)] {
-        let mut s = presets::get(name).unwrap().scenario;
-        s.swarm.robots = robots;
-        s.swarm.objects = robots;
-        let k = (robots as f64 / 50.0).sqrt();
-        s.arena.nest_radius *= k;
-        s.arena.cache_outer_radius *= k;
-        s.arena.harvest_outer_radius *= k;
-        let p = s.check().unwrap();
+        let p = presets::get(name).unwrap().scenario.density_preserving(robots).check().unwrap();
         // The kidnap preset's event (step 1000) falls inside the counted steps.
         let n = steps_allocate(&p, 900, 300);
         assert_eq!(n, 0, "{name} with {robots} robots: {n} allocations in 300 warm steps");

@@ -111,15 +111,12 @@ pub struct Eq10Term {
 /// terms can be positive).
 pub fn eq10_terms(k: &RateMatrix, x: &[f64], target: &Target) -> Vec<Eq10Term> {
     let xb = target.x_bar();
-    k.graph()
-        .edges()
-        .into_iter()
-        .map(|(i, j)| Eq10Term {
-            from: i,
-            to: j,
-            value: (x[j] / xb[j] - x[i] / xb[i]) * k.rate(i, j) * (x[i] - xb[i]),
-        })
-        .collect()
+    edge_terms(k, |i, j| (x[j] / xb[j] - x[i] / xb[i]) * k.rate(i, j) * (x[i] - xb[i]))
+}
+
+/// `value(i, j)` for every edge of K's graph, in the graph's order.
+fn edge_terms(k: &RateMatrix, value: impl Fn(usize, usize) -> f64) -> Vec<Eq10Term> {
+    k.graph().edges().into_iter().map(|(i, j)| Eq10Term { from: i, to: j, value: value(i, j) }).collect()
 }
 
 /// The terms of Eq 14 as printed, per edge $(i, j)$:
@@ -132,15 +129,11 @@ pub fn eq10_terms(k: &RateMatrix, x: &[f64], target: &Target) -> Vec<Eq10Term> {
 pub fn eq14_terms(k: &RateMatrix, x: &[f64], target: &Target) -> Vec<Eq10Term> {
     let xb = target.x_bar();
     let (sum_x, sum_xb): (f64, f64) = (x.iter().sum(), xb.iter().sum());
-    k.graph()
-        .edges()
-        .into_iter()
-        .map(|(i, j)| {
-            let (rest, rest_bar) = (1.0 - (sum_x - x[i]), 1.0 - (sum_xb - xb[i]));
-            let ratio = if rest_bar == 0.0 { 0.0 } else { rest / rest_bar };
-            Eq10Term { from: i, to: j, value: (ratio - x[i] / xb[i]) * k.rate(i, j) * (x[i] - xb[i]) }
-        })
-        .collect()
+    edge_terms(k, |i, j| {
+        let (rest, rest_bar) = (1.0 - (sum_x - x[i]), 1.0 - (sum_xb - xb[i]));
+        let ratio = if rest_bar == 0.0 { 0.0 } else { rest / rest_bar };
+        (ratio - x[i] / xb[i]) * k.rate(i, j) * (x[i] - xb[i])
+    })
 }
 
 /// Eq 14 read as the text around it explains it, "task assignment is
@@ -153,15 +146,7 @@ pub fn eq14_terms(k: &RateMatrix, x: &[f64], target: &Target) -> Vec<Eq10Term> {
 /// about V (the claims tests show V rising while every term is negative).
 pub fn eq14_two_group_terms(k: &RateMatrix, x: &[f64], target: &Target) -> Vec<Eq10Term> {
     let xb = target.x_bar();
-    k.graph()
-        .edges()
-        .into_iter()
-        .map(|(i, j)| Eq10Term {
-            from: i,
-            to: j,
-            value: ((1.0 - x[i]) / (1.0 - xb[i]) - x[i] / xb[i]) * k.rate(i, j) * (x[i] - xb[i]),
-        })
-        .collect()
+    edge_terms(k, |i, j| ((1.0 - x[i]) / (1.0 - xb[i]) - x[i] / xb[i]) * k.rate(i, j) * (x[i] - xb[i]))
 }
 
 /// forager's identity for $\dot V$ when $\bar x$ is stationary for K

@@ -53,16 +53,13 @@ pub fn peak_rss_bytes() -> Option<u64> {
 
 fn scenario(args: &Args) -> Scenario {
     let mut s = Scenario { name: "bench".into(), ..Scenario::default() };
+    if args.density_preserving {
+        s = s.density_preserving(args.robots);
+    }
     s.swarm.robots = args.robots;
     s.swarm.objects = args.robots;
     s.run.steps = args.steps;
     s.run.repeats = 1;
-    if args.density_preserving {
-        let k = (args.robots as f64 / 50.0).sqrt();
-        s.arena.nest_radius *= k;
-        s.arena.cache_outer_radius *= k;
-        s.arena.harvest_outer_radius *= k;
-    }
     s
 }
 
