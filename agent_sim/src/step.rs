@@ -224,11 +224,17 @@ impl Stepper {
         let s = params.scenario();
         let c = Consts::new(params);
         let (half, cell) = params.grid_layout();
+        // Items are only ever asked for within the camera's range (closest
+        // item, demand d), never within IR range: half the camera range
+        // makes those queries read 5 rows of cells instead of 7, and the
+        // 3x3 block of `Grid::nearest` catch more hits (bench --paper: -5 %).
+        // Never finer than the robot grid, so validation's cell budget holds.
+        let item_cell = cell.max(0.5 * s.swarm.camera_range);
         Self {
             consts: c,
             robots_grid: Grid::new(half, cell),
-            harvest_items: Grid::new(half, cell),
-            cache_items: Grid::new(half, cell),
+            harvest_items: Grid::new(half, item_cell),
+            cache_items: Grid::new(half, item_cell),
             plans: vec![Plan::default(); s.swarm.robots as usize],
             plans_in_cell_order: Vec::new(),
             // At most one change per robot per step: never grows.
