@@ -623,9 +623,13 @@ impl View<'_> {
                 return;
             }
             let sin_b = (-dx * sin_h + dy * cos_h) / dist;
-            let k = SENSOR_BOUNDARY_SINES.iter().take_while(|&&s| sin_b > s).count();
+            // The boundaries ascend, so the sensor is the number of them
+            // below sin b: counted without branches (the early-exit loop
+            // mispredicted; perf), the same k.
+            let k: usize = SENSOR_BOUNDARY_SINES.iter().map(|&s| usize::from(sin_b > s)).sum();
             let a = 1.0 - gap / c.ir_range;
-            sensors[k] = sensors[k].max(a);
+            let slot = &mut sensors[k.min(7)];
+            *slot = slot.max(a);
         };
         let mut any = false;
         self.robots.for_each_within(x, y, c.ir_reach, |j, dx, dy, d2| {
