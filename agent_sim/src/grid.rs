@@ -124,64 +124,70 @@ impl Grid {
         }
     }
 
-    /// The closest point within `radius` of (x, y) accepted by `keep`, as
-    /// (id, dx, dy, dist). Ties go to the smaller id, so the answer does not
-    /// depend on the order in which cells are read.
+    /// The closest point within `radius` of (x, y), as (id, dx, dy, dist).
+    /// Ties go to the smaller id, so the answer does not depend on the order
+    /// in which cells are read.
     ///
     /// Reads the 3x3 block of cells around (x, y) first: every point outside
     /// it lies at least one cell plus the distance to the own cell's edge
     /// away, so a hit closer than that is final. Only otherwise does it read
     /// the whole square of side 2 `radius` (row by row, each row one
     /// contiguous run of the cell-ordered arrays).
-    pub fn nearest(
-        &self,
-        x: f64,
-        y: f64,
-        radius: f64,
-        mut keep: impl FnMut(u32) -> bool,
-    ) -> Option<(u32, f64, f64, f64)> {
+    pub fn nearest(&self, x: f64, y: f64, radius: f64) -> Option<(u32, f64, f64, f64)> {
         let r2 = radius * radius;
-        let mut best: Option<(u32, f64, f64, f64)> = None;
-        let mut scan =
-            |x0: usize, x1: usize, y0: usize, y1: usize, best: &mut Option<(u32, f64, f64, f64)>| {
-                for gy in y0..=y1 {
-                    let row = gy * self.dim;
-                    let (a, b) = (self.start[row + x0] as usize, self.start[row + x1 + 1] as usize);
-                    for k in a..b {
-                        let dx = self.xs[k] - x;
-                        let dy = self.ys[k] - y;
-                        let d2 = dx * dx + dy * dy;
-                        if d2 > r2 {
-                            continue;
-                        }
-                        let id = self.ids[k];
-                        let better = match *best {
-                            None => true,
-                            Some((bid, _, _, bd2)) => d2 < bd2 || (d2 == bd2 && id < bid),
-                        };
-                        if better && keep(id) {
-                            *best = Some((id, dx, dy, d2));
-                        }
-                    }
-                }
-            };
+        // (d2, id, slot) of the best so far; starting at (r2, MAX) admits
+        // exactly the points within `radius` (ids are below u32::MAX).
+        let mut best = (r2, u32::MAX, usize::MAX);
         let (cx, cy) = (self.coord(x), self.coord(y));
         let last = self.dim - 1;
-        scan(cx.saturating_sub(1), (cx + 1).min(last), cy.saturating_sub(1), (cy + 1).min(last), &mut best);
+        let block = (cx.saturating_sub(1), (cx + 1).min(last), cy.saturating_sub(1), (cy + 1).min(last));
+        self.scan_nearest(x, y, block, &mut best);
         // Distance from (x, y) to the edge of its own cell (0 if outside it).
         let fx = x + self.half_extent - cx as f64 * self.cell;
         let fy = y + self.half_extent - cy as f64 * self.cell;
         let margin = fx.min(self.cell - fx).min(fy).min(self.cell - fy).max(0.0);
         let sure = self.cell + margin;
         let sure2 = sure * sure;
-        let done = r2 <= sure2 || best.is_some_and(|(_, _, _, d2)| d2 <= sure2);
-        if !done {
-            best = None;
-            let (x0, x1) = (self.coord(x - radius), self.coord(x + radius));
-            let (y0, y1) = (self.coord(y - radius), self.coord(y + radius));
-            scan(x0, x1, y0, y1, &mut best);
+        let found = best.2 != usize::MAX;
+        if !(r2 <= sure2 || (found && best.0 <= sure2)) {
+            // The block's best stays a candidate; re-reading its points
+            // cannot replace it by an equal one.
+            let square = (
+                self.coord(x - radius),
+                self.coord(x + radius),
+                self.coord(y - radius),
+                self.coord(y + radius),
+            );
+            self.scan_nearest(x, y, square, &mut best);
         }
-        best.map(|(id, dx, dy, d2)| (id, dx, dy, d2.sqrt()))
+        (best.2 != usize::MAX).then(|| {
+            let k = best.2;
+            (self.ids[k], self.xs[k] - x, self.ys[k] - y, best.0.sqrt())
+        })
+    }
+
+    /// Offers every point of the cells (x0..=x1, y0..=y1) to `best`.
+    #[inline(always)]
+    fn scan_nearest(
+        &self,
+        x: f64,
+        y: f64,
+        (x0, x1, y0, y1): (usize, usize, usize, usize),
+        best: &mut (f64, u32, usize),
+    ) {
+        for gy in y0..=y1 {
+            let row = gy * self.dim;
+            let (a, b) = (self.start[row + x0] as usize, self.start[row + x1 + 1] as usize);
+            for k in a..b {
+                let dx = self.xs[k] - x;
+                let dy = self.ys[k] - y;
+                let d2 = dx * dx + dy * dy;
+                let id = self.ids[k];
+                if d2 < best.0 || (d2 == best.0 && id < best.1) {
+                    *best = (d2, id, k);
+                }
+            }
+        }
     }
 }
 
@@ -220,17 +226,26 @@ mod tests {
                 let db = (points[b as usize].0 - qx).powi(2) + (points[b as usize].1 - qy).powi(2);
                 da.partial_cmp(&db).unwrap().then(a.cmp(&b))
             });
-            prop_assert_eq!(g.nearest(qx, qy, radius, |_| true).map(|b| b.0), best);
+            prop_assert_eq!(g.nearest(qx, qy, radius).map(|b| b.0), best);
         }
     }
 
     #[test]
-    fn nearest_respects_the_filter() {
-        let g = build(&[(0.0, 0.0), (1.0, 0.0), (2.0, 0.0)], 1.0);
-        assert_eq!(g.nearest(0.1, 0.0, 5.0, |_| true).map(|b| b.0), Some(0));
-        assert_eq!(g.nearest(0.1, 0.0, 5.0, |id| id != 0).map(|b| b.0), Some(1));
-        assert_eq!(g.nearest(0.1, 0.0, 0.5, |id| id != 0), None);
-        let (_, dx, dy, d) = g.nearest(0.1, 0.0, 5.0, |id| id == 2).unwrap();
-        assert!((dx - 1.9).abs() < 1e-12 && dy == 0.0 && (d - 1.9).abs() < 1e-12);
+    fn nearest_by_hand() {
+        let g = build(&[(0.0, 0.0), (1.0, 0.0), (2.0, 0.0), (-1.0, 0.0)], 1.0);
+        assert_eq!(g.nearest(0.1, 0.0, 5.0).map(|b| b.0), Some(0));
+        let (id, dx, dy, d) = g.nearest(0.0, 0.5, 5.0).unwrap();
+        assert_eq!(id, 0);
+        assert!(dx == 0.0 && dy == -0.5 && d == 0.5);
+        // A tie: id 1 at (-1, 0) is read first (lower cell), id 0 at (1, 0)
+        // is as far and wins as the smaller id.
+        let g = build(&[(1.0, 0.0), (-1.0, 0.0), (3.0, 0.0)], 1.0);
+        assert_eq!(g.nearest(0.0, 0.0, 5.0).map(|b| b.0), Some(0));
+        // Exactly at the radius counts; beyond it does not.
+        assert_eq!(g.nearest(2.0, 0.0, 1.0).map(|b| b.0), Some(0));
+        assert_eq!(g.nearest(2.0, 0.0, 0.99), None);
+        // Far outside the 3x3 block (cell 1, radius 5): found by the full scan.
+        let (_, dx, dy, d) = g.nearest(-4.5, 0.0, 5.0).unwrap();
+        assert!((dx - 3.5).abs() < 1e-12 && dy == 0.0 && (d - 3.5).abs() < 1e-12);
     }
 }

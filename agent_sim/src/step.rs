@@ -478,7 +478,7 @@ impl View<'_> {
             }
             (Task::HARVESTING, false) => {
                 if zone == Zone::Harvest {
-                    match self.harvest_items.nearest(x, y, c.camera, |_| true) {
+                    match self.harvest_items.nearest(x, y, c.camera) {
                         Some((item, dx, dy, d)) => {
                             if d <= c.radius {
                                 let drop_radius = match c.drop_rule {
@@ -520,7 +520,7 @@ impl View<'_> {
                 } else if zone == Zone::Harvest {
                     (self.sense_bearing(inward(), &mut rng), f64::INFINITY, false)
                 } else {
-                    match self.cache_items.nearest(x, y, c.camera, |_| true) {
+                    match self.cache_items.nearest(x, y, c.camera) {
                         Some((item, dx, dy, d)) => {
                             if d <= c.radius {
                                 let mut plan = stay(Action::Grip { item, drop_radius: c.cache });
