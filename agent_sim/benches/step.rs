@@ -1,5 +1,7 @@
 //! One step of the simulation at N = 50, 10^3, 10^4, 10^5 robots (and as
-//! many items), density-preserving (radii grow with sqrt(N/50)).
+//! many items), density-preserving (radii grow with sqrt(N/50)); every
+//! preset once on one thread; and the paper's whole set (every preset, 20
+//! repeats, 2000 steps) on all cores, as `forager bench --paper` runs it.
 
 use agent_sim::{CheckedScenario, Scenario, Stepper, SwarmState};
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
@@ -29,7 +31,8 @@ fn step(c: &mut Criterion) {
 }
 
 fn paper_set(c: &mut Criterion) {
-    // The reproduce preset set, one repeat each (x20 for the paper's set).
+    // The reproduce preset set, one repeat each (x20 for the paper's set),
+    // on one thread.
     let all: Vec<CheckedScenario> =
         agent_sim::presets::all().into_iter().map(|p| p.scenario.check().unwrap()).collect();
     let mut g = c.benchmark_group("presets");
@@ -40,6 +43,22 @@ fn paper_set(c: &mut Criterion) {
                 let mut rec = agent_sim::Recorder::default();
                 agent_sim::run_repeat(p, 0, &mut rec);
             }
+        })
+    });
+    // The paper's whole set as `forager bench --paper` runs it: every
+    // (preset, repeat) pair one rayon task, on the global pool (all cores).
+    let jobs: Vec<(usize, u32)> = all
+        .iter()
+        .enumerate()
+        .flat_map(|(k, p)| (0..p.scenario().run.repeats).map(move |r| (k, r)))
+        .collect();
+    g.bench_function("paper_set_all_repeats", |b| {
+        b.iter(|| {
+            use rayon::prelude::*;
+            jobs.par_iter().with_max_len(1).for_each(|&(k, r)| {
+                let mut rec = agent_sim::Recorder::default();
+                agent_sim::run_repeat(&all[k], r, &mut rec);
+            })
         })
     });
     g.finish();
