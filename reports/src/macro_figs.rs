@@ -11,6 +11,8 @@ use serde::{Deserialize, Serialize};
 
 /// Legend text of the macro trajectory.
 pub const MACRO_LABEL: &str = "macro: dx/dt = K x, fitted K (Eq. 2)";
+/// Legend text of the macro curve with the measured K(t).
+pub const MACRO_MEASURED_LABEL: &str = "macro: dx/dt = K(t) x, K(t) = Eq. (5) rates of the run";
 /// Legend text of the fitted equilibrium line.
 pub const FITTED_EQ_LABEL: &str = "fitted equilibrium (K x = 0) (dotted)";
 
@@ -23,6 +25,10 @@ pub struct TaskFraction {
     pub micro: MeanSd,
     /// Macro x_i(t) on [`MicroMacro::macro_t`].
     pub macro_x: Vec<f64>,
+    /// Macro x_i(t) with the rates the micro run showed, K(t), on
+    /// [`MicroMacro::t`] (grey), if computed.
+    #[serde(default)]
+    pub macro_measured: Option<Vec<f64>>,
     /// Appendix A fraction (dashed), if it applies.
     pub appendix_a: Option<f64>,
     /// Equilibrium of the fitted K (dotted), if known.
@@ -81,6 +87,9 @@ pub fn micro_vs_macro_spec(data: &MicroMacro) -> Result<Figure> {
                 .with_opt_sd(task.micro.sd.clone())
                 .colour(colour),
             );
+            if let Some(x) = &task.macro_measured {
+                p.series.push(Series::new(MACRO_MEASURED_LABEL, data.t.clone(), x.clone()).colour(Rgb::GREY));
+            }
             p.series.push(
                 Series::new(MACRO_LABEL, data.macro_t.clone(), task.macro_x.clone()).colour(Rgb::BLACK),
             );

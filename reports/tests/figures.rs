@@ -140,6 +140,7 @@ fn micro_vs_macro_draws_micro_macro_and_both_references() {
                 name: "harvesting".into(),
                 micro: base.fraction_harvesting.clone(),
                 macro_x: xs.iter().map(|x| 1.0 - x).collect(),
+                macro_measured: None,
                 appendix_a: Some(0.625),
                 fitted_equilibrium: Some(0.63),
             },
@@ -147,6 +148,7 @@ fn micro_vs_macro_draws_micro_macro_and_both_references() {
                 name: "storing".into(),
                 micro: base.fraction_storing.clone(),
                 macro_x: xs,
+                macro_measured: None,
                 appendix_a: Some(0.375),
                 fitted_equilibrium: None,
             },
@@ -159,6 +161,20 @@ fn micro_vs_macro_draws_micro_macro_and_both_references() {
     assert_eq!(spec.panels[1].series[0].colour, Some(Rgb::STORING));
     assert_eq!(spec.panels[0].refs.len(), 2);
     assert_eq!(spec.panels[1].refs.len(), 1);
+    assert_eq!(spec.panels[0].series.len(), 2, "no measured K(t) line unless given");
+    // With the measured K(t) trajectory: a grey line on the micro time axis.
+    let mut with = data.clone();
+    let n = with.t.len();
+    with.tasks[1].macro_measured = Some(vec![0.3; n]);
+    let spec = reports::macro_figs::micro_vs_macro_spec(&with).unwrap();
+    check_figure(&micro_vs_macro(&with).unwrap(), &spec);
+    let grey = &spec.panels[1].series[1];
+    assert_eq!(
+        (grey.label.as_str(), grey.colour),
+        (reports::macro_figs::MACRO_MEASURED_LABEL, Some(Rgb::GREY))
+    );
+    assert_eq!(grey.t.len(), n);
+    assert_eq!(spec.panels[0].series.len(), 2);
 }
 
 #[test]

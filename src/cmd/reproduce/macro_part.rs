@@ -102,7 +102,14 @@ fn baseline_part(base: &RunData, out: &mut MacroOut) {
             return;
         }
     };
-    match micro_macro_figure(base, &obs, &k) {
+    let measured = match measured_k(&obs) {
+        Ok(m) => Some(m),
+        Err(e) => {
+            out.findings.notes.push(format!("the measured K(t) failed: {e:#}"));
+            None
+        }
+    };
+    match micro_macro_figure(base, &obs, &k, measured.as_ref()) {
         Ok(f) => out.figures.push(f),
         Err(e) => out.skipped.push(format!("micro-vs-macro: {e:#}")),
     }
@@ -110,7 +117,7 @@ fn baseline_part(base: &RunData, out: &mut MacroOut) {
         Ok(r) => out.findings.eq5_rate_ratio = r,
         Err(e) => out.findings.notes.push(format!("Eq. (5) estimate failed: {e:#}")),
     }
-    match lyapunov_part(base, &obs, &k, &mut out.findings) {
+    match lyapunov_part(base, &k, measured.as_ref(), &mut out.findings) {
         Ok(f) => out.figures.push(f),
         Err(e) => {
             out.skipped.push(format!("lyapunov: {e:#}"));
@@ -144,8 +151,8 @@ fn micro_v(per_repeat: &[Vec<[f64; 2]>], target: &Target) -> MeanSd {
 /// on the baseline's mean fractions, and V(t) of both on a log axis.
 fn lyapunov_part(
     base: &RunData,
-    obs: &Observations,
     fit: &ConstantFit,
+    measured: Option<&Trajectory>,
     findings: &mut MacroFindings,
 ) -> Result<FigureOut> {
     let k =
@@ -174,14 +181,19 @@ fn lyapunov_part(
     )?;
     let tol = micro.report.tolerance;
     findings.micro_v_rise = Some(if tol > 0.0 { micro.report.max_increase / tol } else { f64::INFINITY });
-    let (kt_t, kt_v) = measured_k_v(obs, &solution.trajectory.x[0], &target)?;
+    let (kt_t, kt_v) = match measured {
+        Some(m) => (m.t.clone(), v_along(m, &target)?),
+        None => (Vec::new(), Vec::new()),
+    };
     let kt_initial = kt_v.first().copied().unwrap_or(0.0);
     let kt_rise = kt_v.iter().scan(f64::INFINITY, |low, &v| {
         *low = low.min(v);
         Some(v - *low)
     });
     let kt_rise = kt_rise.fold(0.0, f64::max);
-    findings.kt_v_rise = Some(if kt_initial > 0.0 { kt_rise / kt_initial } else { kt_rise });
+    if measured.is_some() {
+        findings.kt_v_rise = Some(if kt_initial > 0.0 { kt_rise / kt_initial } else { kt_rise });
+    }
     let a = &base.scenario.arena;
     let x_s = a.cache_outer_radius / (a.cache_outer_radius + a.harvest_outer_radius);
     let appendix = Target::new(vec![1.0 - x_s, x_s])?;
@@ -233,10 +245,10 @@ fn lyapunov_part(
 /// Half-width, in steps, of the Eq. (5) window for K(t) (calibrate's default).
 const KT_HALF_WIDTH: usize = 25;
 
-/// V along dx/dt = K(t) x, K(t) the Eq. (5) rates of the run over a moving
-/// window, constant over each step and taken one Euler step at a time (as
-/// `forager macro --rates-timeseries --rate-column window`).
-fn measured_k_v(obs: &Observations, x0: &[f64], target: &Target) -> Result<(Vec<f64>, Vec<f64>)> {
+/// dx/dt = K(t) x from the micro start, K(t) the Eq. (5) rates of the run
+/// over a moving window, constant over each step and taken one Euler step
+/// at a time (as `forager macro --rates-timeseries --rate-column window`).
+fn measured_k(obs: &Observations) -> Result<Trajectory> {
     let graph = TaskGraph::complete(2);
     let series = rate_series(obs, &graph, KT_HALF_WIDTH, &Bootstrap { replicates: 0, seed: 1 })?;
     let ks = series
@@ -255,17 +267,17 @@ fn measured_k_v(obs: &Observations, x0: &[f64], target: &Target) -> Result<(Vec<
         .collect::<std::result::Result<Vec<_>, _>>()?;
     let starts = (0..ks.len()).map(|s| s as f64).collect();
     let schedule = PiecewiseConstant::new(starts, ks)?;
+    let x0: Vec<f64> = (0..2).map(|i| obs.mean_fraction(0, i)).collect();
     let sol =
-        Stepper::new(1.0, StepMethod::Euler)?.integrate(&schedule, x0, 0.0, series.windowed.len() as f64)?;
+        Stepper::new(1.0, StepMethod::Euler)?.integrate(&schedule, &x0, 0.0, series.windowed.len() as f64)?;
+    Ok(sol.trajectory)
+}
+
+/// V (Eq. 8) along a trajectory against `target`.
+fn v_along(trajectory: &Trajectory, target: &Target) -> Result<Vec<f64>> {
     let mut monitor = LyapunovMonitor::new(target.clone(), MonitorOptions::new(0.0, 1e-6)?);
-    let vs = sol
-        .trajectory
-        .t
-        .iter()
-        .zip(&sol.trajectory.x)
-        .map(|(t, x)| monitor.observe(*t, x))
-        .collect::<std::result::Result<Vec<_>, _>>()?;
-    Ok((sol.trajectory.t.clone(), vs))
+    let vs = trajectory.t.iter().zip(&trajectory.x).map(|(t, x)| monitor.observe(*t, x));
+    Ok(vs.collect::<std::result::Result<Vec<_>, _>>()?)
 }
 
 /// Eq. (14) on random draws: K strongly connected, x and x̄ uniform on the
@@ -332,7 +344,12 @@ fn surveys(findings: &mut MacroFindings) -> Result<()> {
     eq14_draws(findings, 100)
 }
 
-fn micro_macro_figure(base: &RunData, obs: &Observations, k: &ConstantFit) -> Result<FigureOut> {
+fn micro_macro_figure(
+    base: &RunData,
+    obs: &Observations,
+    k: &ConstantFit,
+    measured: Option<&Trajectory>,
+) -> Result<FigureOut> {
     let (traj, rms) = macro_agreement(obs, k, TimeModel::Euler);
     let eq = calibration::equilibrium(&k.k)?;
     let tr = base.trace("baseline")?;
@@ -345,6 +362,7 @@ fn micro_macro_figure(base: &RunData, obs: &Observations, k: &ConstantFit) -> Re
             name: TASKS[i].into(),
             micro: MeanSd { mean: micro[i].mean.clone(), sd: micro[i].sd.clone() },
             macro_x: traj.iter().map(|x| x[i]).collect(),
+            macro_measured: measured.map(|m| m.x.iter().map(|x| x[i]).collect()),
             appendix_a: Some(appendix[i]),
             fitted_equilibrium: Some(eq[i]),
         })
@@ -355,7 +373,7 @@ fn micro_macro_figure(base: &RunData, obs: &Observations, k: &ConstantFit) -> Re
         caption: format!(
             "forager: micro mean (± sd) of the baseline run against dx/dt = K x (Eq. 2) with K fitted \
              to it (Euler steps, whole run): k_hs = {:.4}, k_sh = {:.4} per step, equilibrium x_s = {:.3}, \
-             RMS difference {:.4}",
+             RMS difference {:.4}. Grey: dx/dt = K(t) x with the run's own Eq. (5) rates over ±25 steps",
             k.k[(1, 0)],
             k.k[(0, 1)],
             eq[1],
