@@ -39,7 +39,9 @@ pub struct Args {
     /// a Slurm job array: `--shard $SLURM_ARRAY_TASK_ID/N`.
     #[arg(long, value_name = "K/N")]
     pub shard: Option<String>,
-    /// Worker threads (0 = one per core). Outputs are the same for any value.
+    /// Worker threads (0 = one per core), shared by the points and their
+    /// repeats (--resume runs the points one after another). Outputs are the
+    /// same for any value.
     #[arg(long, default_value_t = 0)]
     pub jobs: usize,
     /// Check the model's invariants after every step of every run (food and
@@ -242,12 +244,23 @@ pub fn exec(args: Args) -> Result<()> {
     let staged = Staged::new(&args.out)?;
     staged.subdir("points")?;
     let mut csv = csv_header(&meta.vary);
-    for &i in &mine {
-        let point = &meta.points[i];
-        let dir = staged.subdir(&format!("points/{}", point.dir))?;
-        let records = run_point(&args, &pool, &all[i], &dir)?;
-        csv.push_str(&csv_row(&meta.vary, point, &all[i], &records)?);
-    }
+    // Points run in parallel as well as their repeats (one rayon task each,
+    // nested): with few repeats per point, or more cores than repeats, no
+    // core idles while points wait. Each point's output depends only on its
+    // scenario, and the rows keep the points' order.
+    let rows: Vec<String> = pool.install(|| {
+        use rayon::prelude::*;
+        mine.par_iter()
+            .with_max_len(1)
+            .map(|&i| {
+                let point = &meta.points[i];
+                let dir = staged.subdir(&format!("points/{}", point.dir))?;
+                let records = run_point(&args, &pool, &all[i], &dir)?;
+                csv_row(&meta.vary, point, &all[i], &records)
+            })
+            .collect::<Result<_>>()
+    })?;
+    rows.iter().for_each(|row| csv.push_str(row));
     write_meta(staged.path(), &meta, &csv)?;
     staged.commit()?;
     Ok(())

@@ -39,6 +39,26 @@ const GRID: [&str; 8] = [
     "2",
 ];
 
+/// Points run in parallel with their repeats: two threads give the very
+/// files of one (wall time aside), one repeat per point included.
+#[test]
+fn a_sweep_is_the_same_on_one_thread_and_on_two() {
+    let dir = TempDir::new("sweep-jobs");
+    let out = |jobs: &str| {
+        let o_dir = dir.join(&format!("jobs{jobs}"));
+        let mut a = vec!["sweep"];
+        a.extend_from_slice(&GRID[..6]);
+        a.extend_from_slice(&["--repeats", "1", "--steps", "150", "--jobs", jobs, "--out", &o_dir]);
+        let o = run(&a);
+        assert!(o.status.success(), "{}", stderr(&o));
+        tree(&o_dir)
+    };
+    let (one, two) = (out("1"), out("2"));
+    assert_eq!(one.len(), two.len());
+    assert!(one.iter().any(|(name, _)| name.ends_with("timeseries.csv")));
+    assert_eq!(one, two);
+}
+
 #[test]
 fn merged_shards_equal_the_whole_sweep() {
     let dir = TempDir::new("sweep");
