@@ -190,15 +190,22 @@ pub fn exec(args: Args) -> Result<()> {
     let start = Instant::now();
     let bar = progress(plan.len() as u64 + 1);
     let pool = pool(args.jobs)?;
+    // Presets run in parallel as well as their repeats (nested rayon tasks),
+    // so a machine with more cores than repeats stays busy; each run depends
+    // only on its scenario.
+    bar.set_message("runs");
     let runs: Runs = pool.install(|| -> Result<Runs> {
-        let mut runs = Runs::new();
-        for params in &plan {
-            bar.set_message(params.scenario().name.clone());
-            let run = run_one(params, &staged)?;
-            runs.insert(run.name.clone(), run);
-            bar.inc(1);
-        }
-        Ok(runs)
+        use rayon::prelude::*;
+        let done: Vec<RunData> = plan
+            .par_iter()
+            .with_max_len(1)
+            .map(|params| {
+                let run = run_one(params, &staged)?;
+                bar.inc(1);
+                Ok(run)
+            })
+            .collect::<Result<_>>()?;
+        Ok(done.into_iter().map(|run| (run.name.clone(), run)).collect())
     })?;
     let report = pool.install(|| build_report(&runs, &bar))?;
     bar.inc(1);
