@@ -40,8 +40,7 @@ pub struct Args {
     #[arg(long, value_name = "K/N")]
     pub shard: Option<String>,
     /// Worker threads (0 = one per core), shared by the points and their
-    /// repeats (--resume runs the points one after another). Outputs are the
-    /// same for any value.
+    /// repeats. Outputs are the same for any value.
     #[arg(long, default_value_t = 0)]
     pub jobs: usize,
     /// Check the model's invariants after every step of every run (food and
@@ -309,34 +308,40 @@ fn resume(
 ) -> Result<()> {
     let out = &args.out;
     resume_folder(out)?;
-    let mut in_progress = false;
-    let (mut reused, mut ran) = (0, 0);
-    let mut csv = csv_header(&meta.vary);
-    for &i in mine {
-        let point = &meta.points[i];
-        let target = out.join("points").join(&point.dir);
-        let records = match complete_point(&target, &all[i]) {
-            Some(records) => {
-                reused += 1;
-                records
-            }
-            None => {
-                if !in_progress {
-                    // From here on the folder is a sweep in progress.
-                    for f in ["sweep.json", "sweep.csv"] {
-                        remove_if_present(&out.join(f))?;
-                    }
-                    in_progress = true;
-                }
-                let staged = Staged::nested(&target)?;
-                let records = run_point(args, pool, &all[i], staged.path())?;
-                staged.commit()?;
-                ran += 1;
-                records
-            }
-        };
-        csv.push_str(&csv_row(&meta.vary, point, &all[i], &records)?);
+    let target = |i: usize| out.join("points").join(&meta.points[i].dir);
+    // The finished points, read back; the others run, in parallel as in a
+    // fresh sweep, each staged and committed on its own.
+    let found: Vec<Option<Vec<RepeatRecord>>> =
+        mine.iter().map(|&i| complete_point(&target(i), &all[i])).collect();
+    let reused = found.iter().filter(|f| f.is_some()).count();
+    let ran = found.len() - reused;
+    if ran > 0 {
+        // From here on the folder is a sweep in progress.
+        for f in ["sweep.json", "sweep.csv"] {
+            remove_if_present(&out.join(f))?;
+        }
     }
+    let rows: Vec<String> = pool.install(|| {
+        use rayon::prelude::*;
+        mine.par_iter()
+            .zip(found.into_par_iter())
+            .with_max_len(1)
+            .map(|(&i, found)| {
+                let records = match found {
+                    Some(records) => records,
+                    None => {
+                        let staged = Staged::nested(&target(i))?;
+                        let records = run_point(args, pool, &all[i], staged.path())?;
+                        staged.commit()?;
+                        records
+                    }
+                };
+                csv_row(&meta.vary, &meta.points[i], &all[i], &records)
+            })
+            .collect::<Result<_>>()
+    })?;
+    let mut csv = csv_header(&meta.vary);
+    rows.iter().for_each(|row| csv.push_str(row));
     // Points of another grid or shard would make the folder a mix.
     let wanted: Vec<&str> = mine.iter().map(|&i| meta.points[i].dir.as_str()).collect();
     for entry in std::fs::read_dir(out.join("points"))? {
