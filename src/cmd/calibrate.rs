@@ -578,6 +578,7 @@ fn rates_document(args: &Args, dirs: &[SimDir], c: &Calibrated) -> Value {
             "rms_fraction_error": f.rms_fraction_error,
             "rms_fraction_error_transient": rms_until(obs, |s| DVector::from_vec(vec![f.trajectory[s].x_h, f.trajectory[s].x_s]), steady.first - 1),
             "rms_cache_error": f.rms_cache_error,
+            "start_state": f.trajectory.first(),
             "end_state": end,
             "solver": {"rates": f.rate_solver, "cache": f.cache_solver},
         })

@@ -38,7 +38,7 @@ const MAX_SAMPLES: usize = 10_000_000;
 /// Tasks are 0-based indices; for the foraging model 0 = harvesting,
 /// 1 = storing.
 #[derive(Debug, clap::Args)]
-#[command(group(clap::ArgGroup::new("model").required(true).args(["rates", "k", "from", "rates_timeseries"])))]
+#[command(group(clap::ArgGroup::new("model").required(true).args(["rates", "k", "from", "rates_timeseries", "feedback"])))]
 pub struct Args {
     /// Rate matrix K from `forager calibrate` (its rates.json; the "K" field,
     /// row-major, macro convention as for --k).
@@ -63,6 +63,13 @@ pub struct Args {
     /// --target or the fitted constant K's equilibrium.
     #[arg(long, value_name = "FILE.csv")]
     pub rates_timeseries: Option<PathBuf>,
+    /// A `forager calibrate` rates.json with a "feedback" block: run that
+    /// closed-loop feedback model (rates from the cache, the storing
+    /// fraction and the demand memory) from its start state (or --x0) for
+    /// --t-end steps [default: the file's steps]; V against --target or the
+    /// model's end state.
+    #[arg(long, value_name = "FILE.json")]
+    pub feedback: Option<PathBuf>,
     /// Which rates drive K(t) with --rates-timeseries: `window` (Eq 5 over
     /// the moving window), `step` (Eq 5 per step), `fitted` (the constant
     /// fit) or `feedback` (the feedback model at the micro observations)
@@ -82,7 +89,7 @@ pub struct Args {
         value_name = "a,b,...",
         allow_hyphen_values = true,
         conflicts_with = "from",
-        required_unless_present_any = ["from", "rates_timeseries"]
+        required_unless_present_any = ["from", "rates_timeseries", "feedback"]
     )]
     pub x0: Option<String>,
     /// Lyapunov target x_bar, one fraction per task, each > 0 (V divides by
@@ -97,7 +104,7 @@ pub struct Args {
         value_name = "T",
         allow_hyphen_values = true,
         conflicts_with = "from",
-        required_unless_present_any = ["from", "rates_timeseries"]
+        required_unless_present_any = ["from", "rates_timeseries", "feedback"]
     )]
     pub t_end: Option<f64>,
     /// Output time step [default: T / 1000].
@@ -148,6 +155,9 @@ pub fn exec(args: Args) -> Result<()> {
     }
     if args.rate_column.is_some() || args.time_model.is_some() {
         return Err(bad_input("--rate-column and --time-model: only with --rates-timeseries"));
+    }
+    if let Some(path) = &args.feedback {
+        return super::macro_feedback::exec(&args, path, tolerance);
     }
     match &args.from {
         Some(dir) => exec_micro(&args, dir, tolerance),

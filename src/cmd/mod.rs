@@ -5,6 +5,7 @@ pub mod bench;
 pub mod calibrate;
 pub mod calibrate_input;
 pub mod macro_cmd;
+pub mod macro_feedback;
 pub mod macro_timeseries;
 pub mod merge;
 pub mod predict;

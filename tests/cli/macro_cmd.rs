@@ -427,3 +427,101 @@ fn rates_timeseries_bad_input_names_the_flag_and_writes_nothing() {
         assert!(!Path::new(&out).exists(), "{args:?} left output behind");
     }
 }
+
+/// A feedback block with constant rates (k_hs = 0.1, k_sh = 0.2) and no
+/// cache dynamics: x(1) = (0.9, 0.1), x(2) = (0.83, 0.17) by hand.
+const HAND_FEEDBACK: &str = r#"{"steps": 2, "feedback": {
+    "k_hs": [0.1, 0, 0, 0], "k_sh": [0.2, 0, 0, 0], "memory_steps": 1, "alpha": 0, "beta": 0,
+    "delivery_lag": 0, "objects": 10, "robots": 10}}"#;
+
+#[test]
+fn feedback_model_by_hand() {
+    let tmp = TempDir::new("macro-fb-hand");
+    let file = tmp.join("rates.json");
+    std::fs::write(&file, HAND_FEEDBACK).unwrap();
+    let out = tmp.join("out");
+    let o = run(&["macro", "--feedback", &file, "--out", &out]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let (header, rows) = trajectory(&out);
+    assert_eq!(header, ["t", "x_0", "x_1", "V", "dVdt", "cache_objects", "k_hs", "k_sh"]);
+    let want = [[1.0, 0.0], [0.9, 0.1], [0.83, 0.17]];
+    for (row, w) in rows.iter().zip(want) {
+        assert!((row[1] - w[0]).abs() < 1e-15 && (row[2] - w[1]).abs() < 1e-15, "{row:?}");
+        assert_eq!([row[5], row[6], row[7]], [0.0, 0.1, 0.2]);
+    }
+    // Target = the end state (0.83, 0.17): V(0) = 0.17^2 / 1.66 + 0.17^2 / 0.34.
+    assert!((rows[0][3] - (0.0289 / 1.66 + 0.085)).abs() < 1e-12, "V(0) = {}", rows[0][3]);
+    assert!(rows[2][3].abs() < 1e-20);
+    let s = summary(&out);
+    assert_eq!(s["mode"], "feedback");
+    assert_eq!(s["steps"], 2);
+    assert_eq!(s["target_source"], "the model's state at --t-end");
+    assert_eq!(s["lyapunov"]["monotone"], true);
+}
+
+/// On a real run the closed-loop model is calibrate's own: the same
+/// trajectory as its x_storing_feedback and cache_objects_feedback columns.
+#[test]
+fn feedback_model_of_a_real_run_is_calibrates() {
+    let tmp = TempDir::new("macro-fb-real");
+    let sim = tmp.join("sim");
+    let o = run(&["simulate", "--preset", "baseline", "--steps", "400", "--repeats", "4", "--out", &sim]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let cal = tmp.join("cal");
+    let o = run(&["calibrate", "--from", &sim, "--bootstrap", "20", "--out", &cal]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let out = tmp.join("fb");
+    let rates = Path::new(&cal).join("rates.json").to_string_lossy().into_owned();
+    let o = run(&["macro", "--feedback", &rates, "--out", &out]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let (_, rows) = trajectory(&out);
+    assert_eq!(rows.len(), 401);
+    let text = std::fs::read_to_string(Path::new(&cal).join("rates_timeseries.csv")).unwrap();
+    let mut lines = text.lines();
+    let head: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let col = |name: &str| head.iter().position(|h| *h == name).unwrap();
+    let (xs, cache) = (col("x_storing_feedback"), col("cache_objects_feedback"));
+    for (row, line) in rows.iter().zip(lines) {
+        let cells: Vec<f64> = line.split(',').map(|c| c.parse().unwrap_or(f64::NAN)).collect();
+        assert_eq!((row[2], row[5]), (cells[xs], cells[cache]), "step {}", row[0]);
+    }
+}
+
+#[test]
+fn feedback_bad_input_names_the_field_and_writes_nothing() {
+    let tmp = TempDir::new("macro-fb-bad");
+    let out = tmp.join("out");
+    let write = |name: &str, text: &str| {
+        let p = tmp.join(name);
+        std::fs::write(&p, text).unwrap();
+        p
+    };
+    let good = write("good.json", HAND_FEEDBACK);
+    let none = write("none.json", r#"{"K": [[-1, 1], [1, -1]]}"#);
+    let memory = write("memory.json", &HAND_FEEDBACK.replace(r#""memory_steps": 1"#, r#""memory_steps": 0"#));
+    let robots = write("robots.json", &HAND_FEEDBACK.replace(r#""robots": 10"#, r#""robots": 0"#));
+    let alpha = write("alpha.json", &HAND_FEEDBACK.replace(r#""alpha": 0"#, r#""alpha": -1"#));
+    let missing = write("missing.json", &HAND_FEEDBACK.replace(r#""beta": 0,"#, ""));
+    let no_steps = write("no-steps.json", &HAND_FEEDBACK.replace(r#""steps": 2, "#, ""));
+    let cases: Vec<(Vec<&str>, &str)> = vec![
+        (vec!["--feedback", "/nonexistent/rates.json"], "cannot read"),
+        (vec!["--feedback", &none], "no \"feedback\" object"),
+        (vec!["--feedback", &memory], "memory_steps = 0 must be a number >= 1"),
+        (vec!["--feedback", &robots], "robots = 0 must be > 0"),
+        (vec!["--feedback", &alpha], "alpha = -1 must be >= 0"),
+        (vec!["--feedback", &missing], "missing field `beta`"),
+        (vec!["--feedback", &no_steps], "give --t-end"),
+        (vec!["--feedback", &good, "--t-end", "2.5"], "--t-end 2.5"),
+        (vec!["--feedback", &good, "--dt", "1"], "--dt: not with --feedback"),
+        (vec!["--feedback", &good, "--x0", "0.5,0.2,0.3"], "--x0: has 3 entries"),
+        (vec!["--feedback", &good, "--target", "0,1"], "--target: target x_bar[0] = 0"),
+    ];
+    for (args, needle) in cases {
+        let mut line = vec!["macro"];
+        line.extend(&args);
+        line.extend(["--out", &out]);
+        let o = run(&line);
+        assert_bad_input(&o, needle);
+        assert!(!Path::new(&out).exists(), "{args:?} left output behind");
+    }
+}
