@@ -41,6 +41,21 @@ struct Report {
     robot_steps_per_second: f64,
     ns_per_robot_step: f64,
     peak_rss_bytes: Option<u64>,
+    /// With --paper: each preset's size and the thread time its repeats took.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    presets: Option<Vec<PresetTime>>,
+}
+
+/// One preset of `bench --paper`.
+#[derive(Debug, Serialize)]
+struct PresetTime {
+    name: String,
+    robots: u64,
+    repeats: u32,
+    steps: u64,
+    /// Sum over its repeats of each repeat's wall time on its thread.
+    thread_seconds: f64,
+    ns_per_robot_step: f64,
 }
 
 /// Peak resident set size of this process (Linux `VmHWM`), if known.
@@ -98,6 +113,7 @@ fn one_run(args: &Args) -> Result<Report> {
             robot_steps_per_second: rs / wall,
             ns_per_robot_step: wall * 1e9 / rs,
             peak_rss_bytes: peak_rss_bytes(),
+            presets: None,
         })
     })
 }
@@ -111,6 +127,7 @@ fn paper_set(args: &Args) -> Result<Report> {
             (s.swarm.robots * s.run.steps) as f64 * f64::from(s.run.repeats)
         })
         .sum();
+    let mut thread_seconds = vec![0.0; all.len()];
     let start = Instant::now();
     pool(args.jobs)?.install(|| -> Result<()> {
         use rayon::prelude::*;
@@ -123,10 +140,19 @@ fn paper_set(args: &Args) -> Result<Report> {
             .enumerate()
             .flat_map(|(k, p)| (0..p.scenario().run.repeats).map(move |r| (k, r)))
             .collect();
-        jobs.par_iter().with_max_len(1).for_each(|&(k, r)| {
-            let mut rec = agent_sim::Recorder::default();
-            agent_sim::run_repeat(&all[k], r, &mut rec);
-        });
+        let times: Vec<(usize, f64)> = jobs
+            .par_iter()
+            .with_max_len(1)
+            .map(|&(k, r)| {
+                let t = Instant::now();
+                let mut rec = agent_sim::Recorder::default();
+                agent_sim::run_repeat(&all[k], r, &mut rec);
+                (k, t.elapsed().as_secs_f64())
+            })
+            .collect();
+        for (k, t) in times {
+            thread_seconds[k] += t;
+        }
         Ok(())
     })?;
     let wall = start.elapsed().as_secs_f64();
@@ -141,5 +167,22 @@ fn paper_set(args: &Args) -> Result<Report> {
         robot_steps_per_second: rs / wall,
         ns_per_robot_step: wall * 1e9 / rs,
         peak_rss_bytes: peak_rss_bytes(),
+        presets: Some(
+            all.iter()
+                .zip(&thread_seconds)
+                .map(|(p, &t)| {
+                    let s = p.scenario();
+                    let robot_steps = (s.swarm.robots * s.run.steps) as f64 * f64::from(s.run.repeats);
+                    PresetTime {
+                        name: s.name.clone(),
+                        robots: s.swarm.robots,
+                        repeats: s.run.repeats,
+                        steps: s.run.steps,
+                        thread_seconds: t,
+                        ns_per_robot_step: t * 1e9 / robot_steps,
+                    }
+                })
+                .collect(),
+        ),
     })
 }

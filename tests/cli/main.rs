@@ -2,6 +2,7 @@
 //! per area.
 
 mod bad_input;
+mod bench;
 mod calibrate;
 mod common;
 mod heldout;

@@ -1,0 +1,49 @@
+//! `forager bench`: the JSON contract of issue 6 (speed is measured, never
+//! asserted).
+
+use crate::common::{run, stderr, stdout};
+use serde_json::Value;
+
+fn bench(args: &[&str]) -> Value {
+    let mut line = vec!["bench"];
+    line.extend(args);
+    let o = run(&line);
+    assert!(o.status.success(), "{}", stderr(&o));
+    serde_json::from_str(&stdout(&o)).expect("bench prints JSON on stdout")
+}
+
+#[test]
+fn one_run_reports_the_contract_keys() {
+    let v = bench(&["--robots", "200", "--steps", "20", "--density-preserving", "--jobs", "2"]);
+    assert_eq!(v["robots"], 200);
+    assert_eq!(v["steps"], 20);
+    assert_eq!(v["jobs"], 2);
+    assert_eq!(v["density_preserving"], true);
+    // 200 robots = 4 x 50: the radii double.
+    assert_eq!(v["arena_radius"], 10.0);
+    let wall = v["wall_seconds"].as_f64().unwrap();
+    let rate = v["robot_steps_per_second"].as_f64().unwrap();
+    assert!(wall > 0.0 && (rate * wall - 4000.0).abs() < 1e-6 * 4000.0, "{v}");
+    assert!((v["ns_per_robot_step"].as_f64().unwrap() - wall * 1e9 / 4000.0).abs() < 1e-6 * wall * 1e9);
+    assert!(v["peak_rss_bytes"].is_null() || v["peak_rss_bytes"].as_u64().unwrap() > 0);
+    assert!(v.get("presets").is_none());
+}
+
+#[test]
+fn the_paper_set_reports_every_preset() {
+    let v = bench(&["--paper", "--jobs", "2"]);
+    let presets = v["presets"].as_array().unwrap();
+    let names: Vec<&str> = presets.iter().map(|p| p["name"].as_str().unwrap()).collect();
+    assert_eq!(names.len(), 10);
+    assert!(names.contains(&"baseline") && names.contains(&"kidnap-1000"));
+    let robots: u64 = presets.iter().map(|p| p["robots"].as_u64().unwrap()).sum();
+    assert_eq!(v["robots"].as_u64().unwrap(), robots);
+    for p in presets {
+        assert_eq!((p["repeats"].as_u64(), p["steps"].as_u64()), (Some(20), Some(2000)), "{p}");
+        assert!(p["thread_seconds"].as_f64().unwrap() > 0.0);
+    }
+    // 20 repeats x 2000 steps of every preset's robots.
+    let rs = robots as f64 * 20.0 * 2000.0;
+    let rate = v["robot_steps_per_second"].as_f64().unwrap();
+    assert!((rate * v["wall_seconds"].as_f64().unwrap() - rs).abs() < 1e-6 * rs, "{v}");
+}
