@@ -252,6 +252,38 @@ impl Drop for Staged {
     }
 }
 
+/// Checks that `out` can be resumed as `what` output (e.g. "a sweep"): absent,
+/// empty, or a forager output holding only `allowed` names (and dot files),
+/// then creates it with its marker.
+pub fn resumable_folder(out: &Path, allowed: &[&str], what: &str) -> Result<()> {
+    let shown = out.display();
+    if out.is_file() {
+        return Err(bad_input(format!("--out {shown}: is a file; expected a folder")));
+    }
+    if out.is_dir() {
+        let mut names = Vec::new();
+        for entry in fs::read_dir(out).with_context(|| format!("reading {shown}"))? {
+            names.push(entry?.file_name().to_string_lossy().into_owned());
+        }
+        if !names.is_empty() && !names.iter().any(|n| n == MARKER) {
+            return Err(bad_input(format!(
+                "--out {shown}: an existing folder that is not a forager output (no {MARKER}); \
+                 refusing to write into it"
+            )));
+        }
+        if let Some(other) = names.iter().find(|n| !n.starts_with('.') && !allowed.contains(&n.as_str())) {
+            return Err(bad_input(format!(
+                "--out {shown}: not {what} output folder (it holds `{other}`); --resume continues {what} only"
+            )));
+        }
+    }
+    fs::create_dir_all(out).map_err(|e| bad_input(format!("--out {shown}: cannot create: {e}")))?;
+    if !out.join(MARKER).is_file() {
+        write_file_atomic(&out.join(MARKER), format!("forager {}\n", env!("CARGO_PKG_VERSION")).as_bytes())?;
+    }
+    Ok(())
+}
+
 /// Writes `bytes` to `path` through a temporary file in the same folder and
 /// a rename, for outputs that are single files (e.g. `calibrate --surface
 /// --out model.json`) and for the last files of a resumable folder.

@@ -11,7 +11,10 @@
 //! ```
 //!
 //! Every file but the `performance` block of each `summary.json` is a
-//! function of the presets, `--repeats` and `--quick` alone.
+//! function of the presets, `--repeats` and `--quick` alone. `--resume`
+//! works in place instead: each missing run is staged on its own, complete
+//! ones are read back, and the report files are renamed in one by one, so
+//! it ends with the same files as a fresh run.
 
 mod claims;
 pub(crate) mod data;
@@ -47,6 +50,12 @@ pub struct Args {
     /// Worker threads (0 = one per core). Outputs are the same for any value.
     #[arg(long, default_value_t = 0)]
     pub jobs: usize,
+    /// Continue an interrupted or partial reproduce in --out: reuse every
+    /// complete `runs/<preset>/` whose scenario.toml is the one planned, run
+    /// the others (each staged on its own), then redraw the figures, claims
+    /// and page. The result is the same files as a fresh run.
+    #[arg(long)]
+    pub resume: bool,
 }
 
 /// Steps of a `--quick` run.
@@ -185,6 +194,9 @@ pub(crate) fn intro(runs: &Runs, quick: bool, skipped: &[String]) -> Vec<String>
 /// Runs `forager reproduce`.
 pub fn exec(args: Args) -> Result<()> {
     let plan = plan(args.repeats, args.quick)?;
+    if args.resume {
+        return resume(&args, &plan);
+    }
     let staged = Staged::new(&args.out)?;
     staged.subdir("runs")?;
     let start = Instant::now();
@@ -219,6 +231,111 @@ pub fn exec(args: Args) -> Result<()> {
     eprintln!(
         "{} runs, {} figures, claims: {h} hold, {d} do not hold, {n} not measured; {:.1} s -> {}",
         runs.len(),
+        report.drawn.figures.len(),
+        start.elapsed().as_secs_f64(),
+        out.display()
+    );
+    Ok(())
+}
+
+/// The top-level names a reproduce folder may hold (besides dot files).
+fn reproduce_names() -> Vec<String> {
+    let mut names: Vec<String> =
+        ["runs", "claims.json", "claims.md", "index.html"].map(String::from).to_vec();
+    let ids = figures::PAPER_FIGURES.iter().map(|f| f.0).chain(["micro-vs-macro", "lyapunov", "rates-sweep"]);
+    names.extend(ids.map(|id| format!("{id}.svg")));
+    names
+}
+
+/// A complete run folder of `params`, read back (None: run it again).
+fn complete_run(dir: &Path, params: &agent_sim::CheckedScenario) -> Option<RunData> {
+    let toml = std::fs::read_to_string(dir.join("scenario.toml")).ok()?;
+    if toml != params.scenario().to_toml_string() {
+        return None;
+    }
+    RunData::from_folder(dir).ok().filter(|r| r.repeats.len() == params.scenario().run.repeats as usize)
+}
+
+/// `forager reproduce --resume`.
+fn resume(args: &Args, plan: &[agent_sim::CheckedScenario]) -> Result<()> {
+    let out = &args.out;
+    let allowed = reproduce_names();
+    crate::output::resumable_folder(
+        out,
+        &allowed.iter().map(String::as_str).collect::<Vec<_>>(),
+        "a reproduce",
+    )?;
+    let runs_dir = out.join("runs");
+    std::fs::create_dir_all(&runs_dir).with_context(|| format!("creating {}", runs_dir.display()))?;
+    let start = Instant::now();
+    let bar = progress(plan.len() as u64 + 1);
+    bar.set_message("runs");
+    let pool = pool(args.jobs)?;
+    let done: Vec<(RunData, bool)> = pool.install(|| {
+        use rayon::prelude::*;
+        plan.par_iter()
+            .with_max_len(1)
+            .map(|params| -> Result<(RunData, bool)> {
+                let dir = runs_dir.join(&params.scenario().name);
+                let found = complete_run(&dir, params);
+                let result = match found {
+                    Some(run) => (run, true),
+                    None => {
+                        let staged = Staged::nested(&dir)?;
+                        let t = Instant::now();
+                        let records = agent_sim::run_all(params, false)
+                            .with_context(|| format!("running {}", params.scenario().name))?;
+                        simout::write_all(staged.path(), params, &records, t.elapsed().as_secs_f64())?;
+                        staged.commit()?;
+                        (RunData::from_records(params, &records), false)
+                    }
+                };
+                bar.inc(1);
+                Ok(result)
+            })
+            .collect::<Result<_>>()
+    })?;
+    let reused = done.iter().filter(|d| d.1).count();
+    let runs: Runs = done.into_iter().map(|(run, _)| (run.name.clone(), run)).collect();
+    // Run folders of another plan would make the folder a mix.
+    for entry in std::fs::read_dir(&runs_dir)? {
+        let entry = entry?;
+        let name = entry.file_name().to_string_lossy().into_owned();
+        if !name.starts_with('.') && !runs.contains_key(&name) {
+            let p = entry.path();
+            if p.is_dir() { std::fs::remove_dir_all(&p) } else { std::fs::remove_file(&p) }
+                .with_context(|| format!("removing {}", p.display()))?;
+        }
+    }
+    let report = pool.install(|| build_report(&runs, &bar))?;
+    bar.inc(1);
+    // The report is written whole beside the runs, then each file renamed
+    // into place: an interrupt leaves every file old or new, never torn.
+    let staged = Staged::nested(&out.join(".report"))?;
+    write_report(staged.path(), &report, &runs, intro(&runs, args.quick, &report.drawn.skipped))?;
+    let mut written = Vec::new();
+    for entry in std::fs::read_dir(staged.path())? {
+        let entry = entry?;
+        let target = out.join(entry.file_name());
+        std::fs::rename(entry.path(), &target).with_context(|| format!("writing {}", target.display()))?;
+        written.push(entry.file_name().to_string_lossy().into_owned());
+    }
+    drop(staged);
+    // A figure an earlier run drew and this one skipped would be stale.
+    for name in allowed.iter().filter(|n| *n != "runs" && !written.contains(n)) {
+        let p = out.join(name);
+        if p.is_file() {
+            std::fs::remove_file(&p).with_context(|| format!("removing {}", p.display()))?;
+        }
+    }
+    bar.finish_and_clear();
+    for s in &report.drawn.skipped {
+        eprintln!("skipped {s}");
+    }
+    let (h, d, n) = report.claims.counts();
+    eprintln!(
+        "reproduce --resume: {reused} runs reused, {} run; {} figures, claims: {h} hold, {d} do not hold, {n} not measured; {:.1} s -> {}",
+        runs.len() - reused,
         report.drawn.figures.len(),
         start.elapsed().as_secs_f64(),
         out.display()

@@ -17,7 +17,7 @@
 //! `sweep.json` is a sweep in progress that `--resume` continues.
 
 use crate::error::bad_input;
-use crate::output::{write_file_atomic, Staged, MARKER};
+use crate::output::{resumable_folder, write_file_atomic, Staged};
 use crate::scenario_args::{check, pool, ScenarioArgs};
 use crate::simout;
 use agent_sim::{CheckedScenario, Recorder, RepeatRecord, Scenario, StepStats, Task, TaskChange};
@@ -265,39 +265,6 @@ pub fn exec(args: Args) -> Result<()> {
     Ok(())
 }
 
-/// Checks that `out` can hold a resumed sweep (absent, empty, or a sweep
-/// folder) and creates it.
-fn resume_folder(out: &Path) -> Result<()> {
-    let shown = out.display();
-    if out.is_file() {
-        return Err(bad_input(format!("--out {shown}: is a file; expected a sweep folder")));
-    }
-    if out.is_dir() {
-        let mut names = Vec::new();
-        for entry in std::fs::read_dir(out).with_context(|| format!("reading {shown}"))? {
-            names.push(entry?.file_name().to_string_lossy().into_owned());
-        }
-        if !names.is_empty() && !names.iter().any(|n| n == MARKER) {
-            return Err(bad_input(format!(
-                "--out {shown}: an existing folder that is not a forager output (no {MARKER}); \
-                 refusing to write into it"
-            )));
-        }
-        let allowed = [MARKER, "sweep.json", "sweep.csv", "points"];
-        if let Some(other) = names.iter().find(|n| !n.starts_with('.') && !allowed.contains(&n.as_str())) {
-            return Err(bad_input(format!(
-                "--out {shown}: not a sweep output folder (it holds `{other}`); --resume continues a sweep only"
-            )));
-        }
-    }
-    std::fs::create_dir_all(out.join("points"))
-        .map_err(|e| bad_input(format!("--out {shown}: cannot create: {e}")))?;
-    if !out.join(MARKER).is_file() {
-        write_file_atomic(&out.join(MARKER), format!("forager {}\n", env!("CARGO_PKG_VERSION")).as_bytes())?;
-    }
-    Ok(())
-}
-
 /// `forager sweep --resume`: one staged unit per point, then the sweep files.
 fn resume(
     args: &Args,
@@ -307,7 +274,9 @@ fn resume(
     mine: &[usize],
 ) -> Result<()> {
     let out = &args.out;
-    resume_folder(out)?;
+    resumable_folder(out, &["sweep.json", "sweep.csv", "points"], "a sweep")?;
+    std::fs::create_dir_all(out.join("points"))
+        .map_err(|e| bad_input(format!("--out {}: cannot create: {e}", out.display())))?;
     let target = |i: usize| out.join("points").join(&meta.points[i].dir);
     // The finished points, read back; the others run, in parallel as in a
     // fresh sweep, each staged and committed on its own.

@@ -170,6 +170,43 @@ fn reproduce_is_byte_identical_for_any_jobs() {
     }
 }
 
+/// `--resume` reuses complete run folders, reruns missing ones, redraws
+/// the report, and ends with the files of a fresh run; it refuses a folder
+/// that is not a reproduce output.
+#[test]
+fn reproduce_resume_reuses_runs_and_ends_as_a_fresh_run() {
+    let tmp = TempDir::new("reproduce-resume");
+    let (fresh, resumed) = (tmp.join("fresh"), tmp.join("resumed"));
+    quick(&fresh, "2");
+    let resume = || {
+        let o = run(&["reproduce", "--quick", "--resume", "--out", &resumed]);
+        assert!(o.status.success(), "{}", stderr(&o));
+        stderr(&o)
+    };
+    assert!(resume().contains("0 runs reused, 10 run"));
+    // Lose a run and a figure, spoil a table: only the run is redone.
+    std::fs::remove_dir_all(Path::new(&resumed).join("runs/baseline")).unwrap();
+    std::fs::remove_file(Path::new(&resumed).join("fig3.svg")).unwrap();
+    std::fs::write(Path::new(&resumed).join("claims.md"), "spoilt").unwrap();
+    assert!(resume().contains("9 runs reused, 1 run"));
+    let (a, b) = (tree(Path::new(&fresh)), tree(Path::new(&resumed)));
+    assert_eq!(a.keys().collect::<Vec<_>>(), b.keys().collect::<Vec<_>>());
+    for (name, bytes) in &a {
+        assert!(bytes == &b[name], "{name} differs between a fresh and a resumed reproduce");
+    }
+    // A run of another plan (--repeats 2) is not reused.
+    let o = run(&["reproduce", "--quick", "--repeats", "2", "--resume", "--out", &resumed]);
+    assert!(o.status.success() && stderr(&o).contains("0 runs reused, 10 run"), "{}", stderr(&o));
+    // Not a reproduce folder: refused, untouched.
+    let sim = tmp.join("sim");
+    assert!(run(&["simulate", "--preset", "baseline", "--steps", "5", "--repeats", "1", "--out", &sim])
+        .status
+        .success());
+    let o = run(&["reproduce", "--quick", "--resume", "--out", &sim]);
+    assert_bad_input(&o, "not a reproduce output folder");
+    assert!(!Path::new(&sim).join("runs").exists());
+}
+
 #[test]
 fn report_from_the_run_folders_draws_the_same_figures() {
     let tmp = TempDir::new("report-from-runs");
