@@ -1,7 +1,8 @@
 //! Interrupted runs and `sweep --resume`: Ctrl-C (SIGINT) in the middle of
 //! a run leaves the previous complete output or none, never a mix and never
 //! a `.NAME.partial-*` staging folder; a resumed sweep reuses the points
-//! already complete and ends with the same bytes as an uninterrupted one.
+//! already complete and ends with the same bytes as an uninterrupted one;
+//! so does `reproduce --resume` with its finished runs.
 
 use crate::common::*;
 use std::path::Path;
@@ -188,4 +189,29 @@ fn resume_reuses_complete_points_and_reruns_broken_ones() {
     .concat());
     assert!(o.status.success(), "{}", stderr(&o));
     assert_eq!(tree(Path::new(&out), true), tree(Path::new(&reference), true));
+}
+
+/// `reproduce --resume` interrupted after its first finished run: exit 130,
+/// no staging folder left, only complete runs; resumed, it reuses them and
+/// ends with the bytes of an uninterrupted reproduce.
+#[test]
+fn an_interrupted_reproduce_resume_keeps_its_finished_runs() {
+    let dir = TempDir::new("int-reproduce");
+    let out = dir.join("R");
+    let runs = Path::new(&out).join("runs");
+    let args = ["reproduce", "--quick", "--repeats", "20", "--jobs", "2", "--resume", "--out", &out];
+    let child = spawn(&args);
+    let o = interrupt_when(child, || entries_with_prefix(&runs, "").iter().any(|n| !n.starts_with('.')));
+    assert_eq!(o.status.code(), Some(130), "stderr: {}", stderr(&o));
+    let left = entries_with_prefix(&runs, "");
+    assert!(left.iter().all(|n| !n.starts_with('.')), "staging left behind: {left:?}");
+    assert!(!left.is_empty() && left.len() < 10, "{left:?}");
+    assert!(!Path::new(&out).join("index.html").exists());
+    let o = run(&args);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(stderr(&o).contains(&format!("{} runs reused", left.len())), "{}", stderr(&o));
+    let fresh = dir.join("F");
+    let o = run(&["reproduce", "--quick", "--repeats", "20", "--out", &fresh]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert_eq!(tree(Path::new(&out), true), tree(Path::new(&fresh), true));
 }
