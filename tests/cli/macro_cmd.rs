@@ -20,6 +20,25 @@ fn trajectory(dir: &str) -> (Vec<String>, Vec<Vec<f64>>) {
     (header, rows)
 }
 
+/// Each `macro` call of `cases` (with `--out out`) exits 2 with a short
+/// message holding its needle and writes nothing.
+fn assert_refused(cases: &[(Vec<&str>, &str)], out: &str) {
+    for (args, needle) in cases {
+        let mut line = vec!["macro"];
+        line.extend(args);
+        line.extend(["--out", out]);
+        assert_bad_input(&run(&line), needle);
+        assert!(!Path::new(out).exists(), "{args:?} left output behind");
+    }
+}
+
+/// Writes `text` to the file `name` in `tmp`; returns its path.
+fn write_in(tmp: &TempDir, name: &str, text: &str) -> String {
+    let p = tmp.join(name);
+    std::fs::write(&p, text).unwrap();
+    p
+}
+
 fn num(v: &Value) -> f64 {
     v.as_f64().unwrap_or_else(|| panic!("not a number: {v}"))
 }
@@ -157,14 +176,7 @@ fn bad_input_names_the_flag_exits_2_and_writes_nothing() {
         (vec!["--from", "/nonexistent/sim"], "--from /nonexistent/sim: not a folder"),
         (vec!["--from", tmp.path().to_str().unwrap()], "cannot read timeseries.csv"),
     ];
-    for (args, needle) in cases {
-        let mut line = vec!["macro"];
-        line.extend(&args);
-        line.extend(["--out", &out]);
-        let o = run(&line);
-        assert_bad_input(&o, needle);
-        assert!(!Path::new(&out).exists(), "{args:?} left output behind");
-    }
+    assert_refused(&cases, &out);
     let leftovers: Vec<_> = std::fs::read_dir(tmp.path())
         .unwrap()
         .filter_map(|e| e.ok())
@@ -379,11 +391,7 @@ fn rates_timeseries_of_a_real_run_closes_on_the_micro_means() {
 fn rates_timeseries_bad_input_names_the_flag_and_writes_nothing() {
     let tmp = TempDir::new("macro-ts-bad");
     let out = tmp.join("out");
-    let write = |name: &str, text: &str| {
-        let p = tmp.join(name);
-        std::fs::write(&p, text).unwrap();
-        p
-    };
+    let write = |name: &str, text: &str| write_in(&tmp, name, text);
     let good = write("good.csv", HAND_TIMESERIES);
     let no_step = write("no-step.csv", &HAND_TIMESERIES.replacen("step,", "t,", 1));
     let text = write("text.csv", &HAND_TIMESERIES.replace("2,0.83,0.17,0.1,", "2,0.83,0.17,abc,"));
@@ -418,14 +426,7 @@ fn rates_timeseries_bad_input_names_the_flag_and_writes_nothing() {
             "--rates-timeseries",
         ),
     ];
-    for (args, needle) in cases {
-        let mut line = vec!["macro"];
-        line.extend(&args);
-        line.extend(["--out", &out]);
-        let o = run(&line);
-        assert_bad_input(&o, needle);
-        assert!(!Path::new(&out).exists(), "{args:?} left output behind");
-    }
+    assert_refused(&cases, &out);
 }
 
 /// A feedback block with constant rates (k_hs = 0.1, k_sh = 0.2) and no
@@ -491,11 +492,7 @@ fn feedback_model_of_a_real_run_is_calibrates() {
 fn feedback_bad_input_names_the_field_and_writes_nothing() {
     let tmp = TempDir::new("macro-fb-bad");
     let out = tmp.join("out");
-    let write = |name: &str, text: &str| {
-        let p = tmp.join(name);
-        std::fs::write(&p, text).unwrap();
-        p
-    };
+    let write = |name: &str, text: &str| write_in(&tmp, name, text);
     let good = write("good.json", HAND_FEEDBACK);
     let none = write("none.json", r#"{"K": [[-1, 1], [1, -1]]}"#);
     let memory = write("memory.json", &HAND_FEEDBACK.replace(r#""memory_steps": 1"#, r#""memory_steps": 0"#));
@@ -516,12 +513,5 @@ fn feedback_bad_input_names_the_field_and_writes_nothing() {
         (vec!["--feedback", &good, "--x0", "0.5,0.2,0.3"], "--x0: has 3 entries"),
         (vec!["--feedback", &good, "--target", "0,1"], "--target: target x_bar[0] = 0"),
     ];
-    for (args, needle) in cases {
-        let mut line = vec!["macro"];
-        line.extend(&args);
-        line.extend(["--out", &out]);
-        let o = run(&line);
-        assert_bad_input(&o, needle);
-        assert!(!Path::new(&out).exists(), "{args:?} left output behind");
-    }
+    assert_refused(&cases, &out);
 }
