@@ -20,6 +20,18 @@ fn trajectory(dir: &str) -> (Vec<String>, Vec<Vec<f64>>) {
     (header, rows)
 }
 
+/// A short baseline run (4 x 400 steps) and `forager calibrate` on it, in
+/// `tmp`; returns the calibrate folder.
+fn calibrated_baseline(tmp: &TempDir) -> String {
+    let sim = tmp.join("sim");
+    let o = run(&["simulate", "--preset", "baseline", "--steps", "400", "--repeats", "4", "--out", &sim]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let cal = tmp.join("cal");
+    let o = run(&["calibrate", "--from", &sim, "--bootstrap", "20", "--out", &cal]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    cal
+}
+
 /// Each `macro` call of `cases` (with `--out out`) exits 2 with a short
 /// message holding its needle and writes nothing.
 fn assert_refused(cases: &[(Vec<&str>, &str)], out: &str) {
@@ -361,12 +373,7 @@ fn rates_timeseries_by_hand_euler_and_exact() {
 #[test]
 fn rates_timeseries_of_a_real_run_closes_on_the_micro_means() {
     let tmp = TempDir::new("macro-ts-real");
-    let sim = tmp.join("sim");
-    let o = run(&["simulate", "--preset", "baseline", "--steps", "400", "--repeats", "4", "--out", &sim]);
-    assert!(o.status.success(), "{}", stderr(&o));
-    let cal = tmp.join("cal");
-    let o = run(&["calibrate", "--from", &sim, "--bootstrap", "20", "--out", &cal]);
-    assert!(o.status.success(), "{}", stderr(&o));
+    let cal = calibrated_baseline(&tmp);
     let csv = Path::new(&cal).join("rates_timeseries.csv").to_string_lossy().into_owned();
     let out = tmp.join("step");
     let o = run(&["macro", "--rates-timeseries", &csv, "--rate-column", "step", "--out", &out]);
@@ -465,12 +472,7 @@ fn feedback_model_by_hand() {
 #[test]
 fn feedback_model_of_a_real_run_is_calibrates() {
     let tmp = TempDir::new("macro-fb-real");
-    let sim = tmp.join("sim");
-    let o = run(&["simulate", "--preset", "baseline", "--steps", "400", "--repeats", "4", "--out", &sim]);
-    assert!(o.status.success(), "{}", stderr(&o));
-    let cal = tmp.join("cal");
-    let o = run(&["calibrate", "--from", &sim, "--bootstrap", "20", "--out", &cal]);
-    assert!(o.status.success(), "{}", stderr(&o));
+    let cal = calibrated_baseline(&tmp);
     let out = tmp.join("fb");
     let rates = Path::new(&cal).join("rates.json").to_string_lossy().into_owned();
     let o = run(&["macro", "--feedback", &rates, "--out", &out]);
