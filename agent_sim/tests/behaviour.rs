@@ -302,6 +302,31 @@ fn robots_never_cross_the_wall() {
     }
 }
 
+/// The wall reflects the heading as the angle rule h' = 2 phi + pi - h
+/// (phi the bearing of the contact point), which the stepper computes on
+/// unit vectors without angles. Noise, wander and IR off: a harvester at
+/// (4.9, 0) heading 0.3 rad outwards hits the wall in one step.
+#[test]
+fn the_wall_reflects_the_heading() {
+    let p = quiet(|s| {
+        s.swarm.robots = 1;
+        s.swarm.objects = 1;
+        s.swarm.ir_range = 0.0;
+    });
+    let mut s = state(&p, &[robot(4.9, 0.0, 0.3, Task::HARVESTING)], &[(-4.5, 0.0, NONE)]);
+    step(&p, &mut s, &mut Recorder::default());
+    let (x, y) = (s.robots.x[0], s.robots.y[0]);
+    // Moved 0.1 along 0.3 rad, then put back on the wall radius 5 - 0.06.
+    let (fx, fy) = (4.9 + 0.1 * 0.3f64.cos(), 0.1 * 0.3f64.sin());
+    assert!((x.hypot(y) - 4.94).abs() < 1e-12, "radius {}", x.hypot(y));
+    assert!((y.atan2(x) - fy.atan2(fx)).abs() < 1e-12);
+    let phi = y.atan2(x);
+    let want = 2.0 * phi + std::f64::consts::PI - 0.3;
+    assert!((s.robots.heading(0) - want).abs() < 1e-12, "heading {} vs {want}", s.robots.heading(0));
+    let len = s.robots.dir_x[0].hypot(s.robots.dir_y[0]);
+    assert!((len - 1.0).abs() < 1e-15);
+}
+
 #[test]
 fn known_target_sees_the_whole_cache_ring() {
     let p = quiet(|s| {
