@@ -253,6 +253,14 @@ impl PiecewiseConstant {
     }
 }
 
+impl PiecewiseConstant {
+    /// One window per unit step: `ks[s]` on [s, s + 1) (the per-step rates of
+    /// a micro run, Eq 5).
+    pub fn per_step(ks: Vec<RateMatrix>) -> Result<Self> {
+        Self::new((0..ks.len()).map(|s| s as f64).collect(), ks)
+    }
+}
+
 impl RateSchedule for PiecewiseConstant {
     fn m(&self) -> usize {
         self.ks[0].m()

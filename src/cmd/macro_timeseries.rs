@@ -133,8 +133,7 @@ pub(super) fn exec(
         }
     };
 
-    let starts: Vec<f64> = (0..steps).map(|s| s as f64).collect();
-    let schedule = PiecewiseConstant::new(starts, table.windows.clone())?;
+    let schedule = PiecewiseConstant::per_step(table.windows.clone())?;
     let method = match time {
         TimeArg::Euler => StepMethod::Euler,
         TimeArg::Exact => StepMethod::ExponentialMidpoint,

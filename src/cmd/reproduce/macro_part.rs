@@ -265,8 +265,7 @@ fn measured_k(obs: &Observations) -> Result<Trajectory> {
             RateMatrix::from_k_rows(&[k[0].to_vec(), k[1].to_vec()])
         })
         .collect::<std::result::Result<Vec<_>, _>>()?;
-    let starts = (0..ks.len()).map(|s| s as f64).collect();
-    let schedule = PiecewiseConstant::new(starts, ks)?;
+    let schedule = PiecewiseConstant::per_step(ks)?;
     let x0: Vec<f64> = (0..2).map(|i| obs.mean_fraction(0, i)).collect();
     let sol =
         Stepper::new(1.0, StepMethod::Euler)?.integrate(&schedule, &x0, 0.0, series.windowed.len() as f64)?;
