@@ -65,3 +65,18 @@ pub fn assert_bad_input(o: &Output, needle: &str) {
         err.lines().filter(|l| !l.trim().is_empty() && !l.starts_with("warning:")).collect();
     assert!(lines.len() <= 3, "error is not short: {err}");
 }
+
+/// The built-in presets, in `forager presets` order (one per experiment of
+/// the paper).
+pub const PRESETS: [&str; 10] = [
+    "baseline",
+    "double-both",
+    "double-robots",
+    "no-threshold",
+    "known-target",
+    "arena-15",
+    "storing-slow",
+    "storing-fast",
+    "delay-50",
+    "kidnap-1000",
+];

@@ -52,19 +52,6 @@ const CLAIM_IDS: [&str; 42] = [
 
 const PAPER_FIGURES: [&str; 9] = ["fig2", "fig3", "fig4", "fig5", "fig6", "fig7", "fig8", "fig9", "fig10"];
 
-const PRESETS: [&str; 10] = [
-    "baseline",
-    "double-both",
-    "double-robots",
-    "no-threshold",
-    "known-target",
-    "arena-15",
-    "storing-slow",
-    "storing-fast",
-    "delay-50",
-    "kidnap-1000",
-];
-
 fn quick(out: &str, jobs: &str) {
     let o = run(&["reproduce", "--quick", "--jobs", jobs, "--out", out]);
     assert!(o.status.success(), "reproduce failed: {}", stderr(&o));
