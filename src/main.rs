@@ -4,10 +4,10 @@
 use clap::{Parser, Subcommand};
 
 mod cmd;
-mod error;
-mod output;
 mod scenario_args;
 mod simout;
+
+use forager::{error, output};
 
 /// forager: check self-organised task-allocation claims (Lee, Vaughan & Kim).
 ///
@@ -68,7 +68,19 @@ fn main() {
         Command::Bench(a) => cmd::bench::exec(a),
     };
     if let Err(err) = result {
-        eprintln!("error: {err:#}");
-        std::process::exit(error::exit_code(&err));
+        eprintln!("error: {}", chain(&err));
+        std::process::exit(if err.is_bad_input() { 2 } else { 1 });
     }
+}
+
+/// An error and every cause under it, on one line: `what: why: ...`.
+fn chain(err: &forager::Error) -> String {
+    let mut text = err.to_string();
+    let mut cause = std::error::Error::source(err);
+    while let Some(c) = cause {
+        text.push_str(": ");
+        text.push_str(&c.to_string());
+        cause = c.source();
+    }
+    text
 }

@@ -18,7 +18,7 @@
 //! so a mistyped `--out ~` is refused instead of deleting a home folder.
 
 use crate::error::bad_input;
-use anyhow::{Context, Result};
+use crate::error::{Context, Result};
 use std::fs;
 use std::path::{Path, PathBuf};
 use std::sync::{Mutex, MutexGuard, Once};
@@ -204,7 +204,7 @@ impl Staged {
     pub fn subdir(&self, rel: &str) -> Result<PathBuf> {
         let _list = live();
         if !self.staging.is_dir() {
-            anyhow::bail!("staging folder {} is gone", self.staging.display());
+            return Err(crate::error::failed(format!("staging folder {} is gone", self.staging.display())));
         }
         let dir = self.staging.join(rel);
         fs::create_dir_all(&dir).with_context(|| format!("creating {}", dir.display()))?;
@@ -382,7 +382,7 @@ mod tests {
         // ... one with somebody's files is not.
         fs::write(home.join("thesis.tex"), "x").unwrap();
         let err = Staged::new(&home).unwrap_err();
-        assert_eq!(crate::error::exit_code(&err), 2);
+        assert!(err.is_bad_input());
         assert!(err.to_string().contains("not a forager output"), "{err}");
         assert_eq!(names(&home), vec!["thesis.tex"]);
         let file = tmp.0.join("file");

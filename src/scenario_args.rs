@@ -3,7 +3,7 @@
 
 use crate::error::bad_input;
 use agent_sim::{presets, CheckedScenario, Scenario};
-use anyhow::Result;
+use crate::error::Result;
 use std::path::PathBuf;
 
 /// Where the scenario comes from, and overrides.
@@ -90,5 +90,5 @@ pub fn pool(jobs: usize) -> Result<rayon::ThreadPool> {
     rayon::ThreadPoolBuilder::new()
         .num_threads(jobs)
         .build()
-        .map_err(|e| anyhow::anyhow!("cannot start {jobs} worker threads: {e}"))
+        .map_err(|e| crate::error::failed(format!("cannot start {jobs} worker threads: {e}")))
 }

@@ -3,7 +3,7 @@
 use crate::error::bad_input;
 use crate::scenario_args::{check, pool};
 use agent_sim::{presets, Scenario, Stepper, SwarmState};
-use anyhow::Result;
+use crate::error::Result;
 use serde::Serialize;
 use std::time::Instant;
 

@@ -7,7 +7,7 @@
 
 use crate::error::bad_input;
 use crate::output::{write_file_atomic, Staged};
-use anyhow::{Context, Result};
+use crate::error::{Context, Result};
 use calibration::{
     appendix_a_fractions, bootstrap_constant_rates, equilibrium, fit_constant_rates, fit_feedback,
     fit_surface, macro_agreement, micro_mean_standard_error, rate_series, window_rates, Bootstrap,
@@ -110,11 +110,11 @@ pub fn exec(args: Args) -> Result<()> {
 /// Maps a calibration error to the CLI's exit codes: data that cannot be
 /// used is bad input (2); a solver or linear-algebra failure is a failure
 /// while running (1).
-fn classify(err: CalibrationError, context: &str) -> anyhow::Error {
+fn classify(err: CalibrationError, context: &str) -> crate::error::Error {
     match err {
         CalibrationError::Solver { .. }
         | CalibrationError::SolverSetup { .. }
-        | CalibrationError::Numerical { .. } => anyhow::Error::new(err).context(context.to_string()),
+        | CalibrationError::Numerical { .. } => crate::error::Error::from(err).context(context.to_string()),
         other => bad_input(format!("{context}: {other}")),
     }
 }
@@ -151,7 +151,7 @@ fn scenario_number(table: &toml::Table, key: &str) -> Option<f64> {
     }
 }
 
-fn not_simulate_output(dir: &Path, why: &str) -> anyhow::Error {
+fn not_simulate_output(dir: &Path, why: &str) -> crate::error::Error {
     bad_input(format!("--from {}: not `forager simulate` output ({why})", dir.display()))
 }
 

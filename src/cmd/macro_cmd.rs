@@ -14,7 +14,7 @@ use super::calibrate::TimeArg;
 use super::macro_timeseries::RateColumn;
 use crate::error::bad_input;
 use crate::output::Staged;
-use anyhow::{Context, Result};
+use crate::error::{Context, Result};
 use macro_model::appendix_a::{predictions, target_from_n_storing, Predictions};
 use macro_model::lyapunov::{
     monitor_macro, monitor_micro, noise_band, LyapunovReport, MicroOptions, MonitorOptions, NoiseBand, Target,
@@ -268,7 +268,7 @@ pub(super) fn parse_target(text: &str, m: usize) -> Result<Target> {
 }
 
 /// Maps a model error on user input to bad input naming `flag`.
-pub(super) fn flagged(flag: &str) -> impl Fn(MacroError) -> anyhow::Error + '_ {
+pub(super) fn flagged(flag: &str) -> impl Fn(MacroError) -> crate::error::Error + '_ {
     move |e| bad_input(format!("{flag}: {e}"))
 }
 

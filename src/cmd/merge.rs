@@ -3,7 +3,7 @@
 use crate::cmd::sweep::{csv_header, write_meta, SweepMeta};
 use crate::error::bad_input;
 use crate::output::Staged;
-use anyhow::{Context, Result};
+use crate::error::{Context, Result};
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 

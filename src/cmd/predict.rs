@@ -2,7 +2,7 @@
 //! has simulated, from a surface written by `forager calibrate --surface`.
 
 use crate::error::bad_input;
-use anyhow::Result;
+use crate::error::Result;
 use calibration::{CalibrationError, RateSurface};
 use serde_json::json;
 use std::path::PathBuf;
@@ -58,7 +58,7 @@ pub fn exec(args: Args) -> Result<()> {
         CalibrationError::UnknownParameter { .. } | CalibrationError::InvalidOption { .. } => {
             bad_input(format!("--set: {e}"))
         }
-        other => anyhow::Error::new(other).context("predicting from the surface"),
+        other => crate::error::Error::from(other).context("predicting from the surface"),
     })?;
     let rates: Vec<_> =
         p.rates.iter().map(|&(from, to, value)| json!({"from": from, "to": to, "value": value})).collect();

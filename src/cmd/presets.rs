@@ -2,7 +2,7 @@
 
 use crate::error::bad_input;
 use agent_sim::presets;
-use anyhow::Result;
+use crate::error::Result;
 
 /// Options of `forager presets`.
 #[derive(Debug, clap::Args)]

@@ -11,7 +11,7 @@ use super::reproduce::figures::Runs;
 use super::reproduce::{build_report, intro, write_report};
 use crate::error::bad_input;
 use crate::output::Staged;
-use anyhow::Result;
+use crate::error::Result;
 use indicatif::ProgressBar;
 use std::path::PathBuf;
 

@@ -25,7 +25,7 @@ mod stats;
 use crate::output::Staged;
 use crate::scenario_args::{check, pool};
 use crate::simout;
-use anyhow::{Context, Result};
+use crate::error::{Context, Result};
 use data::RunData;
 use figures::{Drawn, FigureOut, Runs};
 use indicatif::{ProgressBar, ProgressStyle};

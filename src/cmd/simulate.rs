@@ -3,7 +3,7 @@
 use crate::output::Staged;
 use crate::scenario_args::{pool, ScenarioArgs};
 use crate::simout;
-use anyhow::Result;
+use crate::error::Result;
 use std::path::PathBuf;
 use std::time::Instant;
 

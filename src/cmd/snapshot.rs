@@ -11,7 +11,7 @@ use crate::output::{write_file_atomic, Staged};
 use crate::scenario_args::ScenarioArgs;
 use agent_sim::state::NONE;
 use agent_sim::{CheckedScenario, Observer, SwarmState, Task, TaskChange};
-use anyhow::{Context, Result};
+use crate::error::{Context, Result};
 use reports::arena::{animation_svg, snapshot_svg, ArenaSnapshot, ArenaStyle, RobotTask, RobotView};
 use std::path::PathBuf;
 

@@ -21,7 +21,7 @@ use crate::output::{resumable_folder, write_file_atomic, Staged};
 use crate::scenario_args::{check, pool, ScenarioArgs};
 use crate::simout;
 use agent_sim::{CheckedScenario, Recorder, RepeatRecord, Scenario, StepStats, Task, TaskChange};
-use anyhow::{Context, Result};
+use crate::error::{Context, Result};
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
 use std::time::Instant;

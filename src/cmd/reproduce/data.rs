@@ -7,7 +7,7 @@
 
 use crate::error::bad_input;
 use agent_sim::{CheckedScenario, EventAction, RepeatRecord, Scenario, Task};
-use anyhow::{Context, Result};
+use crate::error::{Context, Result};
 use reports::trace::{AppendixARef, RepeatTrace, ScenarioTrace};
 use std::path::Path;
 

@@ -6,7 +6,7 @@
 
 use super::data::RunData;
 use crate::cmd::snapshot::frames;
-use anyhow::{Context, Result};
+use crate::error::{Context, Result};
 use reports::arena::{snapshot_svg, ArenaStyle};
 use reports::page::strip_prologue;
 use reports::paper_figs;
@@ -118,7 +118,7 @@ fn draw(id: &str, runs: &Runs) -> Result<Option<String>> {
             let Some(ev) = run.kidnap_step() else { return Ok(None) };
             paper_figs::fig10(&run.trace("storers kidnapped")?, ev as f64)?
         }
-        other => anyhow::bail!("unknown figure {other}"),
+        other => return Err(crate::error::failed(format!("unknown figure {other}"))),
     }))
 }
 
@@ -136,7 +136,7 @@ pub fn fig2(run: &RunData) -> Result<String> {
     };
     // With last = 0 the recorder keeps one frame for both steps.
     let (Some(start), Some(end)) = (fr.first(), fr.last().filter(|_| fr.len() == 2 || last == 0)) else {
-        anyhow::bail!("re-simulating {} gave {} frames for steps 0 and {last}", run.name, fr.len());
+        return Err(crate::error::failed(format!("re-simulating {} gave {} frames for steps 0 and {last}", run.name, fr.len())));
     };
     let a = snapshot_svg(start, &style(format!("Fig. 2(a) (forager): {}, initial state", run.name)))?;
     let b = snapshot_svg(end, &style(format!("Fig. 2(b) (forager): {}, last step", run.name)))?;

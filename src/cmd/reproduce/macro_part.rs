@@ -6,7 +6,7 @@
 use super::claims::MacroFindings;
 use super::data::RunData;
 use super::figures::{FigureOut, Runs};
-use anyhow::Result;
+use crate::error::Result;
 use calibration::{
     fit_constant_rates, macro_agreement, rate_series, window_rates, Bootstrap, ConstantFit,
     ConstantFitOptions, Observations, RunRow, StepWindow, TaskGraph, TimeModel, Transition,

@@ -1,0 +1,17 @@
+//! # forager: the experiment layer
+//!
+//! What turns runs of the agent-based model ([`agent_sim`]) and the
+//! macroscopic model ([`macro_model`]) into findings about Lee, Vaughan &
+//! Kim's claims: the typed files forager writes and reads, the calibration
+//! pipeline, the claims table and the Section III surveys, reproduce's plan.
+//! The `forager` binary is options and printing over this library.
+//!
+//! Main modules:
+//! - [`error`]: the one error type ([`Error`], bad input told apart);
+//! - [`output`]: output folders and files that are never half-written.
+#![deny(missing_docs)]
+
+pub mod error;
+pub mod output;
+
+pub use error::{bad_input, Context, Error, Result};
