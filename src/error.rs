@@ -99,6 +99,18 @@ impl<T, E: Into<Error>> Context<T> for std::result::Result<T, E> {
     }
 }
 
+/// An error and every cause under it, on one line: `what: why: ...`.
+pub fn chain(err: &(dyn std::error::Error + 'static)) -> String {
+    let mut text = err.to_string();
+    let mut cause = err.source();
+    while let Some(c) = cause {
+        text.push_str(": ");
+        text.push_str(&c.to_string());
+        cause = c.source();
+    }
+    text
+}
+
 impl<T> Context<T> for Option<T> {
     fn context<C: Display>(self, what: C) -> Result<T> {
         self.ok_or_else(|| failed(what.to_string()))

@@ -8,10 +8,16 @@
 //!
 //! Main modules:
 //! - [`error`]: the one error type ([`Error`], bad input told apart);
-//! - [`output`]: output folders and files that are never half-written.
+//! - [`output`]: output folders and files that are never half-written;
+//! - [`records`]: one typed model per file format, one writer and one reader;
+//! - [`scenario`]: a scenario from a preset or a file, with overrides;
+//! - [`sweep`]: grids of scenarios, shards and their merge.
 #![deny(missing_docs)]
 
 pub mod error;
 pub mod output;
+pub mod records;
+pub mod scenario;
+pub mod sweep;
 
 pub use error::{bad_input, Context, Error, Result};

@@ -4,7 +4,6 @@
 use clap::{Parser, Subcommand};
 
 mod cmd;
-mod scenario_args;
 mod simout;
 
 use forager::{error, output};
@@ -68,19 +67,7 @@ fn main() {
         Command::Bench(a) => cmd::bench::exec(a),
     };
     if let Err(err) = result {
-        eprintln!("error: {}", chain(&err));
+        eprintln!("error: {}", forager::error::chain(&err));
         std::process::exit(if err.is_bad_input() { 2 } else { 1 });
     }
-}
-
-/// An error and every cause under it, on one line: `what: why: ...`.
-fn chain(err: &forager::Error) -> String {
-    let mut text = err.to_string();
-    let mut cause = std::error::Error::source(err);
-    while let Some(c) = cause {
-        text.push_str(": ");
-        text.push_str(&c.to_string());
-        cause = c.source();
-    }
-    text
 }

@@ -4,8 +4,8 @@
 //! `summary.json`. Everything but `summary.json`'s `performance` block is a
 //! function of the scenario alone (same bytes for any `--jobs`).
 
+use crate::error::{Context, Result};
 use agent_sim::{CheckedScenario, RepeatRecord, StepStats};
-use anyhow::{Context, Result};
 use serde::Serialize;
 use std::fmt::Write as _;
 use std::path::Path;

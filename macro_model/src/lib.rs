@@ -14,6 +14,8 @@
 //!   [`lyapunov::LyapunovMonitor`] observer for macro or measured series;
 //! - [`appendix_a`]: Eq 21 and Eq 24, and forager's speed-aware extension;
 //! - [`claims`]: random rate matrices and the survey of Section III's claims.
+//! - [`stats`]: mean and sd across repeats and the steady window, shared by
+//!   every layer that summarises runs.
 //!
 //! Tasks are indices `0..M`; in the foraging model 0 is harvesting and 1
 //! storing.
@@ -51,6 +53,7 @@ pub mod lyapunov;
 pub mod rates;
 pub mod solve;
 pub mod spectrum;
+pub mod stats;
 
 pub use error::{MacroError, Result};
 pub use graph::TransitionGraph;

@@ -1,9 +1,9 @@
 //! `forager bench`: simulation speed and memory, as JSON on stdout.
 
 use crate::error::bad_input;
-use crate::scenario_args::{check, pool};
-use agent_sim::{presets, Scenario, Stepper, SwarmState};
 use crate::error::Result;
+use agent_sim::{presets, Scenario, Stepper, SwarmState};
+use forager::scenario::{check, pool};
 use serde::Serialize;
 use std::time::Instant;
 

@@ -6,8 +6,8 @@
 //! `forager predict`. File reading lives here; the maths in `calibration`.
 
 use crate::error::bad_input;
-use crate::output::{write_file_atomic, Staged};
 use crate::error::{Context, Result};
+use crate::output::{write_file_atomic, Staged};
 use calibration::{
     appendix_a_fractions, bootstrap_constant_rates, equilibrium, fit_constant_rates, fit_feedback,
     fit_surface, macro_agreement, micro_mean_standard_error, rate_series, window_rates, Bootstrap,

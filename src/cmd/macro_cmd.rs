@@ -13,8 +13,8 @@
 use super::calibrate::TimeArg;
 use super::macro_timeseries::RateColumn;
 use crate::error::bad_input;
-use crate::output::Staged;
 use crate::error::{Context, Result};
+use crate::output::Staged;
 use macro_model::appendix_a::{predictions, target_from_n_storing, Predictions};
 use macro_model::lyapunov::{
     monitor_macro, monitor_micro, noise_band, LyapunovReport, MicroOptions, MonitorOptions, NoiseBand, Target,

@@ -9,8 +9,8 @@
 
 use super::macro_cmd::{flagged, lyapunov_json, parse_list, parse_target, trajectory_csv, verdict, Args};
 use crate::error::bad_input;
-use crate::output::Staged;
 use crate::error::Result;
+use crate::output::Staged;
 use calibration::{FeedbackModel, FeedbackState};
 use macro_model::lyapunov::{LyapunovMonitor, MonitorOptions, Target};
 use macro_model::solve::{check_distribution, Trajectory};

@@ -16,8 +16,8 @@
 use super::calibrate::{edge_label, TimeArg};
 use super::macro_cmd::{flagged, lyapunov_json, parse_list, parse_target, trajectory_csv, verdict, Args};
 use crate::error::bad_input;
-use crate::output::Staged;
 use crate::error::Result;
+use crate::output::Staged;
 use macro_model::graph::TransitionGraph;
 use macro_model::lyapunov::{LyapunovMonitor, MonitorOptions, Target};
 use macro_model::rates::{Rate, RateMatrix};

@@ -3,7 +3,7 @@
 
 pub mod bench;
 pub mod calibrate;
-pub mod calibrate_input;
+pub mod common;
 pub mod macro_cmd;
 pub mod macro_feedback;
 pub mod macro_timeseries;

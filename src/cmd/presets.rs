@@ -1,8 +1,8 @@
 //! `forager presets`: list the built-in presets, or print one as TOML.
 
 use crate::error::bad_input;
-use agent_sim::presets;
 use crate::error::Result;
+use agent_sim::presets;
 
 /// Options of `forager presets`.
 #[derive(Debug, clap::Args)]

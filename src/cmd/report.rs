@@ -10,8 +10,8 @@ use super::reproduce::data::RunData;
 use super::reproduce::figures::Runs;
 use super::reproduce::{build_report, intro, write_report};
 use crate::error::bad_input;
-use crate::output::Staged;
 use crate::error::Result;
+use crate::output::Staged;
 use indicatif::ProgressBar;
 use std::path::PathBuf;
 

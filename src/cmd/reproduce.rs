@@ -22,12 +22,12 @@ pub(crate) mod figures;
 mod macro_part;
 mod stats;
 
-use crate::output::Staged;
-use crate::scenario_args::{check, pool};
-use crate::simout;
 use crate::error::{Context, Result};
+use crate::output::Staged;
+use crate::simout;
 use data::RunData;
 use figures::{Drawn, FigureOut, Runs};
+use forager::scenario::{check, pool};
 use indicatif::{ProgressBar, ProgressStyle};
 use reports::page::{Embed, PageFigure, ReportPage, ScenarioText};
 use std::io::IsTerminal;

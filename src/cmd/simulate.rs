@@ -1,9 +1,10 @@
 //! `forager simulate`: the agent-based simulation, repeats in parallel.
 
-use crate::output::Staged;
-use crate::scenario_args::{pool, ScenarioArgs};
-use crate::simout;
+use crate::cmd::common::ScenarioArgs;
 use crate::error::Result;
+use crate::output::Staged;
+use forager::records::run::{write_folder, RunTables};
+use forager::scenario::pool;
 use std::path::PathBuf;
 use std::time::Instant;
 
@@ -31,7 +32,7 @@ pub fn exec(args: Args) -> Result<()> {
     let start = Instant::now();
     let records = pool(args.jobs)?.install(|| agent_sim::run_all(&params, args.check_invariants))?;
     let wall = start.elapsed().as_secs_f64();
-    let summary = simout::write_all(staged.path(), &params, &records, wall)?;
+    let summary = write_folder(staged.path(), &params, &RunTables::from_records(&records), wall)?;
     let out = staged.commit()?;
     let ss = &summary.steady_state;
     eprintln!(

@@ -6,12 +6,12 @@
 //! stream depends only on (seed, repeat), so the picture at step S is the
 //! state that `forager simulate` recorded at step S of that repeat.
 
+use crate::cmd::common::ScenarioArgs;
 use crate::error::bad_input;
+use crate::error::{Context, Result};
 use crate::output::{write_file_atomic, Staged};
-use crate::scenario_args::ScenarioArgs;
 use agent_sim::state::NONE;
 use agent_sim::{CheckedScenario, Observer, SwarmState, Task, TaskChange};
-use crate::error::{Context, Result};
 use reports::arena::{animation_svg, snapshot_svg, ArenaSnapshot, ArenaStyle, RobotTask, RobotView};
 use std::path::PathBuf;
 

@@ -6,8 +6,8 @@
 //! `runs/` folders of a `reproduce` output draws the same bytes.
 
 use crate::error::bad_input;
-use agent_sim::{CheckedScenario, EventAction, RepeatRecord, Scenario, Task};
 use crate::error::{Context, Result};
+use agent_sim::{CheckedScenario, EventAction, RepeatRecord, Scenario, Task};
 use reports::trace::{AppendixARef, RepeatTrace, ScenarioTrace};
 use std::path::Path;
 

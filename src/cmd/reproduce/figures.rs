@@ -136,7 +136,11 @@ pub fn fig2(run: &RunData) -> Result<String> {
     };
     // With last = 0 the recorder keeps one frame for both steps.
     let (Some(start), Some(end)) = (fr.first(), fr.last().filter(|_| fr.len() == 2 || last == 0)) else {
-        return Err(crate::error::failed(format!("re-simulating {} gave {} frames for steps 0 and {last}", run.name, fr.len())));
+        return Err(crate::error::failed(format!(
+            "re-simulating {} gave {} frames for steps 0 and {last}",
+            run.name,
+            fr.len()
+        )));
     };
     let a = snapshot_svg(start, &style(format!("Fig. 2(a) (forager): {}, initial state", run.name)))?;
     let b = snapshot_svg(end, &style(format!("Fig. 2(b) (forager): {}, last step", run.name)))?;

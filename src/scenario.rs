@@ -1,36 +1,31 @@
-//! The scenario options shared by every command that runs the simulation:
-//! `(--preset NAME | --scenario FILE) [--set section.key=value]...`.
+//! Where a scenario comes from: a preset or a TOML file, then `--set`
+//! overrides and the run fields; validated once ([`check`]).
 
-use crate::error::bad_input;
+use crate::error::{bad_input, failed, Result};
 use agent_sim::{presets, CheckedScenario, Scenario};
-use crate::error::Result;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
-/// Where the scenario comes from, and overrides.
-#[derive(Debug, Clone, clap::Args)]
-pub struct ScenarioArgs {
-    /// A built-in preset (see `forager presets`).
-    #[arg(long, value_name = "NAME", conflicts_with = "scenario", required_unless_present = "scenario")]
+/// A scenario's source and overrides (what `--preset | --scenario`,
+/// `--set`, `--repeats`, `--steps` and `--seed` say).
+#[derive(Debug, Clone, Default, PartialEq, Eq)]
+pub struct ScenarioSource {
+    /// A built-in preset.
     pub preset: Option<String>,
-    /// A scenario TOML file ([arena], [swarm], [policy], [run], [[events]]).
-    #[arg(long, value_name = "FILE")]
-    pub scenario: Option<PathBuf>,
-    /// Override one field, e.g. `--set arena.harvest_outer_radius=15` (repeatable).
-    #[arg(long = "set", value_name = "SECTION.KEY=VALUE")]
+    /// A scenario TOML file.
+    pub file: Option<PathBuf>,
+    /// `section.key=value` overrides, applied in order.
     pub set: Vec<String>,
-    /// Number of repeats (overrides run.repeats).
-    #[arg(long)]
+    /// Overrides `run.repeats`.
     pub repeats: Option<u32>,
-    /// Number of steps (overrides run.steps).
-    #[arg(long)]
+    /// Overrides `run.steps`.
     pub steps: Option<u64>,
-    /// Scenario seed (overrides run.seed).
-    #[arg(long)]
+    /// Overrides `run.seed`.
     pub seed: Option<u64>,
 }
 
-/// Reads a scenario file, with errors naming the file.
-pub fn read_scenario_file(path: &std::path::Path) -> Result<Scenario> {
+/// Reads a scenario file, with errors naming the file; a file without a
+/// `name` takes its file stem as the name.
+pub fn read_scenario_file(path: &Path) -> Result<Scenario> {
     let text = std::fs::read_to_string(path)
         .map_err(|e| bad_input(format!("--scenario {}: cannot read: {e}", path.display())))?;
     let mut s = Scenario::from_toml_str(&text).map_err(|e| bad_input(format!("{}: {e}", path.display())))?;
@@ -40,10 +35,10 @@ pub fn read_scenario_file(path: &std::path::Path) -> Result<Scenario> {
     Ok(s)
 }
 
-impl ScenarioArgs {
+impl ScenarioSource {
     /// The base scenario, before overrides.
     pub fn base(&self) -> Result<Scenario> {
-        match (&self.preset, &self.scenario) {
+        match (&self.preset, &self.file) {
             (Some(name), None) => presets::get(name).map(|p| p.scenario).ok_or_else(|| {
                 bad_input(format!("--preset {name}: unknown preset; known: {}", presets::names()))
             }),
@@ -52,7 +47,7 @@ impl ScenarioArgs {
         }
     }
 
-    /// The resolved, unchecked scenario: base, then `--set`s, then the run flags.
+    /// The resolved, unchecked scenario: base, then `--set`s, then the run fields.
     pub fn resolve(&self) -> Result<Scenario> {
         let mut s = self.base()?;
         for a in &self.set {
@@ -76,7 +71,7 @@ impl ScenarioArgs {
     }
 }
 
-/// Validates a scenario, mapping errors to bad input.
+/// Validates a scenario (errors are bad input); its warnings go to stderr.
 pub fn check(s: Scenario) -> Result<CheckedScenario> {
     let c = s.check().map_err(|e| bad_input(e.to_string()))?;
     for w in c.warnings() {
@@ -90,5 +85,5 @@ pub fn pool(jobs: usize) -> Result<rayon::ThreadPool> {
     rayon::ThreadPoolBuilder::new()
         .num_threads(jobs)
         .build()
-        .map_err(|e| crate::error::failed(format!("cannot start {jobs} worker threads: {e}")))
+        .map_err(|e| failed(format!("cannot start {jobs} worker threads: {e}")))
 }

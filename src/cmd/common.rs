@@ -1,0 +1,53 @@
+//! Options shared by several subcommands: the scenario flags
+//! `(--preset NAME | --scenario FILE) [--set section.key=value]...`.
+
+use forager::scenario::ScenarioSource;
+use forager::Result;
+use std::path::PathBuf;
+
+/// Where the scenario comes from, and overrides.
+#[derive(Debug, Clone, clap::Args)]
+pub struct ScenarioArgs {
+    /// A built-in preset (see `forager presets`).
+    #[arg(long, value_name = "NAME", conflicts_with = "scenario", required_unless_present = "scenario")]
+    pub preset: Option<String>,
+    /// A scenario TOML file ([arena], [swarm], [policy], [run], [[events]]).
+    #[arg(long, value_name = "FILE")]
+    pub scenario: Option<PathBuf>,
+    /// Override one field, e.g. `--set arena.harvest_outer_radius=15` (repeatable).
+    #[arg(long = "set", value_name = "SECTION.KEY=VALUE")]
+    pub set: Vec<String>,
+    /// Number of repeats (overrides run.repeats).
+    #[arg(long)]
+    pub repeats: Option<u32>,
+    /// Number of steps (overrides run.steps).
+    #[arg(long)]
+    pub steps: Option<u64>,
+    /// Scenario seed (overrides run.seed).
+    #[arg(long)]
+    pub seed: Option<u64>,
+}
+
+impl ScenarioArgs {
+    /// What the flags say, for the library.
+    pub fn source(&self) -> ScenarioSource {
+        ScenarioSource {
+            preset: self.preset.clone(),
+            file: self.scenario.clone(),
+            set: self.set.clone(),
+            repeats: self.repeats,
+            steps: self.steps,
+            seed: self.seed,
+        }
+    }
+
+    /// The resolved, unchecked scenario.
+    pub fn resolve(&self) -> Result<agent_sim::Scenario> {
+        self.source().resolve()
+    }
+
+    /// The resolved and validated scenario.
+    pub fn checked(&self) -> Result<agent_sim::CheckedScenario> {
+        self.source().checked()
+    }
+}

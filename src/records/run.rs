@@ -1,0 +1,876 @@
+//! The `forager simulate` folder, file by file: one typed model each, one
+//! writer and one reader.
+//!
+//! | file | model | writer | reader |
+//! |---|---|---|---|
+//! | `scenario.toml` | [`agent_sim::Scenario`] | [`Scenario::to_toml_string`](agent_sim::Scenario::to_toml_string) | [`read_scenario`] |
+//! | `runs.csv` | [`RunTables`] (counts) | [`RunTables::runs_csv`] | [`RunTables::read`] |
+//! | `transitions.csv` | [`RunTables`] (changes) | [`RunTables::transitions_csv`] | [`RunTables::read`] |
+//! | `timeseries.csv` | [`Timeseries`] | [`Timeseries::to_csv`] | [`Timeseries::read`] |
+//! | `summary.json` | [`Summary`] | [`Summary::to_json`] | [`Summary::read`] |
+//!
+//! Columns are named by task (`n_<task>`) and cache (`cache_objects` for the
+//! two-task arena, `cache_<k>_objects` for chains), so the same code reads
+//! and writes M tasks; the two-task files keep their bytes.
+//! [`RunFolder`] reads the whole folder; a command that needs only some of
+//! the files calls those readers alone.
+
+use crate::error::{bad_input, Context, Result};
+use agent_sim::{CheckedScenario, RepeatRecord, Scenario};
+use macro_model::stats::{across, steady_window, MeanSd, Stat};
+use serde::{Deserialize, Serialize};
+use std::collections::BTreeMap;
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+
+/// `scenario.toml`: the fully resolved scenario.
+pub const SCENARIO: &str = "scenario.toml";
+/// `runs.csv`: the counts of every repeat at every step.
+pub const RUNS: &str = "runs.csv";
+/// `transitions.csv`: every task change.
+pub const TRANSITIONS: &str = "transitions.csv";
+/// `timeseries.csv`: mean and sd across repeats per step.
+pub const TIMESERIES: &str = "timeseries.csv";
+/// `summary.json`: the steady state, totals and Appendix A.
+pub const SUMMARY: &str = "summary.json";
+/// Every file of a simulate folder, in the order they are written.
+pub const FILES: [&str; 5] = [SCENARIO, TIMESERIES, RUNS, TRANSITIONS, SUMMARY];
+
+/// The names of the cache columns for `tasks` tasks: `cache_objects` for
+/// the two-task arena, else `cache_<k>_objects`, k = 1..tasks-1 from the
+/// outside in.
+pub fn cache_names(tasks: usize) -> Vec<String> {
+    match tasks {
+        2 => vec!["cache_objects".to_string()],
+        m => (1..m).map(|k| format!("cache_{k}_objects")).collect(),
+    }
+}
+
+/// The counts of one repeat at one step (a row of `runs.csv`).
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Counts {
+    /// The step (0 = the initial state).
+    pub step: u64,
+    /// Robots per task, in task order.
+    pub n: Vec<u32>,
+    /// Items lying in each cache ring, outside in.
+    pub caches: Vec<u32>,
+    /// Cumulative task changes.
+    pub task_changes: u64,
+    /// Cumulative nest deliveries.
+    pub nest_deliveries: u64,
+}
+
+/// One task change (a row of `transitions.csv` without its repeat): robot
+/// `robot` left task `from` for task `to` during the update from `step - 1`
+/// to `step`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Change {
+    /// The step at whose end the change holds.
+    pub step: u64,
+    /// The robot's index.
+    pub robot: u32,
+    /// Task left (index, outer to inner).
+    pub from: usize,
+    /// Task taken.
+    pub to: usize,
+}
+
+/// What one repeat showed.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct RepeatRun {
+    /// The repeat index.
+    pub repeat: u32,
+    /// The counts at steps 0..=steps, in step order.
+    pub counts: Vec<Counts>,
+    /// Every task change, in step then robot order.
+    pub changes: Vec<Change>,
+}
+
+/// `runs.csv` and `transitions.csv`: every repeat's counts and changes.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct RunTables {
+    /// Task names, outer to inner (`n_<task>` columns).
+    pub tasks: Vec<String>,
+    /// The repeats, in repeat order.
+    pub repeats: Vec<RepeatRun>,
+}
+
+impl RunTables {
+    /// From freshly simulated repeats.
+    pub fn from_records(records: &[RepeatRecord]) -> Self {
+        let repeats = records
+            .iter()
+            .map(|r| RepeatRun {
+                repeat: r.repeat,
+                counts: r
+                    .record
+                    .series
+                    .iter()
+                    .map(|s| Counts {
+                        step: s.step,
+                        n: vec![s.n_harvesting, s.n_storing],
+                        caches: vec![s.cache_objects],
+                        task_changes: s.task_changes,
+                        nest_deliveries: s.nest_deliveries,
+                    })
+                    .collect(),
+                changes: r
+                    .record
+                    .transitions
+                    .iter()
+                    .map(|c| Change { step: c.step, robot: c.robot, from: c.from.index(), to: c.to.index() })
+                    .collect(),
+            })
+            .collect();
+        RunTables { tasks: agent_sim::Task::NAMES.iter().map(|t| t.to_string()).collect(), repeats }
+    }
+
+    /// The number of cache rings (tasks - 1).
+    pub fn caches(&self) -> usize {
+        self.tasks.len().saturating_sub(1)
+    }
+
+    /// The last step (every repeat holds steps 0..=steps).
+    pub fn steps(&self) -> u64 {
+        self.repeats.first().and_then(|r| r.counts.last()).map_or(0, |c| c.step)
+    }
+
+    /// The header of `runs.csv`.
+    pub fn runs_header(&self) -> String {
+        let mut head = vec!["repeat".to_string(), "step".to_string()];
+        head.extend(self.tasks.iter().map(|t| format!("n_{t}")));
+        head.extend(cache_names(self.tasks.len()));
+        head.extend(["task_changes".to_string(), "nest_deliveries".to_string()]);
+        head.join(",")
+    }
+
+    /// `runs.csv`: one row per repeat and step.
+    pub fn runs_csv(&self) -> String {
+        let mut out = self.runs_header() + "\n";
+        for r in &self.repeats {
+            for c in &r.counts {
+                let _ = write!(out, "{},{}", r.repeat, c.step);
+                for v in c.n.iter().chain(&c.caches) {
+                    let _ = write!(out, ",{v}");
+                }
+                let _ = writeln!(out, ",{},{}", c.task_changes, c.nest_deliveries);
+            }
+        }
+        out
+    }
+
+    /// `transitions.csv`: every task change, tasks as indices.
+    pub fn transitions_csv(&self) -> String {
+        let mut out = String::from("repeat,step,robot,from,to\n");
+        for r in &self.repeats {
+            for c in &r.changes {
+                let _ = writeln!(out, "{},{},{},{},{}", r.repeat, c.step, c.robot, c.from, c.to);
+            }
+        }
+        out
+    }
+
+    /// Reads `runs.csv` and `transitions.csv` of `dir`.
+    ///
+    /// Every cell must be a count; each repeat must hold the steps 0, 1, 2,
+    /// ... without gaps, all repeats the same steps; a change must name a
+    /// repeat of `runs.csv` and tasks in range. Whether the changes agree
+    /// with the counts is checked by [`calibration::Observations::new`].
+    pub fn read(dir: &Path) -> Result<Self> {
+        let (tasks, mut repeats) = read_runs(&dir.join(RUNS))?;
+        let path = dir.join(TRANSITIONS);
+        let index: BTreeMap<u32, usize> = repeats.iter().enumerate().map(|(i, r)| (r.repeat, i)).collect();
+        let mut rdr = csv_reader(&path)?;
+        let header: Vec<String> = rdr
+            .headers()
+            .map_err(|e| bad_input(format!("{}: {e}", path.display())))?
+            .iter()
+            .map(|h| h.trim().to_string())
+            .collect();
+        if header != ["repeat", "step", "robot", "from", "to"] {
+            return Err(bad_input(format!("{}: header is not repeat,step,robot,from,to", path.display())));
+        }
+        for (row, rec) in rdr.records().enumerate() {
+            let rec = rec.map_err(|e| bad_input(format!("{}: {e}", path.display())))?;
+            let v = counts_of(&path, row, &rec, &header)?;
+            let line = line_of(&rec, row);
+            let repeat = narrow::<u32>(&path, line, "repeat", v[0])?;
+            let (from, to) = (v[3] as usize, v[4] as usize);
+            if let Some(bad) = [from, to].into_iter().find(|&t| t >= tasks.len()) {
+                return Err(bad_input(format!(
+                    "{} line {line}: task {bad}, but runs.csv has {} tasks (0..={})",
+                    path.display(),
+                    tasks.len(),
+                    tasks.len() - 1
+                )));
+            }
+            let at = *index.get(&repeat).ok_or_else(|| {
+                bad_input(format!("{} line {line}: repeat {repeat} is not in runs.csv", path.display()))
+            })?;
+            repeats[at].changes.push(Change {
+                step: v[1],
+                robot: narrow::<u32>(&path, line, "robot", v[2])?,
+                from,
+                to,
+            });
+        }
+        Ok(RunTables { tasks, repeats })
+    }
+
+    /// The calibration crate's tables of these runs (the one conversion of a
+    /// run record into rate observations).
+    pub fn observations(&self) -> Result<calibration::Observations> {
+        let mut runs = Vec::new();
+        let mut transitions = Vec::new();
+        let has_cache = self.caches() == 1;
+        for r in &self.repeats {
+            let repeat = u64::from(r.repeat);
+            for c in &r.counts {
+                runs.push(calibration::RunRow {
+                    repeat,
+                    step: c.step,
+                    n_per_task: c.n.clone(),
+                    cache_objects: has_cache.then(|| c.caches[0]),
+                });
+            }
+            transitions.extend(r.changes.iter().map(|c| calibration::Transition {
+                repeat,
+                step: c.step,
+                robot: u64::from(c.robot),
+                from: c.from,
+                to: c.to,
+            }));
+        }
+        Ok(calibration::Observations::new(self.tasks.len(), &runs, &transitions)?)
+    }
+
+    /// One quantity of every repeat at every step, as f64: `f(counts)`.
+    pub fn columns(&self, f: impl Fn(&Counts) -> f64) -> Vec<Vec<f64>> {
+        self.repeats.iter().map(|r| r.counts.iter().map(&f).collect()).collect()
+    }
+}
+
+/// A reader that lets ragged rows through, so the row check can say which
+/// line is short.
+fn csv_reader(path: &Path) -> Result<csv::Reader<std::fs::File>> {
+    csv::ReaderBuilder::new()
+        .flexible(true)
+        .from_path(path)
+        .map_err(|e| bad_input(format!("{}: cannot read: {e}", path.display())))
+}
+
+/// The line of `rec` in its file (the header is line 1).
+fn line_of(rec: &csv::StringRecord, row: usize) -> u64 {
+    rec.position().map_or(row as u64 + 2, |p| p.line())
+}
+
+/// Every cell of `rec` as a count: a whole number >= 0 (NaN, inf, negative
+/// numbers and fractions are refused, naming the column).
+fn counts_of(path: &Path, row: usize, rec: &csv::StringRecord, names: &[String]) -> Result<Vec<u64>> {
+    let line = line_of(rec, row);
+    if rec.len() != names.len() {
+        return Err(bad_input(format!(
+            "{} line {line}: has {} fields, the header {}; the file is truncated or ragged",
+            path.display(),
+            rec.len(),
+            names.len()
+        )));
+    }
+    rec.iter()
+        .zip(names)
+        .map(|(cell, name)| {
+            let cell = cell.trim();
+            cell.parse::<u64>().map_err(|_| {
+                bad_input(format!(
+                    "{} line {line}: `{name}` = `{cell}` is not a count; expected a whole number >= 0",
+                    path.display()
+                ))
+            })
+        })
+        .collect()
+}
+
+fn narrow<T: TryFrom<u64>>(path: &Path, line: u64, name: &str, v: u64) -> Result<T> {
+    T::try_from(v)
+        .map_err(|_| bad_input(format!("{} line {line}: `{name}` = {v} is too large", path.display())))
+}
+
+/// `runs.csv` into task names and per-repeat counts (repeats ascending).
+fn read_runs(path: &Path) -> Result<(Vec<String>, Vec<RepeatRun>)> {
+    let mut rdr = csv_reader(path)?;
+    let header: Vec<String> = rdr
+        .headers()
+        .map_err(|e| bad_input(format!("{}: {e}", path.display())))?
+        .iter()
+        .map(|h| h.trim().to_string())
+        .collect();
+    let tasks: Vec<String> =
+        header.iter().skip(2).map_while(|c| c.strip_prefix("n_")).map(str::to_string).collect();
+    let expected = RunTables { tasks: tasks.clone(), repeats: vec![] }.runs_header();
+    if tasks.len() < 2 || header.join(",") != expected {
+        return Err(bad_input(format!(
+            "{}: header is not repeat,step,n_<task>... (two or more tasks),<cache columns>,task_changes,nest_deliveries{}",
+            path.display(),
+            if tasks.len() >= 2 { format!(" (expected {expected})") } else { String::new() }
+        )));
+    }
+    let m = tasks.len();
+    let mut by_repeat: BTreeMap<u64, Vec<Counts>> = BTreeMap::new();
+    for (row, rec) in rdr.records().enumerate() {
+        let rec = rec.map_err(|e| bad_input(format!("{}: {e}", path.display())))?;
+        let v = counts_of(path, row, &rec, &header)?;
+        let line = line_of(&rec, row);
+        let n = v[2..2 + m].iter().map(|&x| narrow::<u32>(path, line, "n", x)).collect::<Result<_>>()?;
+        let caches = v[2 + m..v.len() - 2]
+            .iter()
+            .map(|&x| narrow::<u32>(path, line, "cache", x))
+            .collect::<Result<_>>()?;
+        by_repeat.entry(v[0]).or_default().push(Counts {
+            step: v[1],
+            n,
+            caches,
+            task_changes: v[v.len() - 2],
+            nest_deliveries: v[v.len() - 1],
+        });
+    }
+    if by_repeat.is_empty() {
+        return Err(bad_input(format!("{}: no rows", path.display())));
+    }
+    let mut repeats = Vec::with_capacity(by_repeat.len());
+    let mut first_steps: Option<usize> = None;
+    for (repeat, mut counts) in by_repeat {
+        counts.sort_by_key(|c| c.step);
+        if let Some(i) = (0..counts.len()).find(|&i| counts[i].step != i as u64) {
+            return Err(bad_input(format!(
+                "{}: repeat {repeat}: step {} where {i} was expected; each repeat must have the steps 0, 1, 2, ... without gaps",
+                path.display(),
+                counts[i].step
+            )));
+        }
+        match first_steps {
+            None => first_steps = Some(counts.len()),
+            Some(n) if n != counts.len() => {
+                return Err(bad_input(format!(
+                    "{}: repeat {repeat} has steps 0..={} but the first repeat 0..={}",
+                    path.display(),
+                    counts.len() - 1,
+                    n - 1
+                )))
+            }
+            Some(_) => {}
+        }
+        let repeat = u32::try_from(repeat)
+            .map_err(|_| bad_input(format!("{}: repeat {repeat} is too large", path.display())))?;
+        repeats.push(RepeatRun { repeat, counts, changes: Vec::new() });
+    }
+    Ok((tasks, repeats))
+}
+
+/// `scenario.toml` of `dir`, parsed into a [`Scenario`], with its text.
+pub fn read_scenario(dir: &Path) -> Result<(Scenario, String)> {
+    let path = dir.join(SCENARIO);
+    let text = std::fs::read_to_string(&path)
+        .map_err(|e| bad_input(format!("{}: cannot read: {e} (not a simulate folder?)", path.display())))?;
+    let scenario =
+        Scenario::from_toml_str(&text).map_err(|e| bad_input(format!("{}: {e}", path.display())))?;
+    Ok((scenario, text))
+}
+
+// ---------------------------------------------------------------- timeseries.csv
+
+/// `timeseries.csv`: per step, the mean and sd across repeats of each
+/// task's count and each cache's items, and the mean cumulative task
+/// changes and deliveries.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Timeseries {
+    /// Task names, outer to inner.
+    pub tasks: Vec<String>,
+    /// The rows, step 0 first.
+    pub rows: Vec<TimeseriesRow>,
+}
+
+/// One row of `timeseries.csv`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TimeseriesRow {
+    /// The step.
+    pub step: u64,
+    /// Each task's count, mean and sd across repeats.
+    pub n: Vec<MeanSd>,
+    /// Each cache's lying items, mean and sd.
+    pub caches: Vec<MeanSd>,
+    /// Mean cumulative task changes.
+    pub task_changes_mean: f64,
+    /// Mean cumulative nest deliveries.
+    pub nest_deliveries_mean: f64,
+}
+
+impl Timeseries {
+    /// The across-repeat statistics of `tables` (steps of the shortest repeat).
+    pub fn of(tables: &RunTables) -> Self {
+        let steps = tables.repeats.iter().map(|r| r.counts.len()).min().unwrap_or(0);
+        let stat = |f: &dyn Fn(&Counts) -> f64| -> Vec<MeanSd> {
+            let cols = tables.columns(f);
+            let cols: Vec<&[f64]> = cols.iter().map(|c| &c[..steps]).collect();
+            let (mean, sd) = across(&cols);
+            mean.into_iter().zip(sd).map(|(mean, sd)| MeanSd { mean, sd }).collect()
+        };
+        let n: Vec<Vec<MeanSd>> =
+            (0..tables.tasks.len()).map(|i| stat(&|c: &Counts| f64::from(c.n[i]))).collect();
+        let caches: Vec<Vec<MeanSd>> =
+            (0..tables.caches()).map(|k| stat(&|c: &Counts| f64::from(c.caches[k]))).collect();
+        let changes = stat(&|c: &Counts| c.task_changes as f64);
+        let deliveries = stat(&|c: &Counts| c.nest_deliveries as f64);
+        let rows = (0..steps)
+            .map(|t| TimeseriesRow {
+                step: tables.repeats[0].counts[t].step,
+                n: n.iter().map(|v| v[t]).collect(),
+                caches: caches.iter().map(|v| v[t]).collect(),
+                task_changes_mean: changes[t].mean,
+                nest_deliveries_mean: deliveries[t].mean,
+            })
+            .collect();
+        Timeseries { tasks: tables.tasks.clone(), rows }
+    }
+
+    /// The header of `timeseries.csv`.
+    pub fn header(tasks: &[String]) -> String {
+        let mut head = vec!["step".to_string()];
+        for t in tasks {
+            head.push(format!("n_{t}_mean"));
+            head.push(format!("n_{t}_sd"));
+        }
+        for c in cache_names(tasks.len()) {
+            head.push(format!("{c}_mean"));
+            head.push(format!("{c}_sd"));
+        }
+        head.push("task_changes_mean".into());
+        head.push("nest_deliveries_mean".into());
+        head.join(",")
+    }
+
+    /// `timeseries.csv`.
+    pub fn to_csv(&self) -> String {
+        let mut out = Self::header(&self.tasks) + "\n";
+        for r in &self.rows {
+            let _ = write!(out, "{}", r.step);
+            for v in r.n.iter().chain(&r.caches) {
+                let _ = write!(out, ",{},{}", v.mean, v.sd);
+            }
+            let _ = writeln!(out, ",{},{}", r.task_changes_mean, r.nest_deliveries_mean);
+        }
+        out
+    }
+
+    /// Reads `timeseries.csv` at `path`: the header of [`Timeseries::header`]
+    /// for its `n_<task>_mean` columns, finite numbers in every cell, the
+    /// steps 0, 1, 2, ... one row each.
+    pub fn read(path: &Path) -> Result<Self> {
+        let mut rdr = csv_reader(path)?;
+        let header: Vec<String> = rdr
+            .headers()
+            .map_err(|e| bad_input(format!("{}: {e}", path.display())))?
+            .iter()
+            .map(|h| h.trim().to_string())
+            .collect();
+        let tasks: Vec<String> = header
+            .iter()
+            .skip(1)
+            .step_by(2)
+            .map_while(|c| c.strip_prefix("n_").and_then(|c| c.strip_suffix("_mean")))
+            .map(str::to_string)
+            .collect();
+        let expected = Self::header(&tasks);
+        if tasks.len() < 2 || header.join(",") != expected {
+            return Err(bad_input(format!(
+                "{}: header is not step,n_<task>_mean,n_<task>_sd...,<cache>_mean,<cache>_sd...,task_changes_mean,nest_deliveries_mean{}",
+                path.display(),
+                if tasks.len() >= 2 { format!(" (expected {expected})") } else { String::new() }
+            )));
+        }
+        let (m, caches) = (tasks.len(), cache_names(tasks.len()).len());
+        let mut rows = Vec::new();
+        for (row, rec) in rdr.records().enumerate() {
+            let rec = rec.map_err(|e| bad_input(format!("{}: {e}", path.display())))?;
+            let line = line_of(&rec, row);
+            if rec.len() != header.len() {
+                return Err(bad_input(format!(
+                    "{} line {line}: has {} fields, the header {}; the file is truncated or ragged",
+                    path.display(),
+                    rec.len(),
+                    header.len()
+                )));
+            }
+            let mut v = Vec::with_capacity(rec.len());
+            for (cell, name) in rec.iter().zip(&header) {
+                match cell.trim().parse::<f64>() {
+                    Ok(x) if x.is_finite() => v.push(x),
+                    _ => {
+                        return Err(bad_input(format!(
+                            "{} line {line}: `{name}` = `{cell}` is not a finite number",
+                            path.display()
+                        )))
+                    }
+                }
+            }
+            if v[0] != rows.len() as f64 {
+                return Err(bad_input(format!(
+                    "{} line {line}: step {}, expected {}; the steps must run 0, 1, 2, ... without gaps",
+                    path.display(),
+                    v[0],
+                    rows.len()
+                )));
+            }
+            let pair = |i: usize| MeanSd { mean: v[1 + 2 * i], sd: v[2 + 2 * i] };
+            rows.push(TimeseriesRow {
+                step: rows.len() as u64,
+                n: (0..m).map(pair).collect(),
+                caches: (m..m + caches).map(pair).collect(),
+                task_changes_mean: v[v.len() - 2],
+                nest_deliveries_mean: v[v.len() - 1],
+            });
+        }
+        Ok(Timeseries { tasks, rows })
+    }
+}
+
+// ---------------------------------------------------------------- summary.json
+
+/// `summary.json`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Summary {
+    /// Scenario name.
+    pub scenario: String,
+    /// forager version that wrote the folder.
+    pub forager_version: String,
+    /// Repeats.
+    pub repeats: u32,
+    /// Steps.
+    pub steps: u64,
+    /// Seed.
+    pub seed: u64,
+    /// Robots at the start.
+    pub robots: u64,
+    /// Food items.
+    pub objects: u64,
+    /// Steady state (time average per repeat, then mean/sd across repeats).
+    pub steady_state: SteadyState,
+    /// Cumulative task changes at the end.
+    pub task_changes_total: MeanSd,
+    /// Cumulative nest deliveries at the end.
+    pub nest_deliveries_total: MeanSd,
+    /// Appendix A (Eq 24).
+    pub appendix_a: AppendixA,
+    /// Wall time (the only part that differs between two runs).
+    pub performance: Performance,
+}
+
+/// Steady-state block of `summary.json`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SteadyState {
+    /// First step of the averaging window.
+    pub from_step: u64,
+    /// Last step of the averaging window (inclusive).
+    pub to_step: u64,
+    /// Storers.
+    pub n_storing: MeanSd,
+    /// Harvesters.
+    pub n_harvesting: MeanSd,
+    /// n_storing / (n_storing + n_harvesting).
+    pub storing_fraction: MeanSd,
+    /// Items lying in the cache ring.
+    pub cache_objects: MeanSd,
+}
+
+/// Appendix A block of `summary.json`.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct AppendixA {
+    /// n_s = r_s/(r_s+r_h) N.
+    pub n_storing: f64,
+    /// n_s / N.
+    pub storing_fraction: f64,
+}
+
+/// Performance block of `summary.json`.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Performance {
+    /// Seconds spent simulating.
+    pub wall_seconds: f64,
+    /// Robot-steps simulated per wall second.
+    pub robot_steps_per_second: f64,
+}
+
+impl Summary {
+    /// The summary of `tables`, runs of `params`, simulated in `wall_seconds`.
+    pub fn of(params: &CheckedScenario, tables: &RunTables, wall_seconds: f64) -> Result<Self> {
+        let s = params.scenario();
+        let (from, to) = steady_window(s.run.steps);
+        let time_average = |f: &dyn Fn(&Counts) -> f64| -> MeanSd {
+            let per: Vec<f64> = tables
+                .repeats
+                .iter()
+                .map(|r| {
+                    let w: Vec<f64> =
+                        r.counts.iter().filter(|c| c.step >= from && c.step <= to).map(f).collect();
+                    w.iter().sum::<f64>() / w.len().max(1) as f64
+                })
+                .collect();
+            Stat::of(&per).mean_sd()
+        };
+        let last = |f: &dyn Fn(&Counts) -> f64| -> MeanSd {
+            let v: Vec<f64> = tables.repeats.iter().map(|r| r.counts.last().map(f).unwrap_or(0.0)).collect();
+            Stat::of(&v).mean_sd()
+        };
+        let storing_fraction = |c: &Counts| {
+            let n = f64::from(c.n[0] + c.n[1]);
+            if n > 0.0 {
+                f64::from(c.n[1]) / n
+            } else {
+                0.0
+            }
+        };
+        let a = &s.arena;
+        let robots = s.swarm.robots as f64;
+        let n_storing =
+            macro_model::appendix_a::eq24_n_storing(a.cache_outer_radius, a.harvest_outer_radius, robots)?;
+        let robot_steps = robots * s.run.steps as f64 * tables.repeats.len() as f64;
+        Ok(Summary {
+            scenario: s.name.clone(),
+            forager_version: env!("CARGO_PKG_VERSION").into(),
+            repeats: s.run.repeats,
+            steps: s.run.steps,
+            seed: s.run.seed,
+            robots: s.swarm.robots,
+            objects: s.swarm.objects,
+            steady_state: SteadyState {
+                from_step: from,
+                to_step: to,
+                n_storing: time_average(&|c| f64::from(c.n[1])),
+                n_harvesting: time_average(&|c| f64::from(c.n[0])),
+                storing_fraction: time_average(&storing_fraction),
+                cache_objects: time_average(&|c| f64::from(c.caches[0])),
+            },
+            task_changes_total: last(&|c| c.task_changes as f64),
+            nest_deliveries_total: last(&|c| c.nest_deliveries as f64),
+            appendix_a: AppendixA { n_storing, storing_fraction: n_storing / robots },
+            performance: Performance {
+                wall_seconds,
+                robot_steps_per_second: if wall_seconds > 0.0 { robot_steps / wall_seconds } else { 0.0 },
+            },
+        })
+    }
+
+    /// `summary.json`'s text.
+    pub fn to_json(&self) -> Result<String> {
+        Ok(serde_json::to_string_pretty(self)? + "\n")
+    }
+
+    /// Reads `summary.json` at `path`.
+    pub fn read(path: &Path) -> Result<Self> {
+        let text = std::fs::read_to_string(path)
+            .map_err(|e| bad_input(format!("{}: cannot read: {e}", path.display())))?;
+        serde_json::from_str(&text).map_err(|e| {
+            bad_input(format!(
+                "{}: not the summary.json of forager simulate ({e}); remove it or rerun simulate",
+                path.display()
+            ))
+        })
+    }
+}
+
+// ---------------------------------------------------------------- the folder
+
+/// A whole `forager simulate` folder, read and checked.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RunFolder {
+    /// The folder.
+    pub path: PathBuf,
+    /// `scenario.toml`, parsed.
+    pub scenario: Scenario,
+    /// `scenario.toml`'s text.
+    pub scenario_toml: String,
+    /// `runs.csv` and `transitions.csv`.
+    pub tables: RunTables,
+    /// `summary.json`.
+    pub summary: Summary,
+}
+
+impl RunFolder {
+    /// Reads `dir`: `scenario.toml`, `runs.csv`, `transitions.csv` and
+    /// `summary.json`, and `timeseries.csv` when present (checked to be
+    /// whole and to hold the steps of `runs.csv`). The runs must hold the
+    /// scenario's `run.steps`.
+    pub fn read(dir: &Path) -> Result<Self> {
+        if !dir.is_dir() {
+            return Err(bad_input(format!(
+                "{}: not a folder (expected forager simulate output)",
+                dir.display()
+            )));
+        }
+        let (scenario, scenario_toml) = read_scenario(dir)?;
+        let summary = Summary::read(&dir.join(SUMMARY))?;
+        let tables = RunTables::read(dir)?;
+        let last = tables.steps();
+        if last != scenario.run.steps {
+            return Err(bad_input(format!(
+                "{}: has steps 0..={last} but scenario.toml has run.steps = {}; the file is truncated or from another run",
+                dir.join(RUNS).display(),
+                scenario.run.steps
+            )));
+        }
+        let timeseries = dir.join(TIMESERIES);
+        if timeseries.exists() {
+            let ts = Timeseries::read(&timeseries)?;
+            if ts.rows.len() as u64 != last + 1 {
+                return Err(bad_input(format!(
+                    "{}: has steps 0..={} but runs.csv has steps 0..={last}; the file is truncated",
+                    timeseries.display(),
+                    ts.rows.len() as i64 - 1
+                )));
+            }
+        }
+        Ok(RunFolder { path: dir.to_path_buf(), scenario, scenario_toml, tables, summary })
+    }
+}
+
+/// Writes a whole simulate folder into `dir` (a staging folder): every file
+/// of [`FILES`] from `tables`, runs of `params`. Returns the summary.
+pub fn write_folder(
+    dir: &Path,
+    params: &CheckedScenario,
+    tables: &RunTables,
+    wall_seconds: f64,
+) -> Result<Summary> {
+    let summary = Summary::of(params, tables, wall_seconds)?;
+    let files = [
+        (SCENARIO, params.scenario().to_toml_string()),
+        (TIMESERIES, Timeseries::of(tables).to_csv()),
+        (RUNS, tables.runs_csv()),
+        (TRANSITIONS, tables.transitions_csv()),
+        (SUMMARY, summary.to_json()?),
+    ];
+    for (name, text) in files {
+        std::fs::write(dir.join(name), text).with_context(|| format!("writing {name}"))?;
+    }
+    Ok(summary)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn params(steps: u64, repeats: u32) -> CheckedScenario {
+        let mut sc = agent_sim::presets::get("kidnap-1000").unwrap().scenario;
+        sc.run.steps = steps;
+        sc.run.repeats = repeats;
+        sc.events[0].step = steps / 2;
+        sc.check().unwrap()
+    }
+
+    struct Tmp(PathBuf);
+    impl Tmp {
+        fn new(tag: &str) -> Self {
+            let p = std::env::temp_dir().join(format!("forager-records-{tag}-{}", std::process::id()));
+            std::fs::create_dir_all(&p).unwrap();
+            Tmp(p)
+        }
+    }
+    impl Drop for Tmp {
+        fn drop(&mut self) {
+            let _ = std::fs::remove_dir_all(&self.0);
+        }
+    }
+
+    #[test]
+    fn write_read_write_gives_the_same_bytes() {
+        let p = params(80, 3);
+        let tables = RunTables::from_records(&agent_sim::run_all(&p, false).unwrap());
+        let tmp = Tmp::new("round-trip");
+        write_folder(&tmp.0, &p, &tables, 0.5).unwrap();
+        let folder = RunFolder::read(&tmp.0).unwrap();
+        assert_eq!(folder.tables, tables);
+        assert_eq!(folder.scenario, *p.scenario());
+        for name in FILES {
+            let bytes = std::fs::read_to_string(tmp.0.join(name)).unwrap();
+            let again = match name {
+                SCENARIO => folder.scenario.to_toml_string(),
+                RUNS => folder.tables.runs_csv(),
+                TRANSITIONS => folder.tables.transitions_csv(),
+                TIMESERIES => Timeseries::read(&tmp.0.join(name)).unwrap().to_csv(),
+                _ => folder.summary.to_json().unwrap(),
+            };
+            assert_eq!(again, bytes, "{name}");
+        }
+        assert_eq!(Timeseries::read(&tmp.0.join(TIMESERIES)).unwrap(), Timeseries::of(&tables));
+        assert_eq!(folder.summary, Summary::of(&p, &tables, 0.5).unwrap());
+    }
+
+    #[test]
+    fn chain_columns_are_named_by_task_and_cache() {
+        let tasks: Vec<String> = ["harvesting", "relay_1", "storing"].iter().map(|s| s.to_string()).collect();
+        let tables = RunTables {
+            tasks: tasks.clone(),
+            repeats: vec![RepeatRun {
+                repeat: 0,
+                counts: (0..3)
+                    .map(|s| Counts {
+                        step: s,
+                        n: vec![5, 3, 2],
+                        caches: vec![1, 4],
+                        task_changes: s,
+                        nest_deliveries: 0,
+                    })
+                    .collect(),
+                changes: vec![Change { step: 1, robot: 4, from: 0, to: 1 }],
+            }],
+        };
+        assert_eq!(
+            tables.runs_header(),
+            "repeat,step,n_harvesting,n_relay_1,n_storing,cache_1_objects,cache_2_objects,task_changes,nest_deliveries"
+        );
+        assert_eq!(
+            Timeseries::header(&tasks),
+            "step,n_harvesting_mean,n_harvesting_sd,n_relay_1_mean,n_relay_1_sd,n_storing_mean,n_storing_sd,\
+             cache_1_objects_mean,cache_1_objects_sd,cache_2_objects_mean,cache_2_objects_sd,task_changes_mean,nest_deliveries_mean"
+        );
+        let tmp = Tmp::new("chain");
+        std::fs::write(tmp.0.join(RUNS), tables.runs_csv()).unwrap();
+        std::fs::write(tmp.0.join(TRANSITIONS), tables.transitions_csv()).unwrap();
+        std::fs::write(tmp.0.join(TIMESERIES), Timeseries::of(&tables).to_csv()).unwrap();
+        assert_eq!(RunTables::read(&tmp.0).unwrap(), tables);
+        let ts = Timeseries::read(&tmp.0.join(TIMESERIES)).unwrap();
+        assert_eq!(ts.rows[2].caches[1], MeanSd { mean: 4.0, sd: 0.0 });
+        assert_eq!(ts.to_csv(), Timeseries::of(&tables).to_csv());
+    }
+
+    #[test]
+    fn bad_cells_and_gaps_are_refused_naming_the_file() {
+        let tmp = Tmp::new("bad");
+        let head = "repeat,step,n_harvesting,n_storing,cache_objects,task_changes,nest_deliveries\n";
+        std::fs::write(tmp.0.join(TRANSITIONS), "repeat,step,robot,from,to\n").unwrap();
+        for (runs, needle) in [
+            (format!("{head}0,0,5,0,0,0,0\n0,1,4.5,1,0,1,0\n"), "`n_harvesting` = `4.5`"),
+            (format!("{head}0,0,5,0,0,0,0\n0,2,4,1,0,1,0\n"), "without gaps"),
+            (format!("{head}0,0,5,0,0,0\n"), "truncated or ragged"),
+            ("repeat,step,n_harvesting\n0,0,5\n".to_string(), "header"),
+            (head.to_string(), "no rows"),
+        ] {
+            std::fs::write(tmp.0.join(RUNS), runs).unwrap();
+            let e = RunTables::read(&tmp.0).unwrap_err();
+            assert!(e.is_bad_input(), "{e}");
+            assert!(e.to_string().contains(needle) && e.to_string().contains(RUNS), "{e} ({needle})");
+        }
+        std::fs::write(tmp.0.join(RUNS), format!("{head}0,0,5,0,0,0,0\n0,1,4,1,0,1,0\n")).unwrap();
+        for (tr, needle) in
+            [("0,1,3,0,2\n", "task 2"), ("1,1,3,0,1\n", "repeat 1"), ("0,1,3,-1,1\n", "`from`")]
+        {
+            std::fs::write(tmp.0.join(TRANSITIONS), format!("repeat,step,robot,from,to\n{tr}")).unwrap();
+            let e = RunTables::read(&tmp.0).unwrap_err();
+            assert!(e.to_string().contains(needle), "{e} ({needle})");
+        }
+    }
+}

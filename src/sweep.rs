@@ -1,0 +1,392 @@
+//! Sweeps: every combination of varied values, one simulate folder per
+//! point, `sweep.csv` with one row per point; shards and their merge.
+//!
+//! Layout of a sweep folder: `sweep.json` (the base scenario, the varied
+//! keys and values, the points), `sweep.csv`, `points/pNNN/` (simulate
+//! folders). With a shard `K/N` only points p with p mod N = K-1 run;
+//! [`merge`] joins shards into the same bytes as the whole sweep (but for
+//! each point's `summary.json` `performance` block, which is wall time).
+//!
+//! Without `resume` the whole folder is staged and swapped in at the end
+//! (an interrupted sweep leaves the previous output or none). With `resume`
+//! each point is its own unit: a point folder is staged and renamed in as
+//! soon as it is complete, a point whose folder is already complete (its
+//! five files present, its `scenario.toml` the one it would run, its CSV
+//! files exactly what its rows rebuild) is reused, and `sweep.csv` then
+//! `sweep.json` are written last, so a folder without `sweep.json` is a
+//! sweep in progress that `resume` continues.
+
+use crate::error::{bad_input, Context, Result};
+use crate::output::{resumable_folder, Staged};
+use crate::records::run::{self, RunTables, Summary, Timeseries};
+use crate::records::sweep::{write_sweep, Point, SweepMeta, SweepRow, SweepTable, Vary};
+use crate::scenario::check;
+use agent_sim::{CheckedScenario, Scenario};
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+/// Parses `section.key=v1,v2,...`.
+pub fn parse_vary(text: &str) -> Result<Vary> {
+    let (key, values) = text
+        .split_once('=')
+        .ok_or_else(|| bad_input(format!("--vary {text}: expected section.key=v1,v2,...")))?;
+    let values: Vec<String> = values.split(',').map(|v| v.trim().to_string()).collect();
+    if values.iter().any(|v| v.is_empty()) {
+        return Err(bad_input(format!("--vary {text}: empty value in the list")));
+    }
+    Ok(Vary { key: key.trim().to_string(), values })
+}
+
+/// Parses `K/N` with 1 <= K <= N.
+pub fn parse_shard(text: &str) -> Result<(usize, usize)> {
+    let bad = || bad_input(format!("--shard {text}: expected K/N with whole numbers 1 <= K <= N"));
+    let (k, n) = text.split_once('/').ok_or_else(bad)?;
+    let k: usize = k.trim().parse().map_err(|_| bad())?;
+    let n: usize = n.trim().parse().map_err(|_| bad())?;
+    if n == 0 || k == 0 || k > n {
+        return Err(bad());
+    }
+    Ok((k, n))
+}
+
+/// Every point of the grid (first varied key slowest).
+pub fn grid(vary: &[Vary]) -> Vec<Point> {
+    let mut points = vec![Vec::<String>::new()];
+    for v in vary {
+        points = points
+            .iter()
+            .flat_map(|p| v.values.iter().map(move |x| [p.clone(), vec![x.clone()]].concat()))
+            .collect();
+    }
+    points
+        .into_iter()
+        .enumerate()
+        .map(|(index, values)| Point { index, dir: format!("p{index:03}"), values })
+        .collect()
+}
+
+fn point_scenario(base: &Scenario, vary: &[Vary], point: &Point) -> Result<CheckedScenario> {
+    let mut s = base.clone();
+    for (v, value) in vary.iter().zip(&point.values) {
+        s = s
+            .with_set(&format!("{}={value}", v.key))
+            .map_err(|e| bad_input(format!("--vary {}: value `{value}`: {e}", v.key)))?;
+    }
+    s.name = format!("{}-{}", base.name, point.dir);
+    check(s).map_err(|e| {
+        bad_input(format!(
+            "sweep point {} ({}): {}",
+            point.dir,
+            describe(vary, point),
+            crate::error::chain(&e)
+        ))
+    })
+}
+
+fn describe(vary: &[Vary], point: &Point) -> String {
+    vary.iter().zip(&point.values).map(|(v, x)| format!("{}={x}", v.key)).collect::<Vec<_>>().join(", ")
+}
+
+/// A sweep, planned: its `sweep.json`, every point's checked scenario and
+/// the points this shard runs.
+#[derive(Debug, Clone)]
+pub struct SweepPlan {
+    /// `sweep.json`.
+    pub meta: SweepMeta,
+    /// Every point's scenario, in point order.
+    pub scenarios: Vec<CheckedScenario>,
+    /// The indices of the points this run does.
+    pub mine: Vec<usize>,
+}
+
+impl SweepPlan {
+    /// Plans the grid over `base`; every point is checked before any runs.
+    pub fn new(base: &Scenario, vary: Vec<Vary>, shard: Option<&str>) -> Result<Self> {
+        let share = shard.map(parse_shard).transpose()?;
+        let points = grid(&vary);
+        let scenarios = points.iter().map(|p| point_scenario(base, &vary, p)).collect::<Result<_>>()?;
+        let mine = points
+            .iter()
+            .filter(|p| share.is_none_or(|(k, n)| p.index % n == k - 1))
+            .map(|p| p.index)
+            .collect();
+        let meta = SweepMeta {
+            forager_version: env!("CARGO_PKG_VERSION").into(),
+            base_scenario: base.to_toml_string(),
+            vary,
+            points,
+            shard: shard.map(str::to_string),
+        };
+        Ok(SweepPlan { meta, scenarios, mine })
+    }
+}
+
+/// How a sweep runs.
+#[derive(Debug, Clone, Default)]
+pub struct SweepOptions {
+    /// Check the model's invariants after every step of every run.
+    pub check_invariants: bool,
+    /// Continue the sweep in the output folder (see the module docs).
+    pub resume: bool,
+}
+
+/// What a sweep did.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct SweepDone {
+    /// Points reused from an earlier run (`resume`).
+    pub reused: usize,
+    /// Points run.
+    pub ran: usize,
+}
+
+/// The steady-state rates k_hs and k_sh of a point (transitions over the
+/// second half divided by the robot-steps spent in the task).
+fn steady_rates(params: &CheckedScenario, tables: &RunTables) -> Result<(Option<f64>, Option<f64>)> {
+    let obs = tables.observations()?;
+    let (from, to) = macro_model::stats::steady_window(params.scenario().run.steps);
+    let window = calibration::StepWindow::between_states(from as usize, to as usize);
+    let graph = calibration::TaskGraph::complete(2);
+    let boot = calibration::Bootstrap { replicates: 0, seed: 1 };
+    let est = calibration::window_rates(&obs, &graph, window, &boot)?;
+    let get = |i, j| est.iter().find(|e| e.from == i && e.to == j).and_then(|e| e.value);
+    Ok((get(0, 1), get(1, 0)))
+}
+
+/// The row of `sweep.csv` for a point.
+fn row(vary: &[Vary], point: &Point, params: &CheckedScenario, tables: &RunTables) -> Result<SweepRow> {
+    let summary = Summary::of(params, tables, 0.0)?;
+    let (k_hs, k_sh) = steady_rates(params, tables)?;
+    let ss = &summary.steady_state;
+    eprintln!(
+        "sweep {} ({}): n_storing {:.2}, cache objects {:.2}",
+        point.dir,
+        describe(vary, point),
+        ss.n_storing.mean,
+        ss.cache_objects.mean
+    );
+    Ok(SweepRow {
+        point: point.index,
+        dir: point.dir.clone(),
+        values: point.values.clone(),
+        n_storing_mean: ss.n_storing.mean,
+        n_storing_sd: ss.n_storing.sd,
+        cache_objects_mean: ss.cache_objects.mean,
+        storing_fraction_mean: ss.storing_fraction.mean,
+        k_hs,
+        k_sh,
+    })
+}
+
+/// Runs one point, writing its simulate folder into `dir`.
+fn run_point(
+    opts: &SweepOptions,
+    pool: &rayon::ThreadPool,
+    params: &CheckedScenario,
+    dir: &Path,
+) -> Result<RunTables> {
+    let start = Instant::now();
+    let records = pool.install(|| agent_sim::run_all(params, opts.check_invariants))?;
+    let tables = RunTables::from_records(&records);
+    run::write_folder(dir, params, &tables, start.elapsed().as_secs_f64())?;
+    Ok(tables)
+}
+
+/// Runs the sweep `plan` into `out` on `pool`.
+///
+/// Points run in parallel as well as their repeats (one rayon task each,
+/// nested): with few repeats per point, or more cores than repeats, no core
+/// idles while points wait. Each point's output depends only on its
+/// scenario, and the rows keep the points' order.
+pub fn run(plan: &SweepPlan, out: &Path, pool: &rayon::ThreadPool, opts: &SweepOptions) -> Result<SweepDone> {
+    if opts.resume {
+        return resume(plan, out, pool, opts);
+    }
+    let meta = &plan.meta;
+    let staged = Staged::new(out)?;
+    staged.subdir("points")?;
+    let rows: Vec<SweepRow> = pool.install(|| {
+        use rayon::prelude::*;
+        plan.mine
+            .par_iter()
+            .with_max_len(1)
+            .map(|&i| {
+                let point = &meta.points[i];
+                let dir = staged.subdir(&format!("points/{}", point.dir))?;
+                let tables = run_point(opts, pool, &plan.scenarios[i], &dir)?;
+                row(&meta.vary, point, &plan.scenarios[i], &tables)
+            })
+            .collect::<Result<_>>()
+    })?;
+    write_sweep(staged.path(), meta, &table(meta, rows))?;
+    staged.commit()?;
+    Ok(SweepDone { reused: 0, ran: plan.mine.len() })
+}
+
+fn table(meta: &SweepMeta, rows: Vec<SweepRow>) -> SweepTable {
+    SweepTable { keys: meta.vary.iter().map(|v| v.key.clone()).collect(), rows }
+}
+
+/// `resume`: one staged unit per point, then the sweep files.
+fn resume(plan: &SweepPlan, out: &Path, pool: &rayon::ThreadPool, opts: &SweepOptions) -> Result<SweepDone> {
+    let meta = &plan.meta;
+    resumable_folder(out, &["sweep.json", "sweep.csv", "points"], "a sweep")?;
+    std::fs::create_dir_all(out.join("points"))
+        .map_err(|e| bad_input(format!("--out {}: cannot create: {e}", out.display())))?;
+    let target = |i: usize| out.join("points").join(&meta.points[i].dir);
+    // The finished points, read back; the others run, in parallel as in a
+    // fresh sweep, each staged and committed on its own.
+    let found: Vec<Option<RunTables>> =
+        plan.mine.iter().map(|&i| complete_point(&target(i), &plan.scenarios[i])).collect();
+    let reused = found.iter().filter(|f| f.is_some()).count();
+    let ran = found.len() - reused;
+    if ran > 0 {
+        // From here on the folder is a sweep in progress.
+        for f in ["sweep.json", "sweep.csv"] {
+            remove_if_present(&out.join(f))?;
+        }
+    }
+    let rows: Vec<SweepRow> = pool.install(|| {
+        use rayon::prelude::*;
+        plan.mine
+            .par_iter()
+            .zip(found.into_par_iter())
+            .with_max_len(1)
+            .map(|(&i, found)| {
+                let tables = match found {
+                    Some(tables) => tables,
+                    None => {
+                        let staged = Staged::nested(&target(i))?;
+                        let tables = run_point(opts, pool, &plan.scenarios[i], staged.path())?;
+                        staged.commit()?;
+                        tables
+                    }
+                };
+                row(&meta.vary, &meta.points[i], &plan.scenarios[i], &tables)
+            })
+            .collect::<Result<_>>()
+    })?;
+    // Points of another grid or shard would make the folder a mix.
+    let wanted: Vec<&str> = plan.mine.iter().map(|&i| meta.points[i].dir.as_str()).collect();
+    for entry in std::fs::read_dir(out.join("points"))? {
+        let entry = entry?;
+        if !wanted.contains(&entry.file_name().to_string_lossy().as_ref()) {
+            let p = entry.path();
+            if p.is_dir() { std::fs::remove_dir_all(&p) } else { std::fs::remove_file(&p) }
+                .with_context(|| format!("removing {}", p.display()))?;
+        }
+    }
+    write_sweep(out, meta, &table(meta, rows))?;
+    Ok(SweepDone { reused, ran })
+}
+
+fn remove_if_present(p: &Path) -> Result<()> {
+    match std::fs::remove_file(p) {
+        Err(e) if e.kind() != std::io::ErrorKind::NotFound => {
+            Err(e).with_context(|| format!("removing {}", p.display()))
+        }
+        _ => Ok(()),
+    }
+}
+
+/// The tables of a point whose folder `dir` is complete for `params`: every
+/// simulate file present, `scenario.toml` the one it would run, and the CSV
+/// files exactly what the rows they hold rebuild. `None` otherwise.
+fn complete_point(dir: &Path, params: &CheckedScenario) -> Option<RunTables> {
+    let read = |f: &str| std::fs::read_to_string(dir.join(f)).ok();
+    if read(run::SCENARIO)? != params.scenario().to_toml_string() {
+        return None;
+    }
+    Summary::read(&dir.join(run::SUMMARY)).ok()?;
+    let tables = RunTables::read(dir).ok()?;
+    let r = &params.scenario().run;
+    let whole = tables.repeats.len() == r.repeats as usize
+        && tables.repeats.iter().enumerate().all(|(i, rep)| rep.repeat as usize == i)
+        && tables.steps() == r.steps;
+    let same = whole
+        && tables.runs_csv() == read(run::RUNS)?
+        && tables.transitions_csv() == read(run::TRANSITIONS)?
+        && Timeseries::of(&tables).to_csv() == read(run::TIMESERIES)?;
+    same.then_some(tables)
+}
+
+/// What a merge did.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct MergeDone {
+    /// Points merged.
+    pub points: usize,
+    /// Points of the sweep that no folder held.
+    pub missing: Vec<usize>,
+    /// Where the merged sweep is.
+    pub out: PathBuf,
+}
+
+fn copy_dir(from: &Path, to: &Path) -> Result<()> {
+    std::fs::create_dir_all(to)?;
+    for entry in std::fs::read_dir(from)? {
+        let entry = entry?;
+        let target = to.join(entry.file_name());
+        if entry.file_type()?.is_dir() {
+            copy_dir(&entry.path(), &target)?;
+        } else {
+            std::fs::copy(entry.path(), &target)
+                .with_context(|| format!("copying {}", entry.path().display()))?;
+        }
+    }
+    Ok(())
+}
+
+/// Joins the shards in `dirs` (one sweep, any order) into `out`.
+pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<MergeDone> {
+    let metas: Vec<SweepMeta> = dirs.iter().map(|d| SweepMeta::read(d)).collect::<Result<_>>()?;
+    let first = &metas[0];
+    for (m, d) in metas.iter().zip(dirs).skip(1) {
+        if m.base_scenario != first.base_scenario || m.vary != first.vary || m.points != first.points {
+            return Err(bad_input(format!(
+                "{}: a different sweep from {} (base scenario or --vary differ)",
+                d.display(),
+                dirs[0].display()
+            )));
+        }
+    }
+    let keys: Vec<String> = first.vary.iter().map(|v| v.key.clone()).collect();
+    // point index -> (row, source folder)
+    let mut rows: BTreeMap<usize, (SweepRow, &PathBuf)> = BTreeMap::new();
+    for d in dirs {
+        let path = d.join(crate::records::sweep::TABLE);
+        if !path.is_file() {
+            return Err(bad_input(format!("{}: no sweep.csv", d.display())));
+        }
+        let t = SweepTable::read(&path)?;
+        if t.keys != keys {
+            return Err(bad_input(format!("{}: unexpected header", path.display())));
+        }
+        for r in t.rows {
+            let index = r.point;
+            if index >= first.points.len() {
+                return Err(bad_input(format!(
+                    "{}: point {index} is outside the sweep's {} points",
+                    path.display(),
+                    first.points.len()
+                )));
+            }
+            if rows.insert(index, (r, d)).is_some() {
+                return Err(bad_input(format!("point {index} appears in more than one folder")));
+            }
+        }
+    }
+    let missing: Vec<usize> =
+        first.points.iter().map(|p| p.index).filter(|i| !rows.contains_key(i)).collect();
+    let staged = Staged::new(out)?;
+    let mut merged = Vec::with_capacity(rows.len());
+    for (index, (row, src)) in rows {
+        let point = &first.points[index];
+        copy_dir(&src.join("points").join(&point.dir), &staged.path().join("points").join(&point.dir))?;
+        merged.push(row);
+    }
+    let points = merged.len();
+    let meta = SweepMeta { shard: None, ..first.clone() };
+    write_sweep(staged.path(), &meta, &SweepTable { keys, rows: merged })?;
+    let out = staged.commit()?;
+    Ok(MergeDone { points, missing, out })
+}
