@@ -44,4 +44,38 @@ pub enum Error {
         /// What was found.
         what: String,
     },
+    /// Snapshot bytes are not a snapshot (malformed JSON, a missing or
+    /// unknown field, a value of the wrong type).
+    #[error("not a snapshot: {0}")]
+    SnapshotFormat(#[from] serde_json::Error),
+    /// A snapshot written in another version of the snapshot format.
+    #[error("snapshot format {found} is not the format {expected} this build reads")]
+    SnapshotVersion {
+        /// The version in the snapshot.
+        found: u32,
+        /// The version this build writes and reads.
+        expected: u32,
+    },
+    /// A snapshot loaded against a scenario it was not taken from.
+    #[error(
+        "the snapshot belongs to another scenario: {field} is {snapshot} in the snapshot, {current} here"
+    )]
+    SnapshotMismatch {
+        /// What differs: `name`, `run.seed`, `arena`, `swarm`, `policy` or
+        /// `events`.
+        field: &'static str,
+        /// Its value in the snapshot.
+        snapshot: String,
+        /// Its value in the scenario resumed.
+        current: String,
+    },
+    /// A snapshot whose state cannot be a state of its scenario (edited or
+    /// truncated by hand, or past the end of the run).
+    #[error("snapshot at step {step} is inconsistent: {what}")]
+    SnapshotState {
+        /// The step the snapshot is at.
+        step: u64,
+        /// What was found.
+        what: String,
+    },
 }

@@ -12,7 +12,11 @@
 //! - [`SwarmState`] (what evolves), [`Stepper`] (scratch) and
 //!   [`Stepper::step`], the one step function;
 //! - [`Observer`]s: [`Recorder`] (time series and task changes) and
-//!   [`InvariantChecker`].
+//!   [`InvariantChecker`];
+//! - [`Repeat`], one repeat stepped on demand ([`run_repeat`] runs it
+//!   through), and [`Snapshot`], a repeat saved part way with its random
+//!   stream (JSON, floats bit-exact) that [`Repeat::resume`] continues to
+//!   the bytes of the uninterrupted run: a checkpoint of a long run.
 //!
 //! ```
 //! use agent_sim::{presets, run_repeat, Recorder};
@@ -36,6 +40,7 @@ pub mod policy;
 pub mod presets;
 pub mod run;
 mod scenario_text;
+pub mod snapshot;
 pub mod state;
 pub mod step;
 pub mod task;
@@ -44,8 +49,9 @@ pub use error::{ConfigError, Error};
 pub use params::{
     Arena, CheckedScenario, Decision, DropRule, Event, EventAction, Policy, PolicyKind, Run, Scenario, Swarm,
 };
-pub use run::{repeat_rng, run_all, run_repeat, InvariantChecker, Recorder, RepeatRecord};
+pub use run::{repeat_rng, run_all, run_repeat, InvariantChecker, Recorder, Repeat, RepeatRecord};
 pub use scenario_text::{closest_key, known_keys};
+pub use snapshot::Snapshot;
 pub use state::{StepStats, SwarmState};
 pub use step::{Observer, Stepper, TaskChange};
 pub use task::Task;

@@ -1,5 +1,5 @@
-//! Running repeats: seeding, the time-series recorder and the invariant
-//! checker (both observers).
+//! Running repeats: seeding, a repeat stepped on demand ([`Repeat`]), the
+//! time-series recorder and the invariant checker (both observers).
 
 use crate::error::Error;
 use crate::params::CheckedScenario;
@@ -8,6 +8,7 @@ use crate::step::{Observer, Stepper, TaskChange};
 use rand::SeedableRng;
 use rand_pcg::Pcg64Mcg;
 use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
 
 /// The random stream of repeat `repeat` of a scenario with seed `seed`:
 /// a function of (seed, repeat) alone.
@@ -18,7 +19,8 @@ pub fn repeat_rng(seed: u64, repeat: u32) -> Pcg64Mcg {
 }
 
 /// Records the swarm counts of every step and every task change.
-#[derive(Debug, Clone, Default, PartialEq)]
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct Recorder {
     /// Counts at steps 0..=steps.
     pub series: Vec<StepStats>,
@@ -78,6 +80,102 @@ impl Observer for InvariantChecker {
     }
 }
 
+/// One repeat of a scenario, stepped on demand: its state, its random
+/// stream and the stepper's scratch.
+///
+/// [`run_repeat`] is [`Repeat::new`] then [`Repeat::finish`]; stopping in
+/// between with [`Repeat::run_until`] changes nothing, and a
+/// [`Snapshot`](crate::snapshot::Snapshot) taken there resumes the repeat
+/// exactly ([`Repeat::snapshot`], [`Repeat::resume`]).
+///
+/// ```
+/// use agent_sim::{presets, run_repeat, Recorder, Repeat};
+/// let mut scenario = presets::get("baseline").unwrap().scenario;
+/// scenario.run.steps = 40;
+/// let params = scenario.check().unwrap();
+/// let mut rec = Recorder::default();
+/// let mut repeat = Repeat::new(&params, 2, &mut rec);
+/// repeat.run_until(15, &mut rec);
+/// assert_eq!(repeat.state().step, 15);
+/// let state = repeat.finish(&mut rec);
+///
+/// let mut whole = Recorder::default();
+/// assert_eq!(run_repeat(&params, 2, &mut whole), state);
+/// assert_eq!(whole, rec);
+/// ```
+#[derive(Debug, Clone)]
+pub struct Repeat<'a> {
+    params: &'a CheckedScenario,
+    index: u32,
+    state: SwarmState,
+    rng: Pcg64Mcg,
+    stepper: Stepper,
+}
+
+impl<'a> Repeat<'a> {
+    /// Repeat `repeat` at step 0: the initial state drawn from
+    /// [`repeat_rng`], with the events of step 0 applied, reported to
+    /// `observer` (`on_start`).
+    pub fn new<O: Observer + ?Sized>(params: &'a CheckedScenario, repeat: u32, observer: &mut O) -> Self {
+        let mut rng = repeat_rng(params.scenario().run.seed, repeat);
+        let mut state = SwarmState::new(params, &mut rng);
+        crate::step::apply_events(params, &mut state);
+        observer.on_start(params, &state);
+        Self::from_parts(params, repeat, state, rng)
+    }
+
+    /// A repeat continuing from `state` with the stream `rng`; the stepper
+    /// is fresh (it holds only scratch, see [`Stepper`]).
+    pub(crate) fn from_parts(
+        params: &'a CheckedScenario,
+        index: u32,
+        state: SwarmState,
+        rng: Pcg64Mcg,
+    ) -> Self {
+        Self { params, index, state, rng, stepper: Stepper::new(params) }
+    }
+
+    /// The scenario this repeat runs.
+    pub fn params(&self) -> &'a CheckedScenario {
+        self.params
+    }
+
+    /// The repeat index.
+    pub fn index(&self) -> u32 {
+        self.index
+    }
+
+    /// The state now (at step `state().step`).
+    pub fn state(&self) -> &SwarmState {
+        &self.state
+    }
+
+    /// The repeat's random stream, where the next step will draw from.
+    pub(crate) fn rng(&self) -> &Pcg64Mcg {
+        &self.rng
+    }
+
+    /// True once the state is at `run.steps`.
+    pub fn is_finished(&self) -> bool {
+        self.state.step >= self.params.scenario().run.steps
+    }
+
+    /// Steps until the state is at `step` (at most `run.steps`), reporting
+    /// each step to `observer`; does nothing if it is there already.
+    pub fn run_until<O: Observer + ?Sized>(&mut self, step: u64, observer: &mut O) {
+        let end = step.min(self.params.scenario().run.steps);
+        while self.state.step < end {
+            self.stepper.step(self.params, &mut self.state, &mut self.rng, observer);
+        }
+    }
+
+    /// Runs to `run.steps`, reporting to `observer`; returns the final state.
+    pub fn finish<O: Observer + ?Sized>(mut self, observer: &mut O) -> SwarmState {
+        self.run_until(self.params.scenario().run.steps, observer);
+        self.state
+    }
+}
+
 /// Runs repeat `repeat` for `run.steps` steps, reporting to `observer`;
 /// returns the final state.
 pub fn run_repeat<O: Observer + ?Sized>(
@@ -85,16 +183,7 @@ pub fn run_repeat<O: Observer + ?Sized>(
     repeat: u32,
     observer: &mut O,
 ) -> SwarmState {
-    let s = params.scenario();
-    let mut rng = repeat_rng(s.run.seed, repeat);
-    let mut state = SwarmState::new(params, &mut rng);
-    crate::step::apply_events(params, &mut state);
-    let mut stepper = Stepper::new(params);
-    observer.on_start(params, &state);
-    for _ in 0..s.run.steps {
-        stepper.step(params, &mut state, &mut rng, observer);
-    }
-    state
+    Repeat::new(params, repeat, observer).finish(observer)
 }
 
 /// The record of one repeat.

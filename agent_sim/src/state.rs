@@ -4,13 +4,15 @@ use crate::geometry::{norm, uniform_in_ring, zone_of, Zone};
 use crate::params::CheckedScenario;
 use crate::task::Task;
 use rand::{Rng, RngExt};
+use serde::{Deserialize, Serialize};
 
 /// Marks "no item" in [`Robots::carrying`] and "lying" in [`Items::carrier`].
 pub const NONE: u32 = u32::MAX;
 
 /// Per-robot state, one entry per robot ever in the run (indices are stable:
 /// a removed robot keeps its slot with `alive = false`).
-#[derive(Debug, Clone, PartialEq, Default)]
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct Robots {
     /// x position in m.
     pub x: Vec<f64>,
@@ -54,7 +56,8 @@ impl Robots {
 }
 
 /// Per-item state. There are always exactly `swarm.objects` items.
-#[derive(Debug, Clone, PartialEq, Default)]
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct Items {
     /// x position in m (meaningful while lying).
     pub x: Vec<f64>,
@@ -64,8 +67,10 @@ pub struct Items {
     pub carrier: Vec<u32>,
 }
 
-/// Everything that evolves in one repeat.
-#[derive(Debug, Clone, PartialEq)]
+/// Everything that evolves in one repeat. With the repeat's random stream
+/// it is all a run needs to continue (a [`Snapshot`](crate::snapshot::Snapshot)).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct SwarmState {
     /// The step this state is at (0 = initial).
     pub step: u64,
@@ -82,7 +87,8 @@ pub struct SwarmState {
 }
 
 /// Swarm-level counts at one step.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct StepStats {
     /// The step.
     pub step: u64,

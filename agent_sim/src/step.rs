@@ -23,10 +23,12 @@ use crate::task::Task;
 use rand::{Rng, RngExt};
 use rand_pcg::Pcg64Mcg;
 use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
 use std::f64::consts::FRAC_PI_2;
 
 /// A task change, as written to `transitions.csv`.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct TaskChange {
     /// The step at whose end the change holds (it happened during the update
     /// from `step - 1` to `step`).
@@ -168,6 +170,24 @@ const SENSOR_BOUNDARY_SINES: [f64; 7] = [
 const PARALLEL_MIN_ROBOTS: usize = 4096;
 
 /// Scratch for stepping: spatial grids and plan buffers. Never serialised.
+///
+/// Nothing in a stepper carries information from one step to the next, so
+/// a fresh `Stepper::new(params)` continues any state exactly as the one
+/// that produced it (which is why a [`Snapshot`](crate::snapshot::Snapshot)
+/// holds no stepper). Field by field:
+/// - `consts` and `parallel_min` are fixed at construction (from the
+///   parameters; the threshold only picks the thread layout, not results);
+/// - the three grids are cleared and refilled from the state at the start
+///   of every step (`rebuild_grids`; `Grid::finish` rewrites every cell
+///   start and every slot it reads);
+/// - `plans[i]` is rewritten for every alive robot before `apply` reads it,
+///   and `apply` skips removed robots, whose stale plans are never read;
+///   `plans_in_cell_order` is resized and rewritten whole on the parallel
+///   path;
+/// - `changes` and `claimed` are reset at the start of `apply`.
+///
+/// The snapshot tests (`tests/snapshot.rs`) check it: a resumed repeat, on
+/// a fresh stepper, ends in the bytes of an uninterrupted one.
 #[derive(Debug, Clone)]
 pub struct Stepper {
     consts: Consts,
