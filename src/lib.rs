@@ -7,6 +7,7 @@
 //! The `forager` binary is options and printing over this library.
 //!
 //! Main modules:
+//! - [`bench`]: speed and memory of the simulation;
 //! - [`error`]: the one error type ([`Error`], bad input told apart);
 //! - [`output`]: output folders and files that are never half-written;
 //! - [`records`]: one typed model per file format, one writer and one reader;
@@ -14,6 +15,7 @@
 //! - [`sweep`]: grids of scenarios, shards and their merge.
 #![deny(missing_docs)]
 
+pub mod bench;
 pub mod error;
 pub mod output;
 pub mod records;

@@ -271,10 +271,17 @@ impl CheckedScenario {
 
     /// Appendix A, Eq 24: n_s = r_s / (r_s + r_h) N with r_s the cache's and
     /// r_h the harvest ring's outer radius.
+    ///
+    /// The one Eq 24 is macro_model's; a checked scenario's radii are
+    /// positive and finite, so it cannot refuse them.
     pub fn appendix_a_n_storing(&self) -> f64 {
         let a = &self.scenario.arena;
-        a.cache_outer_radius / (a.cache_outer_radius + a.harvest_outer_radius)
-            * self.scenario.swarm.robots as f64
+        macro_model::appendix_a::eq24_n_storing(
+            a.cache_outer_radius,
+            a.harvest_outer_radius,
+            self.scenario.swarm.robots as f64,
+        )
+        .expect("a checked scenario has positive finite radii")
     }
 
     /// The target count of storers used by `known-target` (Eq 19).

@@ -24,19 +24,10 @@ impl MeanSd {
     /// Mean and sample sd (divisor `r - 1`; 0 for a single repeat) of
     /// `columns[r][t]` across repeats `r`.
     pub fn across(columns: &[&[f64]]) -> MeanSd {
-        let Some(first) = columns.first() else { return MeanSd::default() };
-        let n = first.len();
-        let r = columns.len() as f64;
-        let mut mean = vec![0.0; n];
-        let mut sd = vec![0.0; n];
-        for t in 0..n {
-            let m = columns.iter().map(|c| c[t]).sum::<f64>() / r;
-            mean[t] = m;
-            if columns.len() > 1 {
-                let ss: f64 = columns.iter().map(|c| (c[t] - m).powi(2)).sum();
-                sd[t] = (ss / (r - 1.0)).sqrt();
-            }
+        if columns.is_empty() {
+            return MeanSd::default();
         }
+        let (mean, sd) = macro_model::stats::across(columns);
         MeanSd { mean, sd: Some(sd) }
     }
 }
@@ -77,9 +68,11 @@ pub struct AppendixARef {
 impl AppendixARef {
     /// Eq. (24) for swarm size `robots` with radii `r_s` (cache outer
     /// radius) and `r_h` (harvest outer radius): n_s = r_s / (r_s + r_h) N.
-    /// Sets `cache_objects` when `objects == robots` (Eq. (22)).
+    /// Sets `cache_objects` when `objects == robots` (Eq. (22)). The one
+    /// Eq 24 is macro_model's; radii it refuses (not positive and finite)
+    /// give NaN, a line that is not drawn.
     pub fn eq24(r_s: f64, r_h: f64, robots: f64, objects: f64) -> AppendixARef {
-        let n_storing = r_s / (r_s + r_h) * robots;
+        let n_storing = macro_model::appendix_a::eq24_n_storing(r_s, r_h, robots).unwrap_or(f64::NAN);
         AppendixARef {
             n_storing,
             robots,

@@ -1,11 +1,7 @@
 //! `forager bench`: simulation speed and memory, as JSON on stdout.
 
-use crate::error::bad_input;
-use crate::error::Result;
-use agent_sim::{presets, Scenario, Stepper, SwarmState};
-use forager::scenario::{check, pool};
-use serde::Serialize;
-use std::time::Instant;
+use forager::bench::{one_run, paper_set, BenchOptions};
+use forager::{bad_input, Result};
 
 /// Options of `forager bench`.
 #[derive(Debug, clap::Args)]
@@ -29,160 +25,18 @@ pub struct Args {
     pub paper: bool,
 }
 
-#[derive(Debug, Serialize)]
-struct Report {
-    what: String,
-    robots: u64,
-    steps: u64,
-    jobs: usize,
-    density_preserving: bool,
-    arena_radius: f64,
-    wall_seconds: f64,
-    robot_steps_per_second: f64,
-    ns_per_robot_step: f64,
-    peak_rss_bytes: Option<u64>,
-    /// With --paper: each preset's size and the thread time its repeats took.
-    #[serde(skip_serializing_if = "Option::is_none")]
-    presets: Option<Vec<PresetTime>>,
-}
-
-/// One preset of `bench --paper`.
-#[derive(Debug, Serialize)]
-struct PresetTime {
-    name: String,
-    robots: u64,
-    repeats: u32,
-    steps: u64,
-    /// Sum over its repeats of each repeat's wall time on its thread.
-    thread_seconds: f64,
-    ns_per_robot_step: f64,
-}
-
-/// Peak resident set size of this process (Linux `VmHWM`), if known.
-pub fn peak_rss_bytes() -> Option<u64> {
-    let status = std::fs::read_to_string("/proc/self/status").ok()?;
-    let line = status.lines().find(|l| l.starts_with("VmHWM:"))?;
-    let kb: u64 = line.split_whitespace().nth(1)?.parse().ok()?;
-    Some(kb * 1024)
-}
-
-fn scenario(args: &Args) -> Scenario {
-    let mut s = Scenario { name: "bench".into(), ..Scenario::default() };
-    if args.density_preserving {
-        s = s.density_preserving(args.robots);
-    }
-    s.swarm.robots = args.robots;
-    s.swarm.objects = args.robots;
-    s.run.steps = args.steps;
-    s.run.repeats = 1;
-    s
-}
-
 /// Runs `forager bench`.
 pub fn exec(args: Args) -> Result<()> {
     if args.steps == 0 {
         return Err(bad_input("--steps: must be at least 1"));
     }
-    let report = if args.paper { paper_set(&args)? } else { one_run(&args)? };
+    let opts = BenchOptions {
+        robots: args.robots,
+        steps: args.steps,
+        density_preserving: args.density_preserving,
+        jobs: args.jobs,
+    };
+    let report = if args.paper { paper_set(&opts)? } else { one_run(&opts)? };
     println!("{}", serde_json::to_string_pretty(&report)?);
     Ok(())
-}
-
-fn one_run(args: &Args) -> Result<Report> {
-    let params = check(scenario(args))?;
-    let s = params.scenario();
-    pool(args.jobs)?.install(|| {
-        let mut rng = agent_sim::repeat_rng(s.run.seed, 0);
-        let mut state = SwarmState::new(&params, &mut rng);
-        let mut stepper = Stepper::new(&params);
-        stepper.step(&params, &mut state, &mut rng, &mut ());
-        let start = Instant::now();
-        for _ in 0..args.steps {
-            stepper.step(&params, &mut state, &mut rng, &mut ());
-        }
-        let wall = start.elapsed().as_secs_f64();
-        let rs = (args.robots * args.steps) as f64;
-        Ok(Report {
-            what: "one repeat".into(),
-            robots: args.robots,
-            steps: args.steps,
-            jobs: args.jobs,
-            density_preserving: args.density_preserving,
-            arena_radius: s.arena.harvest_outer_radius,
-            wall_seconds: wall,
-            robot_steps_per_second: rs / wall,
-            ns_per_robot_step: wall * 1e9 / rs,
-            peak_rss_bytes: peak_rss_bytes(),
-            presets: None,
-        })
-    })
-}
-
-fn paper_set(args: &Args) -> Result<Report> {
-    let all: Vec<_> = presets::all().into_iter().map(|p| check(p.scenario)).collect::<Result<_>>()?;
-    let rs: f64 = all
-        .iter()
-        .map(|p| {
-            let s = p.scenario();
-            (s.swarm.robots * s.run.steps) as f64 * f64::from(s.run.repeats)
-        })
-        .sum();
-    let mut thread_seconds = vec![0.0; all.len()];
-    let start = Instant::now();
-    pool(args.jobs)?.install(|| -> Result<()> {
-        use rayon::prelude::*;
-        // Every (preset, repeat) pair is one job, so both cores stay busy.
-        // One job per rayon task: with rayon's default splitting a thread
-        // ran the last 25-50 jobs as one sequential chunk no other thread
-        // could steal from, and the other sat idle for a third of the run.
-        let jobs: Vec<(usize, u32)> = all
-            .iter()
-            .enumerate()
-            .flat_map(|(k, p)| (0..p.scenario().run.repeats).map(move |r| (k, r)))
-            .collect();
-        let times: Vec<(usize, f64)> = jobs
-            .par_iter()
-            .with_max_len(1)
-            .map(|&(k, r)| {
-                let t = Instant::now();
-                let mut rec = agent_sim::Recorder::default();
-                agent_sim::run_repeat(&all[k], r, &mut rec);
-                (k, t.elapsed().as_secs_f64())
-            })
-            .collect();
-        for (k, t) in times {
-            thread_seconds[k] += t;
-        }
-        Ok(())
-    })?;
-    let wall = start.elapsed().as_secs_f64();
-    Ok(Report {
-        what: format!("paper experiment set: {} presets, their repeats and steps, recorded", all.len()),
-        robots: all.iter().map(|p| p.scenario().swarm.robots).sum(),
-        steps: all.iter().map(|p| p.scenario().run.steps).max().unwrap_or(0),
-        jobs: args.jobs,
-        density_preserving: false,
-        arena_radius: f64::NAN,
-        wall_seconds: wall,
-        robot_steps_per_second: rs / wall,
-        ns_per_robot_step: wall * 1e9 / rs,
-        peak_rss_bytes: peak_rss_bytes(),
-        presets: Some(
-            all.iter()
-                .zip(&thread_seconds)
-                .map(|(p, &t)| {
-                    let s = p.scenario();
-                    let robot_steps = (s.swarm.robots * s.run.steps) as f64 * f64::from(s.run.repeats);
-                    PresetTime {
-                        name: s.name.clone(),
-                        robots: s.swarm.robots,
-                        repeats: s.run.repeats,
-                        steps: s.run.steps,
-                        thread_seconds: t,
-                        ns_per_robot_step: t * 1e9 / robot_steps,
-                    }
-                })
-                .collect(),
-        ),
-    })
 }
