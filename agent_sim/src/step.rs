@@ -77,6 +77,31 @@ enum Action {
     Deliver,
 }
 
+/// Where a laden harvester's move ends its trip (drops its item).
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Arrive {
+    /// Not a laden harvester.
+    Never,
+    /// The step stops where the path crosses the circle of this radius.
+    OnCircle(f64),
+    /// The step drops where it lands, if that is inside this radius.
+    Inside(f64),
+}
+
+/// The distance along the unit direction `d` from (x, y), outside the
+/// circle of radius `r` about the origin, to where the ray first meets it;
+/// `None` when the ray misses it. Solves |p + f d|^2 = r^2 for the smaller
+/// root f >= 0: f = -(p.d) - sqrt((p.d)^2 - (|p|^2 - r^2)).
+fn crossing(x: f64, y: f64, d: Dir, r: f64) -> Option<f64> {
+    let b = x * d.0 + y * d.1;
+    let c = x * x + y * y - r * r;
+    let disc = b * b - c;
+    if disc < 0.0 || b >= 0.0 {
+        return None;
+    }
+    Some((-b - disc.sqrt()).max(0.0))
+}
+
 #[derive(Debug, Clone, Copy, PartialEq)]
 struct Plan {
     x: f64,
@@ -487,14 +512,24 @@ impl View<'_> {
                     plan.decision = Some(self.decide(i, &mut rng));
                     return plan;
                 }
-                // Under the uniform-path rule, never step past the drop
-                // radius (inside the ring, so the drop happens there); on
-                // entry, the first step inside the ring drops.
-                let max_step = match c.drop_rule {
-                    DropRule::UniformPath => (rad - r.drop_radius[i]).max(0.0),
-                    DropRule::OnEntry => f64::INFINITY,
+                // The item is dropped in the step in which the robot reaches
+                // its drop radius: under the uniform-path rule the step ends
+                // where the path crosses that circle (a point on the path to
+                // the light), on entry where the first step inside the ring
+                // lands. Capping the step length at the radial gap instead
+                // let a noisy heading creep towards the circle for several
+                // near-stationary steps (issue 13).
+                let arrive = match c.drop_rule {
+                    DropRule::UniformPath => Arrive::OnCircle(r.drop_radius[i]),
+                    DropRule::OnEntry => Arrive::Inside(r.drop_radius[i]),
                 };
-                (self.sense_bearing(inward(), &mut rng), max_step, false)
+                let heading = self.sense_bearing(inward(), &mut rng);
+                let mut plan =
+                    self.drive_to(i, (heading, f64::INFINITY, false), arrive, speed, task, &mut rng);
+                if plan.action == Action::Drop {
+                    plan.decision = Some(self.decide(i, &mut rng));
+                }
+                return plan;
             }
             (Task::HARVESTING, false) => {
                 if zone == Zone::Harvest {
@@ -569,6 +604,20 @@ impl View<'_> {
     /// Turns the goal into a move: wander turn, ring keeping, obstacle
     /// avoidance, then noisy differential-drive motion and the wall.
     fn drive(&self, i: usize, goal: (Dir, f64, bool), speed: f64, task: Task, rng: &mut Pcg64Mcg) -> Plan {
+        self.drive_to(i, goal, Arrive::Never, speed, task, rng)
+    }
+
+    /// [`View::drive`], ending the step with [`Action::Drop`] when the move
+    /// reaches `arrive`.
+    fn drive_to(
+        &self,
+        i: usize,
+        goal: (Dir, f64, bool),
+        arrive: Arrive,
+        speed: f64,
+        task: Task,
+        rng: &mut Pcg64Mcg,
+    ) -> Plan {
         let c = self.c;
         let r = &self.s.robots;
         let (x, y) = (r.x[i], r.y[i]);
@@ -593,10 +642,21 @@ impl View<'_> {
         // rule) and ends the step turned by all of it.
         let vl = speed * (1.0 + c.noise * sym(rng));
         let vr = speed * (1.0 + c.noise * sym(rng));
-        let forward = (0.5 * (vl + vr)).min(max_step);
+        let mut forward = (0.5 * (vl + vr)).min(max_step);
         let turn = (vr - vl) / c.diameter;
         let (s, co) = sin_cos(0.5 * turn);
         let mid = rotate_by(heading, s, co);
+        let arrived = match arrive {
+            Arrive::Never => false,
+            Arrive::OnCircle(r_drop) => match crossing(x, y, mid, r_drop) {
+                Some(f) if f <= forward => {
+                    forward = f;
+                    true
+                }
+                _ => false,
+            },
+            Arrive::Inside(r_drop) => norm(x + forward * mid.0, y + forward * mid.1) < r_drop,
+        };
         let mut nx = x + forward * mid.0;
         let mut ny = y + forward * mid.1;
         let end = rotate_by(mid, s, co);
@@ -614,7 +674,8 @@ impl View<'_> {
             let (c2, s2) = (ux * ux - uy * uy, 2.0 * ux * uy);
             nd = (-(c2 * nd.0 + s2 * nd.1), -(s2 * nd.0 - c2 * nd.1));
         }
-        Plan { x: nx, y: ny, dir: nd, action: Action::None, decision: None, active: true }
+        let action = if arrived { Action::Drop } else { Action::None };
+        Plan { x: nx, y: ny, dir: nd, action, decision: None, active: true }
     }
 
     /// Eight IR sensors over the front 180 deg see robots and the wall within
@@ -720,6 +781,25 @@ impl View<'_> {
 mod tests {
     use super::*;
     use std::f64::consts::PI;
+
+    #[test]
+    fn crossing_by_hand() {
+        // From (3, 0) straight in, the circle of radius 2 is 1 away.
+        assert!((crossing(3.0, 0.0, (-1.0, 0.0), 2.0).unwrap() - 1.0).abs() < 1e-15);
+        // From (2, 0) at angle a off the radial line, the line passes the
+        // centre at 2 sin a: 60 deg (1.73 > 1) misses the unit circle, 20 deg
+        // (0.68) meets it at f = 2 cos a - sqrt(1 - (2 sin a)^2).
+        let towards = |deg: f64| (-(deg.to_radians().cos()), deg.to_radians().sin());
+        assert_eq!(crossing(2.0, 0.0, towards(60.0), 1.0), None);
+        let d20 = towards(20.0);
+        let a = 20f64.to_radians();
+        let f = crossing(2.0, 0.0, d20, 1.0).unwrap();
+        assert!((f - (2.0 * a.cos() - (1.0 - (2.0 * a.sin()).powi(2)).sqrt())).abs() < 1e-12, "{f}");
+        let (px, py) = (2.0 + f * d20.0, f * d20.1);
+        assert!((norm(px, py) - 1.0).abs() < 1e-12);
+        // Heading outward never meets the inner circle.
+        assert_eq!(crossing(3.0, 0.0, (1.0, 0.0), 2.0), None);
+    }
 
     #[test]
     fn sensor_tables_match_their_angles() {

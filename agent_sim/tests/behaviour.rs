@@ -80,7 +80,7 @@ fn laden_harvester_heads_for_the_light_at_full_speed() {
 }
 
 #[test]
-fn harvester_stops_at_its_drop_radius_drops_and_decides() {
+fn harvester_stops_at_its_drop_radius_and_drops_and_decides_in_that_step() {
     let p = quiet(|s| {
         s.swarm.robots = 2;
         s.swarm.objects = 2;
@@ -93,10 +93,9 @@ fn harvester_stops_at_its_drop_radius_drops_and_decides() {
     s.robots.drop_radius[0] = 2.0;
     let mut rec = Recorder::default();
     step(&p, &mut s, &mut rec);
-    // The step is truncated at the drop radius.
+    // The step ends where the path meets the drop radius, and the item is
+    // dropped there in the same step.
     assert!((s.robots.x[0] - 2.0).abs() < 1e-12, "x = {}", s.robots.x[0]);
-    assert_eq!(s.robots.carrying[0], 0);
-    step(&p, &mut s, &mut rec);
     assert_eq!(s.robots.carrying[0], NONE);
     assert_eq!(s.items.carrier[0], NONE);
     assert!((s.items.x[0] - 2.0).abs() < 1e-12 && s.items.y[0].abs() < 1e-12);
@@ -360,7 +359,69 @@ fn on_entry_rule_drops_at_the_first_step_inside_the_cache() {
     let mut rec = Recorder::default();
     step(&p, &mut s, &mut rec);
     assert!((s.robots.x[0] - 2.95).abs() < 1e-12);
-    step(&p, &mut s, &mut rec);
     assert_eq!(s.items.carrier[0], NONE);
     assert!((s.items.x[0] - 2.95).abs() < 1e-12);
+}
+
+/// Follows every laden harvester of a run with noise on: the steps each trip
+/// spends inside the cache ring, and the steps a laden harvester ends within
+/// 1 mm outside its drop radius without having dropped (a stall).
+#[derive(Default)]
+struct Trips {
+    inside: Vec<u32>,
+    finished: Vec<u32>,
+    stalled: u64,
+}
+
+impl agent_sim::Observer for Trips {
+    fn on_start(&mut self, p: &CheckedScenario, _: &SwarmState) {
+        self.inside = vec![0; p.scenario().swarm.robots as usize];
+    }
+    fn on_step(&mut self, p: &CheckedScenario, s: &SwarmState, _: &[agent_sim::TaskChange]) {
+        let cache = p.scenario().arena.cache_outer_radius;
+        let r = &s.robots;
+        for i in 0..r.len() {
+            let laden = r.alive[i] && r.task[i] == Task::HARVESTING && r.carrying[i] != NONE;
+            let rad = r.x[i].hypot(r.y[i]);
+            if laden && rad < cache {
+                self.inside[i] += 1;
+                let gap = rad - r.drop_radius[i];
+                if (0.0..1e-3).contains(&gap) {
+                    self.stalled += 1;
+                }
+            } else if self.inside[i] > 0 {
+                self.finished.push(self.inside[i]);
+                self.inside[i] = 0;
+            }
+        }
+    }
+}
+
+/// Issue 13, fix 1: with the step capped at the radial gap, a noisy heading
+/// left a laden harvester creeping at its drop circle for several steps
+/// (measured on this test's runs before the fix: 5546 stalled steps in 1162
+/// trips, 15.4 steps inside the ring per trip on average, 40 at most). It
+/// now drops in the step in which its path reaches the drop radius (after:
+/// 14 stalled steps, where avoidance turned a robot off a path that would
+/// have met the circle; 10.6 steps per trip, 26 at most).
+#[test]
+fn laden_harvesters_drop_in_the_step_they_reach_their_drop_radius_with_noise_on() {
+    let mut sc = agent_sim::presets::get("baseline").unwrap().scenario;
+    sc.run.steps = 600;
+    let p = sc.check().unwrap();
+    let mut trips = Trips::default();
+    for repeat in 0..4 {
+        agent_sim::run_repeat(&p, repeat, &mut trips);
+    }
+    let n = trips.finished.len();
+    let mean = trips.finished.iter().map(|&t| f64::from(t)).sum::<f64>() / n as f64;
+    let max = trips.finished.iter().copied().max().unwrap();
+    eprintln!("trips {n}, stalled steps {}, steps inside the ring: mean {mean:.2}, max {max}", trips.stalled);
+    assert!(n > 200, "{n} trips");
+    assert!(trips.stalled * 50 < n as u64, "{} stalled steps in {n} trips", trips.stalled);
+    // The drop radius is uniform in [1, 3): on average 1 m in at 0.1 m per
+    // step, 10 steps; at most 2 m at 0.09 m per step (wheels 10 % slow) and
+    // cos 9 deg of bearing noise, 23 steps, plus detours around robots.
+    assert!((8.0..13.0).contains(&mean), "mean {mean}");
+    assert!(max <= 30, "max {max}");
 }
