@@ -12,7 +12,8 @@
 //! - [`output`]: output folders and files that are never half-written;
 //! - [`records`]: one typed model per file format, one writer and one reader;
 //! - [`scenario`]: a scenario from a preset or a file, with overrides;
-//! - [`sweep`]: grids of scenarios, shards and their merge.
+//! - [`sweep`]: grids of scenarios, shards and their merge;
+//! - [`slurm`]: sweeps as Slurm array jobs.
 #![deny(missing_docs)]
 
 pub mod bench;
@@ -20,6 +21,7 @@ pub mod error;
 pub mod output;
 pub mod records;
 pub mod scenario;
+pub mod slurm;
 pub mod sweep;
 
 pub use error::{bad_input, Context, Error, Result};

@@ -35,6 +35,14 @@ pub fn parse_vary(text: &str) -> Result<Vary> {
     if values.iter().any(|v| v.is_empty()) {
         return Err(bad_input(format!("--vary {text}: empty value in the list")));
     }
+    // A repeated value would run the same point twice under two names.
+    if let Some((i, v)) = values.iter().enumerate().find(|(i, v)| values[..*i].contains(v)) {
+        let first = values.iter().position(|x| x == v).map_or(0, |p| p + 1);
+        return Err(bad_input(format!(
+            "--vary {text}: value `{v}` is given twice (places {first} and {}); give each value once",
+            i + 1
+        )));
+    }
     Ok(Vary { key: key.trim().to_string(), values })
 }
 
@@ -100,12 +108,61 @@ pub struct SweepPlan {
     pub mine: Vec<usize>,
 }
 
+/// Most points of one sweep: the grid is refused before it is built.
+pub const MAX_POINTS: u64 = 100_000;
+
+/// Most recorded steps of one sweep, over all its points (each point's
+/// repeats x (steps + 1), the budget a single simulate has).
+pub const MAX_RECORDED_STEPS: u64 = agent_sim::params::MAX_RECORDED_STEPS;
+
+/// Most robot-steps of one sweep, over all its points.
+pub const MAX_ROBOT_STEPS: u64 = agent_sim::params::MAX_ROBOT_STEPS;
+
+/// Refuses a grid of more than [`MAX_POINTS`] points before building it,
+/// and one whose runs together exceed a single simulate's budgets.
+fn check_budget(vary: &[Vary], scenarios: Option<&[CheckedScenario]>) -> Result<()> {
+    let shape = || vary.iter().map(|v| v.values.len().to_string()).collect::<Vec<_>>().join(" x ");
+    let points = vary.iter().fold(1u64, |n, v| n.saturating_mul(v.values.len() as u64));
+    if points > MAX_POINTS {
+        return Err(bad_input(format!(
+            "--vary: {} = {points} points is more than a sweep's {MAX_POINTS}; vary fewer values",
+            shape()
+        )));
+    }
+    let Some(scenarios) = scenarios else { return Ok(()) };
+    let (mut recorded, mut work) = (0u64, 0u64);
+    for p in scenarios {
+        let s = p.scenario();
+        let repeats = u64::from(s.run.repeats);
+        recorded = recorded.saturating_add(repeats.saturating_mul(s.run.steps + 1));
+        work = work.saturating_add(s.swarm.robots.saturating_mul(s.run.steps).saturating_mul(repeats));
+    }
+    if recorded > MAX_RECORDED_STEPS {
+        return Err(bad_input(format!(
+            "--vary: {points} points x run.repeats x (run.steps + 1) = {recorded} recorded steps is more \
+             than {MAX_RECORDED_STEPS}; vary fewer values or run fewer steps or repeats"
+        )));
+    }
+    if work > MAX_ROBOT_STEPS {
+        return Err(bad_input(format!(
+            "--vary: the {points} points need {work} robot-steps, more than {MAX_ROBOT_STEPS}; \
+             vary fewer values or run smaller swarms, fewer steps or repeats"
+        )));
+    }
+    Ok(())
+}
+
 impl SweepPlan {
-    /// Plans the grid over `base`; every point is checked before any runs.
+    /// Plans the grid over `base`; every point is checked, and the sweep's
+    /// budget ([`MAX_POINTS`], [`MAX_RECORDED_STEPS`], [`MAX_ROBOT_STEPS`]),
+    /// before any runs.
     pub fn new(base: &Scenario, vary: Vec<Vary>, shard: Option<&str>) -> Result<Self> {
         let share = shard.map(parse_shard).transpose()?;
+        check_budget(&vary, None)?;
         let points = grid(&vary);
-        let scenarios = points.iter().map(|p| point_scenario(base, &vary, p)).collect::<Result<_>>()?;
+        let scenarios: Vec<CheckedScenario> =
+            points.iter().map(|p| point_scenario(base, &vary, p)).collect::<Result<_>>()?;
+        check_budget(&vary, Some(&scenarios))?;
         let mine = points
             .iter()
             .filter(|p| share.is_none_or(|(k, n)| p.index % n == k - 1))
@@ -122,13 +179,36 @@ impl SweepPlan {
     }
 }
 
+/// Called once per point done (run or reused), from any thread.
+pub type OnPoint = std::sync::Arc<dyn Fn() + Send + Sync>;
+
 /// How a sweep runs.
-#[derive(Debug, Clone, Default)]
+#[derive(Clone, Default)]
 pub struct SweepOptions {
     /// Check the model's invariants after every step of every run.
     pub check_invariants: bool,
     /// Continue the sweep in the output folder (see the module docs).
     pub resume: bool,
+    /// Told of every point done (a progress bar).
+    pub on_point: Option<OnPoint>,
+}
+
+impl std::fmt::Debug for SweepOptions {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("SweepOptions")
+            .field("check_invariants", &self.check_invariants)
+            .field("resume", &self.resume)
+            .field("on_point", &self.on_point.as_ref().map(|_| "callback"))
+            .finish()
+    }
+}
+
+impl SweepOptions {
+    fn point_done(&self) {
+        if let Some(f) = &self.on_point {
+            f();
+        }
+    }
 }
 
 /// What a sweep did.
@@ -214,7 +294,9 @@ pub fn run(plan: &SweepPlan, out: &Path, pool: &rayon::ThreadPool, opts: &SweepO
                 let point = &meta.points[i];
                 let dir = staged.subdir(&format!("points/{}", point.dir))?;
                 let tables = run_point(opts, pool, &plan.scenarios[i], &dir)?;
-                row(&meta.vary, point, &plan.scenarios[i], &tables)
+                let row = row(&meta.vary, point, &plan.scenarios[i], &tables);
+                opts.point_done();
+                row
             })
             .collect::<Result<_>>()
     })?;
@@ -262,7 +344,9 @@ fn resume(plan: &SweepPlan, out: &Path, pool: &rayon::ThreadPool, opts: &SweepOp
                         tables
                     }
                 };
-                row(&meta.vary, &meta.points[i], &plan.scenarios[i], &tables)
+                let row = row(&meta.vary, &meta.points[i], &plan.scenarios[i], &tables);
+                opts.point_done();
+                row
             })
             .collect::<Result<_>>()
     })?;
@@ -336,8 +420,10 @@ fn copy_dir(from: &Path, to: &Path) -> Result<()> {
     Ok(())
 }
 
-/// Joins the shards in `dirs` (one sweep, any order) into `out`.
-pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<MergeDone> {
+/// Joins the shards in `dirs` (one sweep, any order) into `out`. Points of
+/// the sweep that no folder holds are an error naming them, unless
+/// `allow_partial` (then [`MergeDone::missing`] lists them).
+pub fn merge(dirs: &[PathBuf], out: &Path, allow_partial: bool) -> Result<MergeDone> {
     let metas: Vec<SweepMeta> = dirs.iter().map(|d| SweepMeta::read(d)).collect::<Result<_>>()?;
     let first = &metas[0];
     for (m, d) in metas.iter().zip(dirs).skip(1) {
@@ -377,6 +463,16 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<MergeDone> {
     }
     let missing: Vec<usize> =
         first.points.iter().map(|p| p.index).filter(|i| !rows.contains_key(i)).collect();
+    if !missing.is_empty() && !allow_partial {
+        let names: Vec<&str> = missing.iter().take(10).map(|&i| first.points[i].dir.as_str()).collect();
+        return Err(bad_input(format!(
+            "merge: {} of {} points are in none of the folders ({}{}); merge every shard, or pass --allow-partial",
+            missing.len(),
+            first.points.len(),
+            names.join(", "),
+            if missing.len() > names.len() { ", ..." } else { "" }
+        )));
+    }
     let staged = Staged::new(out)?;
     let mut merged = Vec::with_capacity(rows.len());
     for (index, (row, src)) in rows {

@@ -51,3 +51,18 @@ impl ScenarioArgs {
         self.source().checked()
     }
 }
+
+/// A progress bar with elapsed time and ETA on a terminal; hidden when
+/// stderr is not one (piped, CI), so logs stay clean.
+pub fn progress_bar(len: u64, what: &str) -> indicatif::ProgressBar {
+    use std::io::IsTerminal;
+    if !std::io::stderr().is_terminal() {
+        return indicatif::ProgressBar::hidden();
+    }
+    let bar = indicatif::ProgressBar::new(len);
+    let template = format!("{what} {{elapsed_precise}} [{{bar:30}}] {{pos}}/{{len}} (ETA {{eta}}) {{msg}}");
+    if let Ok(style) = indicatif::ProgressStyle::with_template(&template) {
+        bar.set_style(style.progress_chars("=> "));
+    }
+    bar
+}

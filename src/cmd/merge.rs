@@ -12,11 +12,15 @@ pub struct Args {
     /// Output folder of the merged sweep.
     #[arg(long, default_value = "merged")]
     pub out: PathBuf,
+    /// Merge even when some points of the sweep are in none of the folders
+    /// (without it, that is an error naming them).
+    #[arg(long)]
+    pub allow_partial: bool,
 }
 
 /// Runs `forager merge`.
 pub fn exec(args: Args) -> Result<()> {
-    let done = forager::sweep::merge(&args.dirs, &args.out)?;
+    let done = forager::sweep::merge(&args.dirs, &args.out, args.allow_partial)?;
     let total = done.points + done.missing.len();
     if let Some(first) = done.missing.first() {
         eprintln!(

@@ -94,6 +94,13 @@ fn merged_shards_equal_the_whole_sweep() {
     assert_eq!(tree(&whole), tree(&merged));
 }
 
+static ROBOTS_1_TO_3000: std::sync::LazyLock<String> = std::sync::LazyLock::new(|| {
+    format!("swarm.robots={}", (1..=3000).map(|i| i.to_string()).collect::<Vec<_>>().join(","))
+});
+static OBJECTS_1_TO_3000: std::sync::LazyLock<String> = std::sync::LazyLock::new(|| {
+    format!("swarm.objects={}", (1..=3000).map(|i| i.to_string()).collect::<Vec<_>>().join(","))
+});
+
 #[test]
 fn sweep_and_merge_reject_bad_input() {
     let dir = TempDir::new("sweep-bad");
@@ -118,6 +125,36 @@ fn sweep_and_merge_reject_bad_input() {
             "--shard",
         ),
         (&["merge", "/no/such/sweep"], "not a sweep output folder"),
+        // A repeated value would run one point twice.
+        (&["sweep", "--preset", "baseline", "--vary", "swarm.robots=10,20,10"], "value `10` is given twice"),
+        // Nine million points are refused before the grid is built.
+        (
+            &[
+                "sweep",
+                "--preset",
+                "baseline",
+                "--vary",
+                ROBOTS_1_TO_3000.as_str(),
+                "--vary",
+                OBJECTS_1_TO_3000.as_str(),
+            ],
+            "3000 x 3000 = 9000000 points",
+        ),
+        // Within the point budget, the runs together are not.
+        (
+            &[
+                "sweep",
+                "--preset",
+                "baseline",
+                "--vary",
+                "run.repeats=1000,1001,1002,1003,1004,1005,1006,1007,1008,1009,1010",
+            ],
+            "recorded steps",
+        ),
+        (
+            &["sweep", "--preset", "baseline", "--vary", "swarm.robots=10", "--shard", "slurm"],
+            "SLURM_ARRAY_TASK_ID",
+        ),
     ];
     for (args, needle) in cases {
         let mut a = args.to_vec();
@@ -125,4 +162,64 @@ fn sweep_and_merge_reject_bad_input() {
         assert_bad_input(&run(&a), needle);
         assert!(!Path::new(&out).exists(), "output left behind for {args:?}");
     }
+}
+
+/// Merging shards that miss points of the sweep is an error naming them
+/// (`--allow-partial` merges what is there).
+#[test]
+fn merging_incomplete_shards_names_the_missing_points() {
+    let dir = TempDir::new("sweep-partial");
+    let mut shards = Vec::new();
+    for k in 1..=2 {
+        let out = dir.join(&format!("s{k}"));
+        let shard = format!("{k}/3");
+        let mut a = vec!["sweep"];
+        a.extend_from_slice(&GRID[..6]);
+        a.extend_from_slice(&["--repeats", "1", "--steps", "20", "--shard", &shard, "--out", &out]);
+        let o = run(&a);
+        assert!(o.status.success(), "{}", stderr(&o));
+        shards.push(out);
+    }
+    let merged = dir.join("merged");
+    let o = run(&["merge", &shards[0], &shards[1], "--out", &merged]);
+    assert_bad_input(&o, "p002, p005");
+    assert!(!Path::new(&merged).exists());
+    let o = run(&["merge", &shards[0], &shards[1], "--allow-partial", "--out", &merged]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert_eq!(std::fs::read_to_string(Path::new(&merged).join("sweep.csv")).unwrap().lines().count(), 1 + 4);
+}
+
+/// `--emit-slurm` writes the array job and the merge job and prints how to
+/// submit them; nothing runs (the real cluster test is tests/slurm/run.sh).
+#[test]
+fn emit_slurm_writes_the_two_batch_scripts() {
+    let dir = TempDir::new("sweep-emit");
+    let job = dir.join("job");
+    let mut a = vec!["sweep"];
+    a.extend_from_slice(&GRID);
+    a.extend_from_slice(&[
+        "--steps",
+        "50",
+        "--jobs",
+        "2",
+        "--emit-slurm",
+        &job,
+        "--shards",
+        "3",
+        "--out",
+        "merged",
+    ]);
+    let o = run(&a);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let printed = String::from_utf8_lossy(&o.stdout);
+    assert!(printed.contains("sbatch --parsable") && printed.contains("--dependency=afterok:"), "{printed}");
+    let sweep = std::fs::read_to_string(Path::new(&job).join("sweep.sbatch")).unwrap();
+    assert!(
+        sweep.contains("#SBATCH --array=1-3") && sweep.contains("--shard slurm --resume --jobs 2"),
+        "{sweep}"
+    );
+    assert!(sweep.contains("--vary arena.harvest_outer_radius=5,7,10 --vary swarm.storing_speed_factor=1,2"));
+    let merge = std::fs::read_to_string(Path::new(&job).join("merge.sbatch")).unwrap();
+    assert!(merge.contains("shards/1") && merge.contains("shards/3") && merge.contains("merged"), "{merge}");
+    assert!(!Path::new(&job).join("shards/1/sweep.json").exists());
 }
