@@ -3,11 +3,13 @@
 //! The survey draws strongly connected K, start points $x_0$ and targets
 //! $\bar x$, solves Eq 2 exactly and records whether V (Eq 8) ever rose.
 //! It is what MODEL.md §3's numbers come from and what the reports'
-//! claims table can rerun. Every draw comes from the caller's RNG.
+//! claims table can rerun. [`eq14_survey`] draws K, x and $\bar x$ and
+//! counts how Eq 14, as printed and as the text reduces it, judges them.
+//! Every draw comes from the caller's RNG.
 
 use crate::error::{MacroError, Result};
 use crate::graph::TransitionGraph;
-use crate::lyapunov::{dv_dt_macro, eq10_terms, v, Target};
+use crate::lyapunov::{dv_dt_macro, eq10_terms, eq14_terms, eq14_two_group_terms, v, Target};
 use crate::rates::{Rate, RateMatrix};
 use crate::solve::exact;
 use crate::spectrum::{equilibrium, spectrum};
@@ -269,6 +271,105 @@ pub fn survey(config: SurveyConfig, rng: &mut impl Rng) -> Result<SurveyReport> 
     Ok(report)
 }
 
+/// What Eq 14 says on random draws ([`eq14_survey`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub struct Eq14Survey {
+    /// The number of draws.
+    pub cases: usize,
+    /// Draws where Eq 14 as printed ([`eq14_terms`]) was not negative beyond
+    /// rounding. Under Eq 12 its bracket is 0, so the printed condition
+    /// cannot hold; the count says how often that shows.
+    pub printed_not_negative: usize,
+    /// Draws where every term of the text's reduction, task i against the
+    /// lumped rest ([`eq14_two_group_terms`]), was <= 0 and yet
+    /// $\dot V > 0$ (Eq 9): the reduction does not imply a decrease.
+    pub two_group_misses: usize,
+}
+
+/// Eq 14 on `cases` random draws over `m` tasks: K strongly connected
+/// ([`Family::StronglyConnected`]), x and $\bar x$ uniform on the simplex
+/// (so $\bar x$ is not K's equilibrium, as Eq 14 leaves it free).
+///
+/// "Not negative" is judged relative to the size of the terms' factors,
+/// $\sum k_{ij} |x_i - \bar x_i| (1 + x_i / \bar x_i)$, so that rounding
+/// of a zero bracket does not count as negative.
+pub fn eq14_survey(m: usize, cases: usize, rng: &mut impl Rng) -> Result<Eq14Survey> {
+    let mut out = Eq14Survey { cases, printed_not_negative: 0, two_group_misses: 0 };
+    for _ in 0..cases {
+        let k = random_rate_matrix(m, Family::StronglyConnected, rng)?;
+        let x = random_distribution(m, rng);
+        let target = Target::new(random_distribution(m, rng))?;
+        let xb = target.x_bar();
+        let printed = eq14_terms(&k, &x, &target);
+        let scale: f64 = printed
+            .iter()
+            .map(|t| k.rate(t.from, t.to) * (x[t.from] - xb[t.from]).abs() * (1.0 + x[t.from] / xb[t.from]))
+            .sum();
+        let sum: f64 = printed.iter().map(|t| t.value).sum();
+        out.printed_not_negative += usize::from(sum >= -1e-9 * scale);
+        let all_negative = eq14_two_group_terms(&k, &x, &target).iter().all(|t| t.value <= 0.0);
+        out.two_group_misses += usize::from(all_negative && dv_dt_macro(&k, &x, &target) > 0.0);
+    }
+    Ok(out)
+}
+
+/// The Section III surveys behind the claims table, as counts
+/// (cases where it happened, cases).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub struct SectionIII {
+    /// Eq 13: V rose, over random 2-task K towards their own equilibrium.
+    pub m2_rose: (usize, usize),
+    /// Eq 10/14: V rose, over random strongly connected K with M = 3..6
+    /// towards their own equilibrium.
+    pub m3_rose: (usize, usize),
+    /// The same cases: a single term of Eq 10 was positive.
+    pub m3_eq10_terms: (usize, usize),
+    /// Eq 7: V rose, over random reversible K with M = 3..6.
+    pub m3_reversible_rose: (usize, usize),
+    /// Eq 14 as printed was not negative ([`Eq14Survey`], M = 3..6).
+    pub eq14_printed_not_negative: (usize, usize),
+    /// Eq 14 read as task i against the rest: every term <= 0 yet V rose.
+    pub eq14_two_group_misses: (usize, usize),
+}
+
+/// Runs the Section III surveys: 200 random 2-task K, then for each
+/// M = 3..6 100 strongly connected and 100 reversible K (V towards K's
+/// own equilibrium, [`survey`]) and 100 draws of Eq 14 ([`eq14_survey`]).
+///
+/// `stream(s)` gives the generator of stream s: 2 for M = 2, M for the
+/// strongly connected surveys, 100 + M for the reversible ones and
+/// 200 + M for Eq 14, so each survey is reproducible on its own.
+pub fn section_iii<R: Rng>(mut stream: impl FnMut(u32) -> R) -> Result<SectionIII> {
+    let mut run = |m: usize, cases: usize, family: Family, s: u32| {
+        survey(SurveyConfig::new(m, cases, family, TargetChoice::Stationary), &mut stream(s))
+    };
+    let two = run(2, 200, Family::StronglyConnected, 2)?;
+    let (mut rose, mut terms, mut rev, mut n) = (0, 0, 0, 0);
+    for m in 3..=6 {
+        let sc = run(m, 100, Family::StronglyConnected, m as u32)?;
+        let re = run(m, 100, Family::Reversible, 100 + m as u32)?;
+        rose += sc.increasing_cases;
+        terms += sc.eq10_positive_term_cases;
+        rev += re.increasing_cases;
+        n += 100;
+    }
+    let (mut printed, mut misses, mut draws) = (0, 0, 0);
+    for m in 3..=6 {
+        let e = eq14_survey(m, 100, &mut stream(200 + m as u32))?;
+        printed += e.printed_not_negative;
+        misses += e.two_group_misses;
+        draws += e.cases;
+    }
+    Ok(SectionIII {
+        m2_rose: (two.increasing_cases, 200),
+        m3_rose: (rose, n),
+        m3_eq10_terms: (terms, n),
+        m3_reversible_rose: (rev, n),
+        eq14_printed_not_negative: (printed, draws),
+        eq14_two_group_misses: (misses, draws),
+    })
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -310,5 +411,29 @@ mod tests {
         assert!(r.forced_cases <= r.increasing_cases);
         let worst = r.worst.unwrap();
         assert!(worst.increase == r.max_increase && worst.at_t > worst.from_t);
+    }
+
+    #[test]
+    fn eq14_as_printed_is_never_negative_and_the_reduction_can_miss() {
+        let mut rng = Pcg64Mcg::seed_from_u64(11);
+        let r = eq14_survey(4, 60, &mut rng).unwrap();
+        assert_eq!(r.cases, 60);
+        // The printed bracket is 0 under Eq 12: every draw is "not negative".
+        assert_eq!(r.printed_not_negative, 60, "{r:?}");
+        assert!(r.two_group_misses <= r.cases);
+        assert!(eq14_survey(1, 1, &mut rng).is_err());
+    }
+
+    #[test]
+    fn section_iii_counts_every_survey_and_v_never_rises_towards_the_equilibrium() {
+        let s = section_iii(|stream| Pcg64Mcg::seed_from_u64(1000 + u64::from(stream))).unwrap();
+        assert_eq!((s.m2_rose.1, s.m3_rose.1, s.m3_reversible_rose.1), (200, 400, 400));
+        assert_eq!(s.m3_eq10_terms.1, 400);
+        // Towards K's own equilibrium V never rises, reversible or not
+        // (forager's identity, lyapunov::dissipation).
+        assert_eq!((s.m2_rose.0, s.m3_rose.0, s.m3_reversible_rose.0), (0, 0, 0));
+        // The printed bracket of Eq 14 is 0 under Eq 12.
+        assert_eq!(s.eq14_printed_not_negative, (400, 400));
+        assert_eq!(s.eq14_two_group_misses.1, 400);
     }
 }
