@@ -11,12 +11,33 @@
 //! - [`output`]: output folders and files that are never half-written;
 //! - [`records`]: one typed model per file format, one writer and one reader;
 //! - [`scenario`]: a scenario from a preset or a file, with overrides;
-//! - [`sweep`]: grids of scenarios, shards and their merge.
+//! - [`sweep`]: grids of scenarios, shards and their merge;
+//! - [`runs`]: one scenario's run in memory, as figures and claims read it;
+//! - [`claims`]: the claims table (the 42 specs and their evaluator);
+//! - [`figures`]: the paper's figures from the runs at hand; [`frames`]:
+//!   pictures of the arena (Fig. 2, `forager snapshot`);
+//! - [`reproduce`]: reproduce's plan, runs, macro part (with the Section III
+//!   surveys of [`macro_model::claims`]) and report; `forager report`.
+//!
+//! ```no_run
+//! // The whole of `forager reproduce --quick --out report`, without the CLI.
+//! let plan = forager::reproduce::plan(None, true)?;
+//! let pool = forager::scenario::pool(0)?;
+//! let opts = forager::reproduce::Options { quick: true, resume: false };
+//! let done = forager::reproduce::run(&plan, "report".as_ref(), &pool, &opts, &())?;
+//! println!("{}", done.tally());
+//! # Ok::<(), forager::Error>(())
+//! ```
 #![deny(missing_docs)]
 
+pub mod claims;
 pub mod error;
+pub mod figures;
+pub mod frames;
 pub mod output;
 pub mod records;
+pub mod reproduce;
+pub mod runs;
 pub mod scenario;
 pub mod sweep;
 

@@ -4,7 +4,6 @@
 use clap::{Parser, Subcommand};
 
 mod cmd;
-mod simout;
 
 use forager::{error, output};
 

@@ -1,18 +1,13 @@
 //! `forager report`: the figures, the claims table and `index.html` of
-//! `forager reproduce`, drawn from existing `forager simulate` folders.
+//! `forager reproduce`, drawn from existing `forager simulate` folders
+//! ([`forager::reproduce::report`]).
 //!
 //! Each folder is named by the `scenario` of its `summary.json`; a figure
 //! is drawn when the scenarios it needs are present (the preset names:
 //! baseline, double-both, ...) and skipped, with a line on stderr,
 //! otherwise. Claims whose runs are missing are "not measured".
 
-use super::reproduce::data::RunData;
-use super::reproduce::figures::Runs;
-use super::reproduce::{build_report, intro, write_report};
-use crate::error::bad_input;
-use crate::error::Result;
-use crate::output::Staged;
-use indicatif::ProgressBar;
+use forager::Result;
 use std::path::PathBuf;
 
 /// Options of `forager report`.
@@ -28,32 +23,10 @@ pub struct Args {
 
 /// Runs `forager report`.
 pub fn exec(args: Args) -> Result<()> {
-    let mut runs = Runs::new();
-    for dir in &args.from {
-        let run = RunData::from_folder(dir)?;
-        if let Some(other) = runs.get(&run.name) {
-            return Err(bad_input(format!(
-                "--from {}: scenario `{}` is already given ({} repeats); give each scenario once",
-                dir.display(),
-                run.name,
-                other.repeats.len()
-            )));
-        }
-        runs.insert(run.name.clone(), run);
-    }
-    let staged = Staged::new(&args.out)?;
-    let report = build_report(&runs, &ProgressBar::hidden())?;
-    write_report(staged.path(), &report, &runs, intro(&runs, false, &report.drawn.skipped))?;
-    let out = staged.commit()?;
-    for s in &report.drawn.skipped {
+    let done = forager::reproduce::report(&args.from, &args.out)?;
+    for s in &done.report.drawn.skipped {
         eprintln!("skipped {s}");
     }
-    let (h, d, n) = report.claims.counts();
-    eprintln!(
-        "{} runs, {} figures, claims: {h} hold, {d} do not hold, {n} not measured -> {}",
-        runs.len(),
-        report.drawn.figures.len(),
-        out.display()
-    );
+    eprintln!("{} runs, {} -> {}", done.runs, done.tally(), done.out.display());
     Ok(())
 }

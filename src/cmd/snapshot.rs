@@ -1,18 +1,9 @@
 //! `forager snapshot`: the arena at one step (the paper's Fig. 2), a
-//! sequence of frames, or one animated SVG of a run.
-//!
-//! The frames come from re-running one repeat of the scenario with an
-//! observer that copies the state at the requested steps. A repeat's random
-//! stream depends only on (seed, repeat), so the picture at step S is the
-//! state that `forager simulate` recorded at step S of that repeat.
+//! sequence of frames, or one animated SVG of a run ([`forager::frames`]).
 
 use crate::cmd::common::ScenarioArgs;
-use crate::error::bad_input;
-use crate::error::{Context, Result};
-use crate::output::{write_file_atomic, Staged};
-use agent_sim::state::NONE;
-use agent_sim::{CheckedScenario, Observer, SwarmState, Task, TaskChange};
-use reports::arena::{animation_svg, snapshot_svg, ArenaSnapshot, ArenaStyle, RobotTask, RobotView};
+use forager::frames::{snapshot, SnapshotForm, SnapshotOptions};
+use forager::Result;
 use std::path::PathBuf;
 
 /// Options of `forager snapshot`.
@@ -47,177 +38,24 @@ pub struct Args {
     pub out: PathBuf,
 }
 
-/// Copies the arena at chosen steps (an observer: it never changes the state).
-#[derive(Debug, Default)]
-pub struct FrameRecorder {
-    /// The steps to copy, ascending.
-    steps: Vec<u64>,
-    /// The frames copied so far, in step order.
-    pub frames: Vec<ArenaSnapshot>,
-}
-
-impl FrameRecorder {
-    /// Records the arena at each of `steps` (any order, duplicates ignored).
-    pub fn new(mut steps: Vec<u64>) -> Self {
-        steps.sort_unstable();
-        steps.dedup();
-        Self { steps, frames: Vec::new() }
-    }
-
-    fn capture(&mut self, params: &CheckedScenario, state: &SwarmState) {
-        if self.steps.binary_search(&state.step).is_ok() {
-            self.frames.push(arena_view(params, state));
-        }
-    }
-}
-
-impl Observer for FrameRecorder {
-    fn on_start(&mut self, params: &CheckedScenario, state: &SwarmState) {
-        self.capture(params, state);
-    }
-    fn on_step(&mut self, params: &CheckedScenario, state: &SwarmState, _changes: &[TaskChange]) {
-        self.capture(params, state);
-    }
-}
-
-/// What the picture shows of a state: the robots still in the swarm (red
-/// harvesting, blue storing, filled when laden) and the items lying on the
-/// ground (carried items are shown by their carrier's filled circle).
-pub fn arena_view(params: &CheckedScenario, state: &SwarmState) -> ArenaSnapshot {
-    let a = &params.scenario().arena;
-    let r = &state.robots;
-    let robots = (0..r.len())
-        .filter(|&i| r.alive[i])
-        .map(|i| RobotView {
-            x: r.x[i],
-            y: r.y[i],
-            task: if r.task[i] == Task::HARVESTING { RobotTask::Harvesting } else { RobotTask::Storing },
-            laden: r.carrying[i] != NONE,
-        })
-        .collect();
-    let it = &state.items;
-    let items = (0..it.x.len()).filter(|&k| it.carrier[k] == NONE).map(|k| (it.x[k], it.y[k])).collect();
-    ArenaSnapshot {
-        step: state.step,
-        nest_radius: a.nest_radius,
-        cache_outer_radius: a.cache_outer_radius,
-        harvest_outer_radius: a.harvest_outer_radius,
-        robots,
-        items,
-    }
-}
-
-/// The arena of repeat `repeat` at each of `steps` (ascending, each at most
-/// `run.steps`), from one run of that repeat.
-pub fn frames(params: &CheckedScenario, repeat: u32, steps: Vec<u64>) -> Vec<ArenaSnapshot> {
-    let mut rec = FrameRecorder::new(steps);
-    agent_sim::run_repeat(params, repeat, &mut rec);
-    rec.frames
-}
-
-/// The frame steps 0, K, 2K, ... below `last`, then `last`.
-pub fn frame_steps(last: u64, every: u64) -> Vec<u64> {
-    let every = every.max(1);
-    let mut v: Vec<u64> = (0..=last).step_by(every as usize).collect();
-    if v.last() != Some(&last) {
-        v.push(last);
-    }
-    v
-}
-
 /// Runs `forager snapshot`.
 pub fn exec(args: Args) -> Result<()> {
     let params = args.scenario.checked()?;
-    let s = params.scenario();
-    let last = args.step.unwrap_or(s.run.steps);
-    if last > s.run.steps {
-        return Err(bad_input(format!(
-            "--step {last}: beyond the run's last step {} (raise --steps)",
-            s.run.steps
-        )));
-    }
-    if args.repeat >= s.run.repeats {
-        return Err(bad_input(format!(
-            "--repeat {}: the scenario has repeats 0..{} (raise --repeats)",
-            args.repeat, s.run.repeats
-        )));
-    }
-    if args.every == Some(0) {
-        return Err(bad_input("--every 0: must be at least 1"));
-    }
-    if !(args.frame_seconds.is_finite() && args.frame_seconds > 0.0) {
-        return Err(bad_input(format!("--frame-seconds {}: must be > 0", args.frame_seconds)));
-    }
-    if !(200..=8000).contains(&args.size) {
-        return Err(bad_input(format!("--size {}: must be in [200, 8000] px", args.size)));
-    }
-    let style = ArenaStyle {
-        size_px: args.size,
-        title: format!("Fig. 2 (forager): {} repeat {}", s.name, args.repeat),
-        robot_diameter: s.swarm.robot_diameter,
+    let opts = SnapshotOptions {
+        step: args.step,
+        every: args.every,
+        animate: args.animate,
+        repeat: args.repeat,
         frame_seconds: args.frame_seconds,
+        size: args.size,
     };
-    let steps = match (args.every, args.animate) {
-        (None, false) => vec![last],
-        (Some(k), _) => frame_steps(last, k),
-        (None, true) => frame_steps(last, (last / 200).max(1)),
-    };
-    let n = steps.len();
-    let frames = frames(&params, args.repeat, steps);
-    if args.animate {
-        let svg = animation_svg(&frames, &style)?;
-        write_file_atomic(&args.out, svg.as_bytes())?;
-        eprintln!("{}: {n} frames, steps 0..={last}, animated -> {}", s.name, args.out.display());
-    } else if args.every.is_some() {
-        let staged = Staged::new(&args.out)?;
-        for f in &frames {
-            let name = format!("step-{:06}.svg", f.step);
-            std::fs::write(staged.file(&name), snapshot_svg(f, &style)?)
-                .with_context(|| format!("writing {name}"))?;
-        }
-        let out = staged.commit()?;
-        eprintln!("{}: {n} frames, steps 0..={last} -> {}", s.name, out.display());
-    } else {
-        let svg = snapshot_svg(&frames[0], &style)?;
-        write_file_atomic(&args.out, svg.as_bytes())?;
-        eprintln!("{}: step {last} -> {}", s.name, args.out.display());
+    let name = &params.scenario().name;
+    let done = snapshot(&params, &opts, &args.out)?;
+    let (n, last, out) = (done.frames, done.last, done.out.display());
+    match done.form {
+        SnapshotForm::Animation => eprintln!("{name}: {n} frames, steps 0..={last}, animated -> {out}"),
+        SnapshotForm::Frames => eprintln!("{name}: {n} frames, steps 0..={last} -> {out}"),
+        SnapshotForm::Step => eprintln!("{name}: step {last} -> {out}"),
     }
     Ok(())
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn frame_steps_end_at_the_last_step() {
-        assert_eq!(frame_steps(10, 5), vec![0, 5, 10]);
-        assert_eq!(frame_steps(11, 5), vec![0, 5, 10, 11]);
-        assert_eq!(frame_steps(0, 3), vec![0]);
-        assert_eq!(frame_steps(2, 0), vec![0, 1, 2]);
-    }
-
-    #[test]
-    fn frames_show_the_recorded_state() {
-        let mut sc = agent_sim::presets::get("baseline").unwrap().scenario;
-        sc.run.steps = 120;
-        sc.run.repeats = 1;
-        let params = sc.check().unwrap();
-        let fr = frames(&params, 0, vec![120, 0, 60]);
-        assert_eq!(fr.iter().map(|f| f.step).collect::<Vec<_>>(), vec![0, 60, 120]);
-        // Step 0: every robot harvests, every item lies in the harvest ring.
-        assert_eq!(fr[0].robots.len(), 50);
-        assert!(fr[0].robots.iter().all(|r| r.task == RobotTask::Harvesting && !r.laden));
-        assert_eq!(fr[0].items.len(), 50);
-        assert!(fr[0].items.iter().all(|(x, y)| x.hypot(*y) >= 3.0));
-        // Later: items lying + laden robots = all items (none lost, none doubled).
-        let mut rec = agent_sim::Recorder::default();
-        agent_sim::run_repeat(&params, 0, &mut rec);
-        for f in &fr {
-            let laden = f.robots.iter().filter(|r| r.laden).count();
-            assert_eq!(f.items.len() + laden, 50, "step {}", f.step);
-            let storing = f.robots.iter().filter(|r| r.task == RobotTask::Storing).count();
-            assert_eq!(storing as u32, rec.series[f.step as usize].n_storing, "step {}", f.step);
-        }
-    }
 }

@@ -4,7 +4,9 @@
 //!
 //! - [`run`]: the `forager simulate` folder (`scenario.toml`, `runs.csv`,
 //!   `transitions.csv`, `timeseries.csv`, `summary.json`);
-//! - [`sweep`]: `sweep.json` and `sweep.csv` of `forager sweep`.
+//! - [`sweep`]: `sweep.json` and `sweep.csv` of `forager sweep`;
+//! - [`claims`]: `claims.json` of `forager reproduce` and `forager report`.
 
+pub mod claims;
 pub mod run;
 pub mod sweep;

@@ -1,125 +1,20 @@
-//! The claims table: one row per claim the paper makes, each with its test
-//! and tolerance fixed here, in code, before any data is read.
-//!
-//! Tolerances follow four rules written down once (MODEL.md §6):
-//! - "about X" (a number the paper reads off its figures): within 25 %
-//!   relative of X;
-//! - a proportion the paper states in per cent ("40 %", "30 %"): within
-//!   0.05 absolute;
-//! - "the same" between two forager runs: the ratio within 10 % of 1;
-//! - "more", "fewer", "faster", "lower": the ratio at least 5 % beyond 1 in
-//!   the stated direction (a step count: at least 1 step earlier / later),
-//!   so that noise alone does not decide; "doubles" / "half": the ratio
-//!   within 25 % of 2 or 0.5; "many more": at least twice.
-//!
-//! Steady values are each repeat's time average over steps [steps / 2,
-//! steps] (as in `summary.json`), then mean +- sd across repeats.
-//! Comparisons of two runs are ratios or differences of those means with a
-//! standard error. Time-course claims (reaching, settling, overshoot,
-//! recovery) are read off the mean curve across repeats, as the paper reads
-//! its figures, with a trailing 50-step moving mean; they carry no spread.
+//! The 42 claims of the table, each with its test fixed before any data is
+//! read (the tolerance rules are in [`crate::claims`]), and the few readings
+//! of a run they share.
 
-use super::data::RunData;
-use super::figures::Runs;
-use super::stats::{
+use super::curves::{
     self, cache_objects, difference, first_reaching, last, mean_curve, n_storing, nest_deliveries, overshoot,
-    ratio, sd_curve, settling_step, slope, steady, steady_fluctuation, steady_window, storing_fraction,
-    task_changes, Stat,
+    ratio, sd_curve, settling_step, slope, steady, steady_fluctuation, storing_fraction, task_changes,
+    window,
 };
-use reports::claims::{Claim, ClaimsTable, Test};
-
-/// A value forager measured, with its spread and a remark.
-#[derive(Debug, Clone, PartialEq, Default)]
-pub struct Measured {
-    /// The value (`None`: could not be measured, e.g. never reached).
-    pub value: Option<f64>,
-    /// Its spread (see the claim's unit).
-    pub spread: Option<f64>,
-    /// What happened, when worth saying.
-    pub note: Option<String>,
-}
-
-impl Measured {
-    fn stat(s: Stat) -> Self {
-        Measured { value: Some(s.mean), spread: Some(s.sd), note: None }
-    }
-    fn pair((v, se): (f64, f64)) -> Self {
-        Measured { value: Some(v), spread: Some(se), note: None }
-    }
-    fn plain(v: f64) -> Self {
-        Measured { value: Some(v), spread: None, note: None }
-    }
-    fn note(mut self, n: impl Into<String>) -> Self {
-        self.note = Some(n.into());
-        self
-    }
-}
-
-/// Results of the macroscopic part that claims read. Every field is
-/// optional: what was not computed is "not measured".
-#[derive(Debug, Clone, PartialEq, Default)]
-pub struct MacroFindings {
-    /// Eq. (13): the largest rise of V (Eq. 8) between consecutive samples
-    /// of the macro trajectory from the fitted 2-task K, towards its own
-    /// equilibrium, relative to V(0).
-    pub m2_fitted_v_rise: Option<f64>,
-    /// Eq. (13): (cases where V rose, cases) over random 2-task rate matrices.
-    pub m2_survey: Option<(usize, usize)>,
-    /// Eq. (10)/(14): (cases where V rose, cases) over random strongly
-    /// connected rate matrices with M = 3..6 tasks, towards their own
-    /// equilibrium.
-    pub m3_survey: Option<(usize, usize)>,
-    /// The same cases: (cases where a single term of Eq. 10 was positive, cases).
-    pub m3_eq10_terms: Option<(usize, usize)>,
-    /// (cases where V rose, cases) over random reversible rate matrices
-    /// (Eq. 7 holds) with M = 3..6, towards their own equilibrium.
-    pub m3_reversible_survey: Option<(usize, usize)>,
-    /// Sec. III on the micro swarm: the largest rise of the smoothed V of
-    /// the baseline's mean fractions (towards the fitted equilibrium) over
-    /// the monitor's noise tolerance.
-    pub micro_v_rise: Option<f64>,
-    /// Eq. (14) as printed: (cases where it was not < 0, cases) over random
-    /// K, x and x_bar with M = 3..6.
-    pub eq14_printed_not_negative: Option<(usize, usize)>,
-    /// Eq. (14) read as task i against the rest: (cases where every term
-    /// was <= 0 yet dV/dt > 0, cases), same draws.
-    pub eq14_two_group_misses: Option<(usize, usize)>,
-    /// Sec. III along the rates the swarm showed: the largest rise of V
-    /// along dx/dt = K(t) x, K(t) the baseline's Eq. (5) rates over a
-    /// moving window, towards the fitted equilibrium, relative to V(0).
-    pub kt_v_rise: Option<f64>,
-    /// Eq. (5): late / early window estimate of k_hs (harvesting -> storing)
-    /// in the baseline run, with its standard error.
-    pub eq5_rate_ratio: Option<(f64, f64)>,
-    /// Why a field is missing (e.g. "calibration failed: ...").
-    pub notes: Vec<String>,
-}
-
-/// Where a claim's value comes from.
-#[derive(Clone, Copy)]
-enum Source {
-    /// From micro runs, all of which must be present.
-    Runs(&'static [&'static str], fn(&Runs) -> Measured),
-    /// From the macro findings.
-    Macro(fn(&MacroFindings) -> Option<Measured>),
-}
-
-/// One claim's fixed definition.
-struct Spec {
-    id: &'static str,
-    claim: &'static str,
-    source: &'static str,
-    paper: &'static str,
-    unit: &'static str,
-    test: Test,
-    how: Source,
-    /// The reading chosen, when the paper's words allow more than one.
-    reading: Option<&'static str>,
-}
+use super::{Measured, Source, Spec};
+use crate::runs::{RunData, Runs};
+use macro_model::stats::{window_mean, Stat};
+use reports::claims::Test;
 
 const STEADY: &str = "mean ± sd across repeats of each repeat's average over steps [T/2, T]";
 const RATIO: &str = "ratio of steady means ± standard error";
-const MEAN_CURVE: &str = "steps, on the mean curve across repeats (50-step trailing mean)";
+pub(super) const MEAN_CURVE: &str = "steps, on the mean curve across repeats (50-step trailing mean)";
 
 fn r<'a>(runs: &'a Runs, name: &str) -> &'a RunData {
     &runs[name]
@@ -129,29 +24,29 @@ fn fraction(run: &RunData) -> Stat {
     steady(run, storing_fraction)
 }
 
-fn ratio_of(runs: &Runs, a: &str, b: &str, col: stats::Column) -> Measured {
+fn ratio_of(runs: &Runs, a: &str, b: &str, col: curves::Column) -> Measured {
     Measured::pair(ratio(steady(r(runs, a), col), steady(r(runs, b), col)))
 }
 
-fn total_ratio(runs: &Runs, a: &str, b: &str, col: stats::Column) -> Measured {
+fn total_ratio(runs: &Runs, a: &str, b: &str, col: curves::Column) -> Measured {
     Measured::pair(ratio(last(r(runs, a), col), last(r(runs, b), col)))
 }
 
 /// Steady value of `col` on the mean curve (for time-course claims).
 fn curve_steady(run: &RunData, curve: &[f64]) -> f64 {
-    let (from, to) = steady_window(run.steps());
-    stats::window_mean(curve, from, to)
+    let (from, to) = window(run);
+    window_mean(curve, from, to)
 }
 
 /// First step the moving mean of `col` reaches 90 % of its steady value.
-fn t90(run: &RunData, col: stats::Column) -> Option<usize> {
+fn t90(run: &RunData, col: curves::Column) -> Option<usize> {
     let c = mean_curve(run, col);
     first_reaching(&c, 0.9 * curve_steady(run, &c))
 }
 
 /// First step from which the moving mean of `col` stays within 10 % of its
 /// steady value.
-fn settle(run: &RunData, col: stats::Column) -> Option<usize> {
+fn settle(run: &RunData, col: curves::Column) -> Option<usize> {
     let c = mean_curve(run, col);
     settling_step(&c, curve_steady(run, &c), 0.1)
 }
@@ -163,7 +58,7 @@ fn step_difference(a: Option<usize>, b: Option<usize>, what: &str) -> Measured {
     }
 }
 
-fn curve_overshoot(run: &RunData, col: stats::Column) -> f64 {
+fn curve_overshoot(run: &RunData, col: curves::Column) -> f64 {
     let c = mean_curve(run, col);
     overshoot(&c, curve_steady(run, &c))
 }
@@ -171,7 +66,7 @@ fn curve_overshoot(run: &RunData, col: stats::Column) -> f64 {
 /// Fig. 4(a): changes per step over steps 0-200 against the steady window.
 fn steep_then_gentle(run: &RunData) -> Measured {
     let c = mean_curve(run, task_changes);
-    let (from, to) = steady_window(run.steps());
+    let (from, to) = window(run);
     let early = slope(&c, 0, 200);
     let late = slope(&c, from, to);
     Measured::plain(early / late).note(format!("{early:.3} vs {late:.3} changes per step"))
@@ -195,8 +90,8 @@ fn recovery(run: &RunData) -> Measured {
     let mean = mean_curve(run, storing_fraction);
     let sd = sd_curve(run, storing_fraction);
     let (from, to) = (ev / 2, ev.saturating_sub(1));
-    let level = stats::window_mean(&mean, from, to);
-    let band = 2.0 * stats::window_mean(&sd, from, to);
+    let level = window_mean(&mean, from, to);
+    let band = 2.0 * window_mean(&sd, from, to);
     let back = (ev..mean.len()).find(|&t| (mean[t] - level).abs() <= band);
     match back {
         Some(t) => Measured::plain((t - ev) as f64)
@@ -210,7 +105,8 @@ fn survey(s: Option<(usize, usize)>, what: &str) -> Option<Measured> {
     s.map(|(k, n)| Measured::plain(k as f64).note(format!("{what} in {k} of {n} cases")))
 }
 
-fn specs() -> Vec<Spec> {
+/// Every claim of the table, in the order the paper makes them.
+pub fn specs() -> Vec<Spec> {
     use Source::{Macro, Runs as R};
     vec![
         // Section V.A, Fig. 3
@@ -661,242 +557,4 @@ fn specs() -> Vec<Spec> {
             reading: Some("x̄ = the equilibrium of the K fitted to the run; tolerance = 6 robust sd of V's noise / sqrt(50) (macro_model::lyapunov::auto_tolerance)"),
         },
     ]
-}
-
-/// The claims table from the runs at hand and the macro findings.
-pub fn table(runs: &Runs, macro_findings: &MacroFindings) -> ClaimsTable {
-    let claims = specs()
-        .into_iter()
-        .map(|s| {
-            let (m, missing) = match s.how {
-                Source::Runs(needs, f) => {
-                    let missing: Vec<&str> =
-                        needs.iter().copied().filter(|n| !runs.contains_key(*n)).collect();
-                    if missing.is_empty() {
-                        (f(runs), None)
-                    } else {
-                        (Measured::default(), Some(format!("needs runs {}", missing.join(", "))))
-                    }
-                }
-                Source::Macro(f) => match f(macro_findings) {
-                    Some(m) => (m, None),
-                    None => {
-                        let why = if macro_findings.notes.is_empty() {
-                            "the macro part was not run".to_string()
-                        } else {
-                            macro_findings.notes.join("; ")
-                        };
-                        (Measured::default(), Some(why))
-                    }
-                },
-            };
-            let unit = s.unit.replace("MEAN_CURVE", MEAN_CURVE);
-            let mut c = Claim::judged(s.id, s.claim, s.source, s.paper, unit, s.test, m.value, m.spread);
-            let notes: Vec<String> =
-                [s.reading.map(|x| format!("reading: {x}")), m.note, missing].into_iter().flatten().collect();
-            if !notes.is_empty() {
-                c = c.note(notes.join("; "));
-            }
-            c
-        })
-        .collect();
-    ClaimsTable { claims }
-}
-
-/// The claim ids, in table order.
-#[cfg(test)]
-pub fn ids() -> Vec<&'static str> {
-    specs().iter().map(|s| s.id).collect()
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-    use reports::claims::Verdict;
-    use reports::trace::RepeatTrace;
-
-    /// A run with repeats given as (n_h, n_s, cache) constant after a
-    /// linear ramp over the first `ramp` steps from all-harvesting.
-    fn synthetic(
-        name: &str,
-        steps: usize,
-        repeats: &[(f64, f64, f64)],
-        ramp: usize,
-        changes_per_step: f64,
-    ) -> RunData {
-        let mut scenario = agent_sim::presets::get(name).map(|p| p.scenario).unwrap_or_default();
-        scenario.run.steps = steps as u64;
-        let reps = repeats
-            .iter()
-            .map(|&(h, s, c)| {
-                let n = h + s;
-                let f = |t: usize| (t.min(ramp) as f64) / ramp as f64;
-                RepeatTrace {
-                    n_storing: (0..=steps).map(|t| s * f(t)).collect(),
-                    n_harvesting: (0..=steps).map(|t| n - s * f(t)).collect(),
-                    cache_objects: (0..=steps).map(|t| c * f(t)).collect(),
-                    task_changes: (0..=steps).map(|t| changes_per_step * t as f64).collect(),
-                    nest_deliveries: (0..=steps).map(|t| t as f64).collect(),
-                }
-            })
-            .collect();
-        RunData {
-            name: name.into(),
-            scenario_toml: scenario.to_toml_string(),
-            scenario,
-            t: (0..=steps).map(|t| t as f64).collect(),
-            repeats: reps,
-            transitions: vec![],
-        }
-    }
-
-    fn claim<'a>(t: &'a ClaimsTable, id: &str) -> &'a reports::claims::Claim {
-        t.claims.iter().find(|c| c.id == id).unwrap()
-    }
-
-    #[test]
-    fn ids_are_unique_and_every_row_has_a_verdict() {
-        let ids = ids();
-        let mut sorted = ids.clone();
-        sorted.sort_unstable();
-        sorted.dedup();
-        assert_eq!(sorted.len(), ids.len());
-        let t = table(&Runs::new(), &MacroFindings::default());
-        assert_eq!(t.claims.len(), ids.len());
-        assert!(t.claims.iter().all(|c| c.verdict == Verdict::NotMeasured));
-        assert!(claim(&t, "fig5b-no-threshold-fewer-storers")
-            .note
-            .as_ref()
-            .unwrap()
-            .contains("needs runs no-threshold, baseline"));
-    }
-
-    #[test]
-    fn steady_claims_by_hand() {
-        // Two repeats at 19 and 21 storers, 30 and 10 cache objects.
-        let mut runs = Runs::new();
-        runs.insert(
-            "baseline".into(),
-            synthetic("baseline", 400, &[(31.0, 19.0, 30.0), (29.0, 21.0, 10.0)], 100, 0.1),
-        );
-        runs.insert(
-            "double-both".into(),
-            synthetic("double-both", 400, &[(60.0, 40.0, 40.0), (60.0, 40.0, 40.0)], 100, 0.0),
-        );
-        let t = table(&runs, &MacroFindings::default());
-        let c = claim(&t, "fig3a-storing-about-20");
-        assert_eq!(c.measured, Some(20.0));
-        assert!((c.spread.unwrap() - 2f64.sqrt()).abs() < 1e-12);
-        assert_eq!(c.verdict, Verdict::Holds);
-        // cache: mean 20, within 25 %
-        assert_eq!(claim(&t, "fig3b-cache-about-20").measured, Some(20.0));
-        // 40 / 20 = 2 exactly
-        let d = claim(&t, "fig3-double-both-storing-doubles");
-        assert!((d.measured.unwrap() - 2.0).abs() < 1e-12);
-        assert_eq!(d.verdict, Verdict::Holds);
-        // x_s: 0.4 vs 0.4 -> difference 0
-        assert!(claim(&t, "fig3-double-both-same-fractions").measured.unwrap().abs() < 1e-12);
-        // 40 % by hand
-        assert!((claim(&t, "fig8d-baseline-40-percent").measured.unwrap() - 0.4).abs() < 1e-12);
-        // ramp over 100 steps, no overshoot: does not hold
-        let o = claim(&t, "fig3-early-overshoot");
-        assert!(o.measured.unwrap().abs() < 1e-12);
-        assert_eq!(o.verdict, Verdict::DoesNotHold);
-        // deliveries exactly linear -> ratio 1
-        assert!((claim(&t, "fig4b-deliveries-linear").measured.unwrap() - 1.0).abs() < 1e-12);
-        // constant change rate: early / late = 1 < 3, does not hold
-        let s = claim(&t, "fig4a-changes-steep-then-gentle");
-        assert_eq!(s.verdict, Verdict::DoesNotHold);
-        // macro rows say why they are empty
-        assert!(claim(&t, "eq10-m3-v-can-rise").note.as_ref().unwrap().contains("macro part was not run"));
-    }
-
-    #[test]
-    fn faster_ramp_reaches_the_level_earlier() {
-        let mut runs = Runs::new();
-        runs.insert("baseline".into(), synthetic("baseline", 600, &[(30.0, 20.0, 20.0)], 200, 0.1));
-        runs.insert("no-threshold".into(), synthetic("no-threshold", 600, &[(35.0, 15.0, 20.0)], 100, 0.5));
-        let t = table(&runs, &MacroFindings::default());
-        // cache = 20 min(t, L) / L, steady 20, level 18. L = 200: the window
-        // 156..=205 sums to 0.1 (156 + ... + 200) + 5 x 20 = 901 (18.02; at
-        // 204: 17.93). L = 100: window 69..=118 sums to 0.2 (69 + ... + 100)
-        // + 18 x 20 = 900.8 (18.016; at 117: 17.89).
-        let c = claim(&t, "fig5a-no-threshold-cache-faster");
-        assert_eq!(c.measured, Some(118.0 - 205.0));
-        assert_eq!(c.verdict, Verdict::Holds);
-        // 15 / 20 = 0.75 <= 0.95
-        assert_eq!(claim(&t, "fig5b-no-threshold-fewer-storers").verdict, Verdict::Holds);
-        // 5x the changes
-        let m = claim(&t, "fig5c-no-threshold-many-more-changes");
-        assert!((m.measured.unwrap() - 5.0).abs() < 1e-12);
-        // constant runs have no fluctuation: 0 / 0 is not a measurement
-        assert_eq!(claim(&t, "fig5b-no-threshold-noisier").verdict, Verdict::NotMeasured);
-    }
-
-    #[test]
-    fn recovery_counts_steps_back_to_the_band() {
-        // x_s = 0.4 before the event at 100 (two repeats, 0.38 and 0.42:
-        // sd 0.0283, band 0.0566), 0 at the event, back to 0.4 linearly
-        // over 50 steps: within the band from 0.4 - 0.0566 = 0.3434, i.e.
-        // 0.4 k / 50 >= 0.3434 at k = 43 (42.9).
-        let steps = 300;
-        let mut run = synthetic("kidnap-1000", steps, &[(31.0, 19.0, 0.0), (29.0, 21.0, 0.0)], 1, 0.0);
-        run.scenario.events[0].step = 100;
-        for (rep, base) in run.repeats.iter_mut().zip([0.38, 0.42]) {
-            for t in 0..=steps {
-                let x = if t < 100 { base } else { base * ((t - 100).min(50) as f64 / 50.0) };
-                rep.n_storing[t] = 50.0 * x;
-                rep.n_harvesting[t] = 50.0 * (1.0 - x);
-            }
-        }
-        let mut runs = Runs::new();
-        runs.insert("kidnap-1000".into(), run);
-        let t = table(&runs, &MacroFindings::default());
-        let c = claim(&t, "fig10-kidnap-recovers");
-        assert_eq!(c.measured, Some(43.0), "{c:?}");
-        assert_eq!(c.verdict, Verdict::Holds);
-    }
-
-    #[test]
-    fn macro_rows_read_the_findings() {
-        let m = MacroFindings {
-            m2_fitted_v_rise: Some(0.0),
-            m2_survey: Some((0, 100)),
-            m3_survey: Some((7, 100)),
-            m3_eq10_terms: Some((3, 100)),
-            m3_reversible_survey: Some((0, 100)),
-            micro_v_rise: Some(0.5),
-            eq14_printed_not_negative: Some((0, 100)),
-            eq14_two_group_misses: Some((0, 100)),
-            kt_v_rise: Some(0.0),
-            eq5_rate_ratio: Some((0.5, 0.1)),
-            notes: vec![],
-        };
-        let t = table(&Runs::new(), &m);
-        for id in [
-            "eq5-rates-decrease",
-            "eq13-v-decreasing-m2-fitted",
-            "eq13-v-decreasing-m2-survey",
-            "eq10-m3-v-can-rise",
-            "eq10-m3-terms-can-be-positive",
-            "eq7-m3-reversible-v-decreasing",
-            "eq14-printed-negative",
-            "eq14-two-group-implies-decrease",
-            "sec3-macro-kt-v-non-increasing",
-            "sec3-micro-v-non-increasing",
-        ] {
-            assert_eq!(claim(&t, id).verdict, Verdict::Holds, "{id}");
-        }
-        let printed =
-            MacroFindings { eq14_printed_not_negative: Some((100, 100)), kt_v_rise: Some(0.02), ..m.clone() };
-        let t = table(&Runs::new(), &printed);
-        for id in ["eq14-printed-negative", "sec3-macro-kt-v-non-increasing"] {
-            assert_eq!(claim(&t, id).verdict, Verdict::DoesNotHold, "{id}");
-        }
-        let none_rose = MacroFindings { m3_survey: Some((0, 100)), ..m };
-        assert_eq!(
-            claim(&table(&Runs::new(), &none_rose), "eq10-m3-v-can-rise").verdict,
-            Verdict::DoesNotHold
-        );
-    }
 }

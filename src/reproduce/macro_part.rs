@@ -3,20 +3,17 @@
 //! mean, V(t) of Eq. (8) for both, the fitted rates across the presets that
 //! vary r_h and the storing speed, and the findings the claims table reads.
 
-use super::claims::MacroFindings;
-use super::data::RunData;
-use super::figures::{FigureOut, Runs};
+use crate::claims::MacroFindings;
 use crate::error::Result;
+use crate::figures::FigureOut;
+use crate::runs::{RunData, Runs};
 use calibration::{
     fit_constant_rates, macro_agreement, rate_series, window_rates, Bootstrap, ConstantFit,
-    ConstantFitOptions, Observations, RunRow, StepWindow, TaskGraph, TimeModel, Transition,
+    ConstantFitOptions, Observations, StepWindow, TaskGraph, TimeModel,
 };
-use macro_model::claims::{
-    random_distribution, random_rate_matrix, survey, Family, SurveyConfig, TargetChoice,
-};
+use macro_model::claims::{section_iii, SectionIII};
 use macro_model::lyapunov::{
-    dv_dt_macro, eq14_terms, eq14_two_group_terms, monitor_macro, monitor_micro, v, LyapunovMonitor,
-    MicroOptions, MonitorOptions, Target,
+    monitor_macro, monitor_micro, v, LyapunovMonitor, MicroOptions, MonitorOptions, Target,
 };
 use macro_model::solve::{exact, PiecewiseConstant, StepMethod, Stepper, Trajectory};
 use macro_model::RateMatrix;
@@ -41,37 +38,10 @@ const TASKS: [&str; 2] = ["harvesting", "storing"];
 /// Bootstrap of the rate intervals (replicates, seed).
 const BOOTSTRAP: Bootstrap = Bootstrap { replicates: 200, seed: 1 };
 
-/// A run's counts and task changes as calibration's observations.
-pub fn observations(run: &RunData) -> Result<Observations> {
-    let rows: Vec<RunRow> = run
-        .repeats
-        .iter()
-        .enumerate()
-        .flat_map(|(r, rep)| {
-            (0..run.t.len()).map(move |s| RunRow {
-                repeat: r as u64,
-                step: s as u64,
-                n_per_task: vec![rep.n_harvesting[s] as u32, rep.n_storing[s] as u32],
-                cache_objects: Some(rep.cache_objects[s] as u32),
-            })
-        })
-        .collect();
-    let transitions: Vec<Transition> = run
-        .transitions
-        .iter()
-        .map(|t| Transition {
-            repeat: u64::from(t.repeat),
-            step: t.step,
-            robot: u64::from(t.robot),
-            from: usize::from(t.from),
-            to: usize::from(t.to),
-        })
-        .collect();
-    Ok(Observations::new(2, &rows, &transitions)?)
-}
-
+/// The run's observations ([`RunData::observations`]) and the constant K
+/// fitted to them over the whole run (complete 2-task graph).
 fn fit(run: &RunData) -> Result<(Observations, ConstantFit)> {
-    let obs = observations(run)?;
+    let obs = run.observations()?;
     let f = fit_constant_rates(&obs, &ConstantFitOptions::new(TaskGraph::complete(2)))?;
     Ok((obs, f))
 }
@@ -128,7 +98,7 @@ fn baseline_part(base: &RunData, out: &mut MacroOut) {
 
 /// Per-repeat task fractions [x_h, x_s] at every step.
 fn fractions(run: &RunData) -> Vec<Vec<[f64; 2]>> {
-    run.repeats
+    run.repeats()
         .iter()
         .map(|r| {
             r.n_harvesting
@@ -160,7 +130,8 @@ fn lyapunov_part(
     let x_bar = macro_model::spectrum::equilibrium(&k)?.x_bar;
     let target = Target::new(x_bar.clone())?;
     let per_repeat = fractions(base);
-    let n = base.t.len();
+    let t = base.t();
+    let n = t.len();
     let mean: Vec<Vec<f64>> = (0..n)
         .map(|s| {
             (0..2)
@@ -169,13 +140,13 @@ fn lyapunov_part(
         })
         .collect();
     // The macro model from the micro start (all harvesting), sampled at every step.
-    let solution = exact(&k, &mean[0], &base.t)?;
+    let solution = exact(&k, &mean[0], &t)?;
     let series = monitor_macro(&k, &solution.trajectory, &target, MonitorOptions::new(0.0, 1e-6)?)?;
     let r = &series.report;
     findings.m2_fitted_v_rise =
         Some(if r.initial > 0.0 { r.max_increase / r.initial } else { r.max_increase });
     let micro = monitor_micro(
-        &Trajectory::new(base.t.clone(), mean)?,
+        &Trajectory::new(t.clone(), mean)?,
         &target,
         MicroOptions { window: 50, tolerance: None, epsilon: 1e-3 },
     )?;
@@ -200,7 +171,7 @@ fn lyapunov_part(
     let traces = [
         VTrace {
             label: "macro, dx/dt = K x (fitted K), x̄ = its equilibrium".into(),
-            t: base.t.clone(),
+            t: t.clone(),
             v: MeanSd { mean: series.v.clone(), sd: None },
             colour: Some(Rgb::BLACK),
         },
@@ -212,13 +183,13 @@ fn lyapunov_part(
         },
         VTrace {
             label: "micro, each repeat (mean ± sd), x̄ = fitted equilibrium".into(),
-            t: base.t.clone(),
+            t: t.clone(),
             v: micro_v(&per_repeat, &target),
             colour: Some(Rgb::STORING),
         },
         VTrace {
             label: "micro, each repeat (mean ± sd), x̄ = Appendix A (Eq. 24)".into(),
-            t: base.t.clone(),
+            t: t.clone(),
             v: micro_v(&per_repeat, &appendix),
             colour: Some(Rgb::HARVESTING),
         },
@@ -279,68 +250,22 @@ fn v_along(trajectory: &Trajectory, target: &Target) -> Result<Vec<f64>> {
     Ok(vs.collect::<std::result::Result<Vec<_>, _>>()?)
 }
 
-/// Eq. (14) on random draws: K strongly connected, x and x̄ uniform on the
-/// simplex (x̄ not K's equilibrium), M = 3..6, `cases` each.
-fn eq14_draws(findings: &mut MacroFindings, cases: usize) -> Result<()> {
-    let (mut printed, mut misses, mut n) = (0, 0, 0);
-    for m in 3..=6 {
-        let mut rng = agent_sim::repeat_rng(SURVEY_SEED, 200 + m as u32);
-        for _ in 0..cases {
-            let k = random_rate_matrix(m, Family::StronglyConnected, &mut rng)?;
-            let x = random_distribution(m, &mut rng);
-            let target = Target::new(random_distribution(m, &mut rng))?;
-            // Negative beyond rounding: relative to the size of the terms'
-            // factors, the bracket's x_i/x̄_i times k_ij |x_i - x̄_i|.
-            let xb = target.x_bar();
-            let scale: f64 = eq14_terms(&k, &x, &target)
-                .iter()
-                .map(|t| {
-                    k.rate(t.from, t.to) * (x[t.from] - xb[t.from]).abs() * (1.0 + x[t.from] / xb[t.from])
-                })
-                .sum();
-            let sum: f64 = eq14_terms(&k, &x, &target).iter().map(|t| t.value).sum();
-            if sum >= -1e-9 * scale {
-                printed += 1;
-            }
-            let all_negative = eq14_two_group_terms(&k, &x, &target).iter().all(|t| t.value <= 0.0);
-            if all_negative && dv_dt_macro(&k, &x, &target) > 0.0 {
-                misses += 1;
-            }
-            n += 1;
-        }
-    }
-    findings.eq14_printed_not_negative = Some((printed, n));
-    findings.eq14_two_group_misses = Some((misses, n));
-    Ok(())
-}
-
 /// Seed of the Section III surveys (one stream per family and M).
-const SURVEY_SEED: u64 = 20_261_214;
+pub const SURVEY_SEED: u64 = 20_261_214;
 
-/// Section III on the macro model alone: random rate matrices, V towards
-/// each K's own equilibrium (macro_model::claims::survey).
-fn surveys(findings: &mut MacroFindings) -> Result<()> {
-    // agent_sim's named generator (Pcg64Mcg seeded from (seed, index)) keeps
-    // the surveys reproducible without a generator of our own.
-    let run = |m: usize, cases: usize, family: Family, stream: u32| {
-        let mut rng = agent_sim::repeat_rng(SURVEY_SEED, stream);
-        survey(SurveyConfig::new(m, cases, family, TargetChoice::Stationary), &mut rng)
-    };
-    let two = run(2, 200, Family::StronglyConnected, 2)?;
-    findings.m2_survey = Some((two.increasing_cases, 200));
-    let (mut rose, mut terms, mut rev, mut n) = (0, 0, 0, 0);
-    for m in 3..=6 {
-        let sc = run(m, 100, Family::StronglyConnected, m as u32)?;
-        let re = run(m, 100, Family::Reversible, 100 + m as u32)?;
-        rose += sc.increasing_cases;
-        terms += sc.eq10_positive_term_cases;
-        rev += re.increasing_cases;
-        n += 100;
-    }
-    findings.m3_survey = Some((rose, n));
-    findings.m3_eq10_terms = Some((terms, n));
-    findings.m3_reversible_survey = Some((rev, n));
-    eq14_draws(findings, 100)
+/// Section III on the macro model alone ([`section_iii`]: random rate
+/// matrices, V towards each K's own equilibrium, and Eq. (14)'s draws),
+/// with agent_sim's named generator seeded from ([`SURVEY_SEED`], stream),
+/// so the surveys are reproducible without a generator of our own.
+pub fn surveys(findings: &mut MacroFindings) -> Result<()> {
+    let s: SectionIII = section_iii(|stream| agent_sim::repeat_rng(SURVEY_SEED, stream))?;
+    findings.m2_survey = Some(s.m2_rose);
+    findings.m3_survey = Some(s.m3_rose);
+    findings.m3_eq10_terms = Some(s.m3_eq10_terms);
+    findings.m3_reversible_survey = Some(s.m3_reversible_rose);
+    findings.eq14_printed_not_negative = Some(s.eq14_printed_not_negative);
+    findings.eq14_two_group_misses = Some(s.eq14_two_group_misses);
+    Ok(())
 }
 
 fn micro_macro_figure(

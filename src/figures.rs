@@ -4,13 +4,12 @@
 //! Shared by `reproduce` (runs just simulated) and `report` (runs read from
 //! folders): the same runs give the same bytes.
 
-use super::data::RunData;
-use crate::cmd::snapshot::frames;
-use crate::error::{Context, Result};
+use crate::error::{failed, Context, Result};
+use crate::frames::frames;
+use crate::runs::{RunData, Runs};
 use reports::arena::{snapshot_svg, ArenaStyle};
 use reports::page::strip_prologue;
 use reports::paper_figs;
-use std::collections::BTreeMap;
 
 /// A drawn figure.
 #[derive(Debug, Clone, PartialEq)]
@@ -39,8 +38,8 @@ pub struct Drawn {
     pub skipped: Vec<String>,
 }
 
-/// Runs by scenario name.
-pub type Runs = BTreeMap<String, RunData>;
+/// forager's own figures beside the paper's (the macro part draws them).
+pub const MACRO_FIGURES: [&str; 3] = ["micro-vs-macro", "lyapunov", "rates-sweep"];
 
 /// What each paper figure needs: id, caption and the runs by name.
 pub const PAPER_FIGURES: [(&str, &str, &[&str]); 9] = [
@@ -118,7 +117,7 @@ fn draw(id: &str, runs: &Runs) -> Result<Option<String>> {
             let Some(ev) = run.kidnap_step() else { return Ok(None) };
             paper_figs::fig10(&run.trace("storers kidnapped")?, ev as f64)?
         }
-        other => return Err(crate::error::failed(format!("unknown figure {other}"))),
+        other => return Err(failed(format!("unknown figure {other}"))),
     }))
 }
 
@@ -136,7 +135,7 @@ pub fn fig2(run: &RunData) -> Result<String> {
     };
     // With last = 0 the recorder keeps one frame for both steps.
     let (Some(start), Some(end)) = (fr.first(), fr.last().filter(|_| fr.len() == 2 || last == 0)) else {
-        return Err(crate::error::failed(format!(
+        return Err(failed(format!(
             "re-simulating {} gave {} frames for steps 0 and {last}",
             run.name,
             fr.len()

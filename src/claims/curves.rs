@@ -1,64 +1,19 @@
 //! The few statistics the claims table reads off a run, each defined once:
 //! steady-state averages, moving means, the step a curve reaches a level or
 //! settles, overshoot, and comparisons of two scenarios with their standard
-//! errors.
+//! errors. Mean and sd ([`Stat`]) and the steady window are
+//! [`macro_model::stats`]'s, the one implementation every layer uses.
 //!
 //! Steps and indices coincide: every run records steps 0..=steps, so index
 //! i of a series is step i.
 
-use super::data::RunData;
+use crate::runs::RunData;
+use macro_model::stats::{across, steady_window, window_mean, Stat};
 use reports::trace::RepeatTrace;
 
 /// Width of the moving mean used for "reaches", "settles" and "overshoot"
 /// (50 steps: 2.5 % of the paper's 2000-step runs).
 pub const MOVING_WINDOW: usize = 50;
-
-/// Mean, sample sd (n - 1) and the number of values.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Stat {
-    /// Mean.
-    pub mean: f64,
-    /// Sample standard deviation (0 for one value).
-    pub sd: f64,
-    /// Number of values.
-    pub n: usize,
-}
-
-impl Stat {
-    /// Of `v` (NaN mean for an empty slice).
-    pub fn of(v: &[f64]) -> Stat {
-        let n = v.len();
-        if n == 0 {
-            return Stat { mean: f64::NAN, sd: f64::NAN, n };
-        }
-        let mean = v.iter().sum::<f64>() / n as f64;
-        let sd = if n > 1 {
-            (v.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / (n as f64 - 1.0)).sqrt()
-        } else {
-            0.0
-        };
-        Stat { mean, sd, n }
-    }
-
-    /// Standard error of the mean, sd / sqrt(n).
-    pub fn se(&self) -> f64 {
-        self.sd / (self.n.max(1) as f64).sqrt()
-    }
-}
-
-/// The steady-state window of `summary.json`: steps [steps / 2, steps].
-pub fn steady_window(steps: u64) -> (usize, usize) {
-    ((steps / 2) as usize, steps as usize)
-}
-
-/// Mean of `v` over indices `from..=to` (clipped to `v`).
-pub fn window_mean(v: &[f64], from: usize, to: usize) -> f64 {
-    let to = to.min(v.len().saturating_sub(1));
-    if from > to || v.is_empty() {
-        return f64::NAN;
-    }
-    v[from..=to].iter().sum::<f64>() / (to - from + 1) as f64
-}
 
 /// Sample sd of `v` over indices `from..=to` (the fluctuation in time).
 pub fn window_sd(v: &[f64], from: usize, to: usize) -> f64 {
@@ -67,6 +22,12 @@ pub fn window_sd(v: &[f64], from: usize, to: usize) -> f64 {
         return f64::NAN;
     }
     Stat::of(&v[from..=to]).sd
+}
+
+/// The steady window of `run` ([`steady_window`]) as indices.
+pub fn window(run: &RunData) -> (usize, usize) {
+    let (from, to) = steady_window(run.steps());
+    (from as usize, to as usize)
 }
 
 /// x_s = n_s / (n_h + n_s) at each step of one repeat (0 for an empty swarm).
@@ -101,34 +62,35 @@ pub fn nest_deliveries(r: &RepeatTrace) -> Vec<f64> {
 /// The steady value of `col`: each repeat's time average over the steady
 /// window, then mean and sd across repeats (as `summary.json`).
 pub fn steady(run: &RunData, col: Column) -> Stat {
-    let (from, to) = steady_window(run.steps());
-    Stat::of(&run.repeats.iter().map(|r| window_mean(&col(r), from, to)).collect::<Vec<_>>())
+    let (from, to) = window(run);
+    Stat::of(&run.repeats().iter().map(|r| window_mean(&col(r), from, to)).collect::<Vec<_>>())
 }
 
 /// The fluctuation of `col`: each repeat's sd in time over the steady
 /// window, then mean and sd across repeats.
 pub fn steady_fluctuation(run: &RunData, col: Column) -> Stat {
-    let (from, to) = steady_window(run.steps());
-    Stat::of(&run.repeats.iter().map(|r| window_sd(&col(r), from, to)).collect::<Vec<_>>())
+    let (from, to) = window(run);
+    Stat::of(&run.repeats().iter().map(|r| window_sd(&col(r), from, to)).collect::<Vec<_>>())
 }
 
 /// The last value of `col` in each repeat, mean and sd across repeats.
 pub fn last(run: &RunData, col: Column) -> Stat {
-    Stat::of(&run.repeats.iter().map(|r| col(r).last().copied().unwrap_or(f64::NAN)).collect::<Vec<_>>())
+    Stat::of(&run.repeats().iter().map(|r| col(r).last().copied().unwrap_or(f64::NAN)).collect::<Vec<_>>())
 }
 
-/// The mean of `col` across repeats at each step.
+/// The mean of `col` across repeats at each step ([`across`]).
 pub fn mean_curve(run: &RunData, col: Column) -> Vec<f64> {
-    let cols: Vec<Vec<f64>> = run.repeats.iter().map(col).collect();
-    let n = cols.iter().map(Vec::len).min().unwrap_or(0);
-    (0..n).map(|t| cols.iter().map(|c| c[t]).sum::<f64>() / cols.len() as f64).collect()
+    across_repeats(run, col).0
 }
 
-/// The sd of `col` across repeats at each step.
+/// The sd of `col` across repeats at each step ([`across`]).
 pub fn sd_curve(run: &RunData, col: Column) -> Vec<f64> {
-    let cols: Vec<Vec<f64>> = run.repeats.iter().map(col).collect();
-    let n = cols.iter().map(Vec::len).min().unwrap_or(0);
-    (0..n).map(|t| Stat::of(&cols.iter().map(|c| c[t]).collect::<Vec<_>>()).sd).collect()
+    across_repeats(run, col).1
+}
+
+fn across_repeats(run: &RunData, col: Column) -> (Vec<f64>, Vec<f64>) {
+    let cols: Vec<Vec<f64>> = run.repeats().iter().map(col).collect();
+    across(&cols.iter().map(Vec::as_slice).collect::<Vec<_>>())
 }
 
 /// Trailing moving mean: entry i is the mean of `v[i + 1 - w ..= i]`;

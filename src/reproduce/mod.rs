@@ -1,0 +1,452 @@
+//! `forager reproduce` and `forager report` as library calls: every preset
+//! of the paper, the macro model and the rate fits; every figure, the
+//! claims table and one `index.html`.
+//!
+//! Layout of a reproduce folder (written whole through a staging folder by
+//! [`run`], so a failed run leaves nothing half-written):
+//!
+//! ```text
+//! DIR/runs/<preset>/   the `forager simulate` output of each preset
+//! DIR/fig2.svg ... DIR/fig10.svg, DIR/micro-vs-macro.svg, DIR/lyapunov.svg, DIR/rates-sweep.svg
+//! DIR/claims.json, DIR/claims.md, DIR/index.html
+//! ```
+//!
+//! Every file but the `performance` block of each `summary.json` is a
+//! function of the plan ([`plan`]: the presets, `repeats` and `quick`)
+//! alone. With [`Options::resume`], [`run`] works in place instead: each
+//! missing run is staged on its own, complete ones are read back through
+//! [`crate::records::run::RunFolder`], and the report files are renamed in
+//! one by one, so it ends with the same files as a fresh run. [`report`]
+//! draws the same report from existing simulate folders.
+//!
+//! The steps: [`run_one`] per preset (a [`RunData`] in memory), then
+//! [`build_report`] ([`crate::figures`], [`macro_part`], [`crate::claims`])
+//! and [`write_report`].
+
+pub mod macro_part;
+
+use crate::claims::{self, MacroFindings};
+use crate::error::{bad_input, Context, Result};
+use crate::figures::{self, Drawn, FigureOut, MACRO_FIGURES, PAPER_FIGURES};
+use crate::output::{resumable_folder, Staged};
+use crate::records::claims::{self as claims_json, CLAIMS};
+use crate::records::run::{write_folder, RunFolder, RunTables};
+use crate::runs::{RunData, Runs};
+use crate::scenario::check;
+use agent_sim::CheckedScenario;
+use reports::claims::ClaimsTable;
+use reports::page::{Embed, PageFigure, ReportPage, ScenarioText};
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+/// Steps of a `--quick` run.
+pub const QUICK_STEPS: u64 = 600;
+/// Repeats of a `--quick` run.
+pub const QUICK_REPEATS: u32 = 3;
+
+/// The scenarios to run: every preset, with `quick` (a smoke run: 3
+/// repeats of 600 steps, event steps scaled by 600 / 2000) and `repeats`
+/// applied.
+pub fn plan(repeats: Option<u32>, quick: bool) -> Result<Vec<CheckedScenario>> {
+    agent_sim::presets::all()
+        .into_iter()
+        .map(|p| {
+            let mut s = p.scenario;
+            if quick {
+                let full = s.run.steps;
+                s.run.steps = QUICK_STEPS;
+                s.run.repeats = QUICK_REPEATS;
+                for e in &mut s.events {
+                    e.step = e.step * QUICK_STEPS / full;
+                }
+            }
+            if let Some(r) = repeats {
+                s.run.repeats = r;
+            }
+            check(s)
+        })
+        .collect()
+}
+
+/// What a reproduce tells its caller while it runs (the CLI shows a
+/// progress bar on a terminal): one step per run of the plan, then one for
+/// the report. Every method does nothing by default; `()` is the silent
+/// observer.
+pub trait Progress: Sync {
+    /// What is being done now ("runs", "figures", ...).
+    fn stage(&self, _what: &str) {}
+    /// One more step done.
+    fn step(&self) {}
+}
+
+impl Progress for () {}
+
+/// Everything `reproduce` and `report` write beside the runs: the figures,
+/// the claims table and the page.
+#[derive(Debug)]
+pub struct Report {
+    /// The figures, in page order, and those skipped with the reason.
+    pub drawn: Drawn,
+    /// The macro part's findings the claims read.
+    pub findings: MacroFindings,
+    /// The claims table.
+    pub claims: ClaimsTable,
+}
+
+/// What [`run`] or [`report`] did.
+#[derive(Debug)]
+pub struct Outcome {
+    /// The output folder.
+    pub out: PathBuf,
+    /// The runs the report was drawn from.
+    pub runs: usize,
+    /// Of those, the complete folders a resumed [`run`] reused (0 otherwise).
+    pub reused: usize,
+    /// The report written.
+    pub report: Report,
+}
+
+impl Outcome {
+    /// "F figures, claims: H hold, D do not hold, N not measured": the
+    /// tally the CLI prints.
+    pub fn tally(&self) -> String {
+        let (h, d, n) = self.report.claims.counts();
+        format!(
+            "{} figures, claims: {h} hold, {d} do not hold, {n} not measured",
+            self.report.drawn.figures.len()
+        )
+    }
+}
+
+/// One preset: simulate it and write `runs/<name>/` of `staged` (created
+/// under the staging lock, so that Ctrl-C cannot race the folder's
+/// creation); the run in memory. (One function per run, so that a resumed
+/// [`run`] can skip finished ones.)
+pub fn run_one(params: &CheckedScenario, staged: &Staged) -> Result<RunData> {
+    let name = &params.scenario().name;
+    let (tables, wall) = simulate(params)?;
+    let dir = staged.subdir(&format!("runs/{name}"))?;
+    write_folder(&dir, params, &tables, wall)?;
+    fresh_run(params, tables)
+}
+
+/// All repeats of `params`, with the wall time they took.
+fn simulate(params: &CheckedScenario) -> Result<(RunTables, f64)> {
+    let start = Instant::now();
+    let records =
+        agent_sim::run_all(params, false).with_context(|| format!("running {}", params.scenario().name))?;
+    Ok((RunTables::from_records(&records), start.elapsed().as_secs_f64()))
+}
+
+fn fresh_run(params: &CheckedScenario, tables: RunTables) -> Result<RunData> {
+    let s = params.scenario();
+    RunData::new(s.name.clone(), s.clone(), s.to_toml_string(), tables)
+}
+
+/// Figures, macro part and claims from the runs at hand.
+pub fn build_report(runs: &Runs, progress: &dyn Progress) -> Result<Report> {
+    progress.stage("figures");
+    let mut drawn = figures::paper_figures(runs)?;
+    progress.stage("macro model and fits");
+    let macro_out = macro_part::run(runs)?;
+    drawn.figures.extend(macro_out.figures);
+    drawn.skipped.extend(macro_out.skipped);
+    let claims = claims::table(runs, &macro_out.findings);
+    Ok(Report { drawn, findings: macro_out.findings, claims })
+}
+
+/// Writes the figures, `claims.json`, `claims.md` and `index.html` into
+/// `dir`, the page opening with `intro`.
+pub fn write_report(dir: &Path, report: &Report, runs: &Runs, intro: Vec<String>) -> Result<()> {
+    let write = |name: &str, text: &str| {
+        std::fs::write(dir.join(name), text).with_context(|| format!("writing {name}"))
+    };
+    for f in &report.drawn.figures {
+        write(&f.file(), &f.svg)?;
+    }
+    write(CLAIMS, &claims_json::to_json(&report.claims)?)?;
+    write("claims.md", &report.claims.to_markdown())?;
+    let page = ReportPage {
+        title: "forager: Lee, Vaughan & Kim, task allocation into a foraging task, reproduced".into(),
+        intro,
+        claims: Some(report.claims.clone()),
+        figures: report.drawn.figures.iter().map(page_figure).collect(),
+        scenarios: runs
+            .values()
+            .map(|r| ScenarioText { name: r.name.clone(), text: r.scenario_toml.clone() })
+            .collect(),
+    };
+    write("index.html", &page.to_html()?)
+}
+
+fn page_figure(f: &FigureOut) -> PageFigure {
+    PageFigure { id: f.id.clone(), caption: f.caption.clone(), embed: Embed::File(f.file()) }
+}
+
+/// The page's opening paragraphs: what was run (no wall time: the page is
+/// the same bytes for the same inputs).
+pub fn intro(runs: &Runs, quick: bool, skipped: &[String]) -> Vec<String> {
+    // The path below is part of the page's bytes (pinned by the before /
+    // after comparison of reproduce's outputs); the specs now live in
+    // src/claims/specs.rs.
+    let mut p = vec!["Every figure of the paper regenerated from forager's agent-based simulation, the \
+         macroscopic model dx/dt = K x with rates fitted to the micro runs, and a table of the \
+         paper's claims with forager's measured values. Tests and tolerances are fixed in code \
+         before the data is read (src/cmd/reproduce/claims.rs); a claim that does not hold is a result."
+        .to_string()];
+    let runs_text: Vec<String> = runs
+        .values()
+        .map(|r| {
+            format!(
+                "{} ({} repeats x {} steps, seed {})",
+                r.name,
+                r.repeats().len(),
+                r.steps(),
+                r.scenario.run.seed
+            )
+        })
+        .collect();
+    p.push(format!("Runs: {}.", runs_text.join(", ")));
+    if quick {
+        p.push(
+            "This is a --quick smoke run (3 repeats of 600 steps, event steps scaled): its numbers \
+             and verdicts are not the paper's experiment."
+                .into(),
+        );
+    }
+    if !skipped.is_empty() {
+        p.push(format!("Not drawn: {}.", skipped.join("; ")));
+    }
+    p
+}
+
+/// By name, from `done` (in plan order).
+fn by_name(done: Vec<RunData>) -> Runs {
+    done.into_iter().map(|run| (run.name.clone(), run)).collect()
+}
+
+/// How [`run`] runs its plan.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct Options {
+    /// The plan is a `--quick` smoke run (only the page's words change).
+    pub quick: bool,
+    /// Continue the reproduce in the output folder instead of replacing it.
+    pub resume: bool,
+}
+
+/// Runs `plan` into `out` on `pool`, telling `progress`.
+///
+/// Fresh (without `opts.resume`), the folder is replaced whole on success.
+/// Presets run in parallel as well as their repeats (nested rayon tasks),
+/// so a machine with more cores than repeats stays busy; each run depends
+/// only on its scenario, so the files are the same for any pool.
+///
+/// With `opts.resume` it continues an interrupted or partial reproduce in
+/// `out`: reuses every complete `runs/<preset>/` whose `scenario.toml` is
+/// the one planned, runs the others (each staged on its own), removes run
+/// folders of another plan, then redraws the figures, claims and page,
+/// each file renamed into place. The result is the same files as a fresh
+/// run. A folder that is not a reproduce output is refused as bad input,
+/// untouched.
+pub fn run(
+    plan: &[CheckedScenario],
+    out: &Path,
+    pool: &rayon::ThreadPool,
+    opts: &Options,
+    progress: &dyn Progress,
+) -> Result<Outcome> {
+    let job = Job { plan, out, quick: opts.quick, pool, progress };
+    if opts.resume {
+        job.resume()
+    } else {
+        job.fresh()
+    }
+}
+
+/// One call of [`run`].
+struct Job<'a> {
+    plan: &'a [CheckedScenario],
+    out: &'a Path,
+    quick: bool,
+    pool: &'a rayon::ThreadPool,
+    progress: &'a dyn Progress,
+}
+
+impl Job<'_> {
+    /// `each(params)` for every run of the plan, in parallel, one progress
+    /// step each; the results in plan order.
+    fn each_run<T: Send>(&self, each: impl Fn(&CheckedScenario) -> Result<T> + Sync) -> Result<Vec<T>> {
+        use rayon::prelude::*;
+        self.progress.stage("runs");
+        self.pool.install(|| {
+            self.plan
+                .par_iter()
+                .with_max_len(1)
+                .map(|params| {
+                    let done = each(params)?;
+                    self.progress.step();
+                    Ok(done)
+                })
+                .collect()
+        })
+    }
+
+    /// The report of `runs`, written into `dir`.
+    fn report(&self, runs: &Runs, dir: &Path) -> Result<Report> {
+        let report = self.pool.install(|| build_report(runs, self.progress))?;
+        self.progress.step();
+        write_report(dir, &report, runs, intro(runs, self.quick, &report.drawn.skipped))?;
+        Ok(report)
+    }
+
+    fn fresh(&self) -> Result<Outcome> {
+        let staged = Staged::new(self.out)?;
+        staged.subdir("runs")?;
+        let runs = by_name(self.each_run(|params| run_one(params, &staged))?);
+        let report = self.report(&runs, staged.path())?;
+        let out = staged.commit()?;
+        Ok(Outcome { out, runs: runs.len(), reused: 0, report })
+    }
+
+    fn resume(&self) -> Result<Outcome> {
+        let out = self.out;
+        let allowed = reproduce_names();
+        resumable_folder(out, &allowed.iter().map(String::as_str).collect::<Vec<_>>(), "a reproduce")?;
+        let runs_dir = out.join("runs");
+        std::fs::create_dir_all(&runs_dir).with_context(|| format!("creating {}", runs_dir.display()))?;
+        let done = self.each_run(|params| -> Result<(RunData, bool)> {
+            let dir = runs_dir.join(&params.scenario().name);
+            if let Some(run) = complete_run(&dir, params) {
+                return Ok((run, true));
+            }
+            let staged = Staged::nested(&dir)?;
+            let (tables, wall) = simulate(params)?;
+            write_folder(staged.path(), params, &tables, wall)?;
+            staged.commit()?;
+            Ok((fresh_run(params, tables)?, false))
+        })?;
+        let reused = done.iter().filter(|d| d.1).count();
+        let runs = by_name(done.into_iter().map(|(run, _)| run).collect());
+        remove_other_runs(&runs_dir, &runs)?;
+        // The report is written whole beside the runs, then each file renamed
+        // into place: an interrupt leaves every file old or new, never torn.
+        let staged = Staged::nested(&out.join(".report"))?;
+        let report = self.report(&runs, staged.path())?;
+        let mut written = Vec::new();
+        for entry in std::fs::read_dir(staged.path())? {
+            let entry = entry?;
+            let target = out.join(entry.file_name());
+            std::fs::rename(entry.path(), &target)
+                .with_context(|| format!("writing {}", target.display()))?;
+            written.push(entry.file_name().to_string_lossy().into_owned());
+        }
+        drop(staged);
+        // A figure an earlier run drew and this one skipped would be stale.
+        for name in allowed.iter().filter(|n| *n != "runs" && !written.contains(n)) {
+            let p = out.join(name);
+            if p.is_file() {
+                std::fs::remove_file(&p).with_context(|| format!("removing {}", p.display()))?;
+            }
+        }
+        Ok(Outcome { out: out.to_path_buf(), runs: runs.len(), reused, report })
+    }
+}
+
+/// The top-level names a reproduce folder may hold (besides dot files).
+pub fn reproduce_names() -> Vec<String> {
+    let mut names: Vec<String> = ["runs", CLAIMS, "claims.md", "index.html"].map(String::from).to_vec();
+    let ids = PAPER_FIGURES.iter().map(|f| f.0).chain(MACRO_FIGURES);
+    names.extend(ids.map(|id| format!("{id}.svg")));
+    names
+}
+
+/// A complete run folder of `params`, read back through
+/// [`RunFolder::read`] (None: run it again): its `scenario.toml` is the one
+/// planned and it holds every planned repeat.
+fn complete_run(dir: &Path, params: &CheckedScenario) -> Option<RunData> {
+    let folder = RunFolder::read(dir).ok()?;
+    let s = params.scenario();
+    if folder.scenario_toml != s.to_toml_string() || folder.tables.repeats.len() != s.run.repeats as usize {
+        return None;
+    }
+    RunData::from_folder(folder).ok()
+}
+
+/// Removes what `runs_dir` holds besides `runs` (and dot files): run
+/// folders of another plan would make the folder a mix.
+fn remove_other_runs(runs_dir: &Path, runs: &Runs) -> Result<()> {
+    for entry in std::fs::read_dir(runs_dir)? {
+        let entry = entry?;
+        let name = entry.file_name().to_string_lossy().into_owned();
+        if !name.starts_with('.') && !runs.contains_key(&name) {
+            let p = entry.path();
+            if p.is_dir() { std::fs::remove_dir_all(&p) } else { std::fs::remove_file(&p) }
+                .with_context(|| format!("removing {}", p.display()))?;
+        }
+    }
+    Ok(())
+}
+
+/// The `forager simulate` folders `dirs`, by the scenario of their
+/// `summary.json`; the same scenario twice is refused.
+pub fn read_runs(dirs: &[PathBuf]) -> Result<Runs> {
+    let mut runs = Runs::new();
+    for dir in dirs {
+        let run = RunData::read(dir)?;
+        if let Some(other) = runs.get(&run.name) {
+            return Err(bad_input(format!(
+                "--from {}: scenario `{}` is already given ({} repeats); give each scenario once",
+                dir.display(),
+                run.name,
+                other.repeats().len()
+            )));
+        }
+        runs.insert(run.name.clone(), run);
+    }
+    Ok(runs)
+}
+
+/// `forager report`: the figures, claims and page of [`run`] drawn from the
+/// simulate folders `from` into `out` (replaced whole on success). A figure
+/// whose runs are missing is skipped (listed in the report's
+/// `drawn.skipped`), a claim whose runs are missing is "not measured".
+pub fn report(from: &[PathBuf], out: &Path) -> Result<Outcome> {
+    let runs = read_runs(from)?;
+    let staged = Staged::new(out)?;
+    let report = build_report(&runs, &())?;
+    write_report(staged.path(), &report, &runs, intro(&runs, false, &report.drawn.skipped))?;
+    let out = staged.commit()?;
+    Ok(Outcome { out, runs: runs.len(), reused: 0, report })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn quick_plan_scales_events_and_keeps_every_preset() {
+        let p = plan(None, true).unwrap();
+        assert_eq!(p.len(), agent_sim::presets::all().len());
+        for s in &p {
+            assert_eq!(s.scenario().run.steps, QUICK_STEPS);
+            assert_eq!(s.scenario().run.repeats, QUICK_REPEATS);
+        }
+        let k = p.iter().find(|s| s.scenario().name == "kidnap-1000").unwrap();
+        assert_eq!(k.scenario().events[0].step, 300);
+        let full = plan(Some(7), false).unwrap();
+        assert!(full.iter().all(|s| s.scenario().run.steps == 2000 && s.scenario().run.repeats == 7));
+        assert_eq!(
+            full.iter().find(|s| s.scenario().name == "kidnap-1000").unwrap().scenario().events[0].step,
+            1000
+        );
+    }
+
+    #[test]
+    fn a_reproduce_folder_may_hold_every_figure_and_the_tables() {
+        let names = reproduce_names();
+        for n in ["runs", "claims.json", "claims.md", "index.html", "fig2.svg", "fig10.svg", "lyapunov.svg"] {
+            assert!(names.contains(&n.to_string()), "{n}");
+        }
+        assert_eq!(names.len(), 4 + PAPER_FIGURES.len() + MACRO_FIGURES.len());
+    }
+}
