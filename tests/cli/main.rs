@@ -4,6 +4,7 @@
 mod bad_input;
 mod bench;
 mod calibrate;
+mod claims;
 mod common;
 mod heldout;
 mod interrupt;

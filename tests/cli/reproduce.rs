@@ -1,54 +1,9 @@
 //! `forager reproduce`, `forager report` and `forager snapshot`.
 
 use crate::common::*;
+use forager::claims::ids;
 use std::collections::BTreeMap;
 use std::path::Path;
-
-/// Every claim the table must have (the list), by id.
-const CLAIM_IDS: [&str; 42] = [
-    "fig3a-storing-about-20",
-    "fig3b-cache-about-20",
-    "eq20-storing-appendix-a",
-    "fig3-early-overshoot",
-    "fig3-double-both-storing-doubles",
-    "fig3-double-both-cache-doubles",
-    "fig3-double-both-same-fractions",
-    "fig3-double-robots-cache-20",
-    "fig3-double-robots-lower-fraction",
-    "fig4a-changes-steep-then-gentle",
-    "fig4a-double-robots-changes-do-not-increase",
-    "fig4b-deliveries-linear",
-    "fig4b-double-both-more-deliveries",
-    "fig5a-no-threshold-cache-faster",
-    "fig5b-no-threshold-fewer-storers",
-    "fig5b-no-threshold-noisier",
-    "fig5c-no-threshold-many-more-changes",
-    "fig6a-known-target-settles-faster",
-    "fig6b-known-target-fewer-changes",
-    "fig6a-known-target-same-storers",
-    "fig7b-arena-15-under-10",
-    "eq20-arena-15-appendix-a",
-    "fig7-arena-15-half-storers",
-    "fig8d-baseline-40-percent",
-    "fig8b-storing-slow-more-storers",
-    "fig8d-storing-fast-30-percent",
-    "fig9-delay-overshoots",
-    "fig9-delay-settles-later",
-    "fig9-delay-more-changes",
-    "fig9-delay-same-storers",
-    "fig9-delay-same-cache",
-    "fig10-kidnap-recovers",
-    "eq5-rates-decrease",
-    "eq13-v-decreasing-m2-fitted",
-    "eq13-v-decreasing-m2-survey",
-    "eq10-m3-v-can-rise",
-    "eq10-m3-terms-can-be-positive",
-    "eq7-m3-reversible-v-decreasing",
-    "eq14-printed-negative",
-    "eq14-two-group-implies-decrease",
-    "sec3-macro-kt-v-non-increasing",
-    "sec3-micro-v-non-increasing",
-];
 
 const PAPER_FIGURES: [&str; 9] = ["fig2", "fig3", "fig4", "fig5", "fig6", "fig7", "fig8", "fig9", "fig10"];
 
@@ -122,8 +77,10 @@ fn reproduce_quick_page_shows_every_figure_and_every_claim_has_a_verdict() {
     let claims: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(dir.join("claims.json")).unwrap()).unwrap();
     let rows = claims["claims"].as_array().unwrap();
-    let ids: Vec<&str> = rows.iter().map(|r| r["id"].as_str().unwrap()).collect();
-    assert_eq!(ids, CLAIM_IDS.to_vec());
+    // The rows are the library's table, in order (the 42 claims).
+    let in_file: Vec<&str> = rows.iter().map(|r| r["id"].as_str().unwrap()).collect();
+    assert_eq!(in_file, ids());
+    assert_eq!(ids().len(), 42);
     for r in rows {
         let v = r["verdict"].as_str().unwrap();
         assert!(["holds", "does_not_hold", "not_measured"].contains(&v), "verdict {v} in {r}");
@@ -139,7 +96,7 @@ fn reproduce_quick_page_shows_every_figure_and_every_claim_has_a_verdict() {
         assert_ne!(r["verdict"], "not_measured", "{r}");
     }
     let md = std::fs::read_to_string(dir.join("claims.md")).unwrap();
-    for id in CLAIM_IDS {
+    for id in ids() {
         assert!(md.contains(&format!("| {id} |")), "{id} missing from claims.md");
     }
 }

@@ -1,0 +1,52 @@
+//! The claims table as a library: imported directly (no copied id list),
+//! and the same table the CLI writes to `claims.json`.
+
+use crate::common::*;
+use forager::claims::{ids, specs, table, MacroFindings};
+use forager::records::claims;
+use forager::reproduce::macro_part;
+use forager::runs::{RunData, Runs};
+use reports::claims::Verdict;
+use std::path::Path;
+
+#[test]
+fn the_table_has_one_row_per_spec_in_order_and_says_why_nothing_is_measured() {
+    let t = table(&Runs::new(), &MacroFindings::default());
+    let rows: Vec<&str> = t.claims.iter().map(|c| c.id.as_str()).collect();
+    assert_eq!(rows, ids());
+    assert_eq!(rows, specs().iter().map(|s| s.id).collect::<Vec<_>>());
+    let mut unique = rows.clone();
+    unique.sort_unstable();
+    unique.dedup();
+    assert_eq!(unique.len(), rows.len());
+    for c in &t.claims {
+        assert_eq!(c.verdict, Verdict::NotMeasured, "{}", c.id);
+        assert!(
+            c.note.as_deref().is_some_and(|n| n.contains("needs runs") || n.contains("macro part")),
+            "{c:?}"
+        );
+    }
+}
+
+/// `forager report` on a simulate folder writes the table the library
+/// computes from the same folder: the claims are reachable without the CLI.
+#[test]
+fn the_library_table_of_a_folder_is_the_claims_json_of_report() {
+    let tmp = TempDir::new("claims-library");
+    let (sim, rep) = (tmp.join("sim"), tmp.join("rep"));
+    let o = run(&["simulate", "--preset", "baseline", "--repeats", "2", "--steps", "300", "--out", &sim]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let o = run(&["report", "--from", &sim, "--out", &rep]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let written = claims::read(&Path::new(&rep).join(claims::CLAIMS)).unwrap();
+
+    let run = RunData::read(Path::new(&sim)).unwrap();
+    let runs: Runs = [(run.name.clone(), run)].into_iter().collect();
+    let findings = macro_part::run(&runs).unwrap().findings;
+    let computed = table(&runs, &findings);
+    assert_eq!(computed, written);
+    let text = std::fs::read_to_string(Path::new(&rep).join(claims::CLAIMS)).unwrap();
+    assert_eq!(claims::to_json(&computed).unwrap(), text);
+    let baseline = computed.claims.iter().find(|c| c.id == "fig3a-storing-about-20").unwrap();
+    assert!(baseline.measured.is_some(), "{baseline:?}");
+}
