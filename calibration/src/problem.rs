@@ -43,7 +43,9 @@ impl QuadraticProgram {
 }
 
 /// How a step of the micro run maps onto the macro model dx/dt = K x.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+/// Files name it in lower case (`euler`, `exact`), as [`TimeModel::name`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "lowercase")]
 #[non_exhaustive]
 pub enum TimeModel {
     /// $x(t+1) - x(t) = K x(t)$: one micro step is one Euler step of Eq. (2)
@@ -55,6 +57,16 @@ pub enum TimeModel {
     /// fits the one-step map $\Phi = e^K$ (columns summing to one) and K is
     /// its matrix logarithm. Recovers K from data made by exp(Kt).
     Exact,
+}
+
+impl TimeModel {
+    /// The name files and flags use: `euler` or `exact`.
+    pub fn name(self) -> &'static str {
+        match self {
+            TimeModel::Euler => "euler",
+            TimeModel::Exact => "exact",
+        }
+    }
 }
 
 /// Sufficient statistics of the regression $y(s) \approx A\,x(s-1)$ over a

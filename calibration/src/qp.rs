@@ -16,8 +16,11 @@ use clarabel::solver::{
 };
 use serde::{Deserialize, Serialize};
 
-/// What the QP solver reports beside the solution.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+/// What the QP solver reports beside the solution. Read back from a file,
+/// a field left out takes its default (an empty status, zeros), so that a
+/// hand-written report need only hold what its reader uses.
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+#[serde(default)]
 pub struct SolverReport {
     /// Clarabel's status (`Solved`, `AlmostSolved`, ...).
     pub status: String,
