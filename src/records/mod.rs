@@ -4,7 +4,13 @@
 //!
 //! - [`run`]: the `forager simulate` folder (`scenario.toml`, `runs.csv`,
 //!   `transitions.csv`, `timeseries.csv`, `summary.json`);
-//! - [`sweep`]: `sweep.json` and `sweep.csv` of `forager sweep`.
+//! - [`sweep`]: `sweep.json` and `sweep.csv` of `forager sweep`;
+//! - [`rates`]: `rates.json` of `forager calibrate`;
+//! - [`rates_timeseries`]: `rates_timeseries.csv` of `forager calibrate`;
+//! - [`surface`]: the rate surface of `forager calibrate --surface`.
 
+pub mod rates;
+pub mod rates_timeseries;
 pub mod run;
+pub mod surface;
 pub mod sweep;
