@@ -7,14 +7,20 @@
 //! The `forager` binary is options and printing over this library.
 //!
 //! Main modules:
+//! - [`calibrate`]: the calibration pipeline (runs to K, intervals, count
+//!   estimates, rate series, feedback model; sweeps to rate surfaces);
 //! - [`error`]: the one error type ([`Error`], bad input told apart);
+//! - [`macro_runs`]: dx/dt = Kx and the Lyapunov monitor on a K, a micro
+//!   run, the K(t) a run showed, or the feedback model;
 //! - [`output`]: output folders and files that are never half-written;
 //! - [`records`]: one typed model per file format, one writer and one reader;
 //! - [`scenario`]: a scenario from a preset or a file, with overrides;
 //! - [`sweep`]: grids of scenarios, shards and their merge.
 #![deny(missing_docs)]
 
+pub mod calibrate;
 pub mod error;
+pub mod macro_runs;
 pub mod output;
 pub mod records;
 pub mod scenario;

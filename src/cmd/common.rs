@@ -51,3 +51,48 @@ impl ScenarioArgs {
         self.source().checked()
     }
 }
+
+/// `--time-model` values (`calibrate`, `macro --rates-timeseries`): how one
+/// micro step maps onto dx/dt = Kx.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum TimeArg {
+    /// x(t+1) - x(t) = K x(t).
+    Euler,
+    /// x(t+1) = exp(K) x(t).
+    Exact,
+}
+
+impl From<TimeArg> for calibration::TimeModel {
+    fn from(t: TimeArg) -> Self {
+        match t {
+            TimeArg::Euler => calibration::TimeModel::Euler,
+            TimeArg::Exact => calibration::TimeModel::Exact,
+        }
+    }
+}
+
+/// Parses "a,b,c" into finite numbers; `flag` names the option in messages.
+pub fn parse_list(flag: &str, text: &str) -> Result<Vec<f64>> {
+    text.split(',')
+        .enumerate()
+        .map(|(n, s)| {
+            let s = s.trim();
+            s.parse::<f64>().ok().filter(|v| v.is_finite()).ok_or_else(|| {
+                forager::bad_input(format!(
+                    "{flag}: entry {} is {s:?}, not a finite number; expected a,b,... (comma-separated)",
+                    n + 1
+                ))
+            })
+        })
+        .collect()
+}
+
+/// A subcommand's `Args` as a whole command line, for the table tests that
+/// push valid and invalid lines through `try_parse_from`.
+#[cfg(test)]
+#[derive(Debug, clap::Parser)]
+pub struct TestCli<A: clap::Args> {
+    /// The subcommand's options.
+    #[command(flatten)]
+    pub args: A,
+}

@@ -5,8 +5,6 @@ pub mod bench;
 pub mod calibrate;
 pub mod common;
 pub mod macro_cmd;
-pub mod macro_feedback;
-pub mod macro_timeseries;
 pub mod merge;
 pub mod predict;
 pub mod presets;

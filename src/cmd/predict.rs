@@ -1,10 +1,9 @@
 //! `forager predict`: rates, equilibrium and n_storing for a set-up nobody
 //! has simulated, from a surface written by `forager calibrate --surface`.
 
-use crate::error::bad_input;
-use crate::error::Result;
-use calibration::{CalibrationError, RateSurface};
-use serde_json::json;
+use crate::error::{bad_input, Context, Result};
+use forager::calibrate::{predict, prediction_json};
+use forager::records::surface::SurfaceModel;
 use std::path::PathBuf;
 
 /// Options of `forager predict`.
@@ -30,50 +29,12 @@ fn parse_set(text: &str) -> Result<(String, f64)> {
     Ok((key.trim().to_string(), v))
 }
 
-/// Reads and checks a surface file.
-pub fn read_model(path: &std::path::Path) -> Result<RateSurface> {
-    let text = std::fs::read_to_string(path)
-        .map_err(|e| bad_input(format!("--model {}: cannot read: {e}", path.display())))?;
-    let surface: RateSurface = serde_json::from_str(&text).map_err(|e| {
-        bad_input(format!(
-            "--model {}: not a rate surface from `forager calibrate --surface` ({e})",
-            path.display()
-        ))
-    })?;
-    if surface.kind != "forager-rate-surface" {
-        return Err(bad_input(format!(
-            "--model {}: kind is `{}`, expected forager-rate-surface",
-            path.display(),
-            surface.kind
-        )));
-    }
-    Ok(surface)
-}
-
 /// Runs `forager predict`.
 pub fn exec(args: Args) -> Result<()> {
-    let surface = read_model(&args.model)?;
+    let model = SurfaceModel::read(&args.model).context("--model")?;
     let set: Vec<(String, f64)> = args.set.iter().map(|s| parse_set(s)).collect::<Result<_>>()?;
-    let p = surface.predict(&set).map_err(|e| match e {
-        CalibrationError::UnknownParameter { .. } | CalibrationError::InvalidOption { .. } => {
-            bad_input(format!("--set: {e}"))
-        }
-        other => crate::error::Error::from(other).context("predicting from the surface"),
-    })?;
-    let rates: Vec<_> =
-        p.rates.iter().map(|&(from, to, value)| json!({"from": from, "to": to, "value": value})).collect();
-    let out = json!({
-        "tasks": surface.tasks,
-        "values": p.values,
-        "defaulted": p.defaulted,
-        "extrapolated": p.extrapolated,
-        "rates": rates,
-        "K": p.k,
-        "equilibrium": p.equilibrium,
-        "n_storing": p.n_storing,
-        "appendix_a": {"n_storing": p.appendix_a_n_storing},
-    });
-    println!("{}", serde_json::to_string_pretty(&out)?);
+    let p = predict(&model, &set)?;
+    println!("{}", serde_json::to_string_pretty(&prediction_json(&model, &p))?);
     if !p.extrapolated.is_empty() {
         eprintln!("warning: outside the swept range: {}", p.extrapolated.join(", "));
     }
@@ -83,6 +44,25 @@ pub fn exec(args: Args) -> Result<()> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use clap::Parser;
+
+    type Cli = crate::cmd::common::TestCli<Args>;
+
+    #[test]
+    fn command_lines_parse_or_fail_as_documented() {
+        let ok: &[&[&str]] = &[
+            &["x", "--model", "m.json"],
+            &["x", "--model", "m.json", "--set", "arena.harvest_outer_radius=11", "--set", "swarm.speed=0.2"],
+        ];
+        for line in ok {
+            assert!(Cli::try_parse_from(*line).is_ok(), "{line:?}");
+        }
+        let bad: &[&[&str]] =
+            &[&["x"], &["x", "--set", "a.b=1"], &["x", "--model"], &["x", "--model", "m", "--out", "o"]];
+        for line in bad {
+            assert!(Cli::try_parse_from(*line).is_err(), "{line:?}");
+        }
+    }
 
     #[test]
     fn set_values_parse_or_name_the_key() {
