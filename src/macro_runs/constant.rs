@@ -16,8 +16,8 @@ use std::path::PathBuf;
 /// Relative tolerance of the detailed-balance test (Eq 7) in the summary.
 const DETAILED_BALANCE_TOLERANCE: f64 = 1e-9;
 
-/// Most output samples (T / dt) a solution may have: bounds the memory of
-/// the trajectory (a few hundred bytes a sample).
+/// Most output samples (T / dt) and most RK4 steps a solution may take:
+/// bounds the memory of the trajectories (a few hundred bytes a sample).
 pub const MAX_SAMPLES: usize = 10_000_000;
 
 /// The largest RK4 step is this over the largest exit rate, so the check's
@@ -68,13 +68,21 @@ fn rk4_substeps(k: &RateMatrix, dt: f64) -> (f64, f64) {
     (dt / substeps, substeps)
 }
 
-/// Refuses a grid whose samples would exceed [`MAX_SAMPLES`].
-fn check_budget(t_end: f64, dt: f64) -> Result<()> {
-    // Both are finite and > 0 here, so the ratio is a number or +inf.
+/// Refuses a grid whose samples, or whose RK4 cross-check, would exceed
+/// [`MAX_SAMPLES`], before anything is allocated.
+fn check_budget(k: &RateMatrix, t_end: f64, dt: f64) -> Result<()> {
+    // Both are finite and > 0 here, so the ratios are numbers or +inf.
     let samples = t_end / dt;
     if samples > MAX_SAMPLES as f64 {
         return Err(bad_input(format!(
             "--dt {dt:?} with --t-end {t_end:?}: gives {samples:e} output samples; at most {MAX_SAMPLES} are allowed (raise --dt or lower --t-end)"
+        )));
+    }
+    let (h, _) = rk4_substeps(k, dt);
+    let steps = t_end / h;
+    if steps > MAX_SAMPLES as f64 {
+        return Err(bad_input(format!(
+            "--t-end {t_end:?}: the RK4 cross-check (step {h:e}, at most {RK4_STEP_TIMES_RATE} / the largest exit rate) takes {steps:e} steps; at most {MAX_SAMPLES} are allowed (lower --t-end)"
         )));
     }
     Ok(())
@@ -122,7 +130,7 @@ pub fn run(source: &KSource, opts: &MacroOptions) -> Result<MacroRun> {
     if !(dt.is_finite() && dt > 0.0 && dt <= t_end) {
         return Err(bad_input(format!("--dt {dt}: must be a finite number > 0 and <= --t-end {t_end}")));
     }
-    check_budget(t_end, dt)?;
+    check_budget(&k, t_end, dt)?;
     let eq = equilibrium(&k).map_err(flagged(&flag))?;
     let (target, target_source) = match opts.target_for(m)? {
         Some(t) => (t, "--target"),
@@ -177,4 +185,19 @@ pub fn run(source: &KSource, opts: &MacroOptions) -> Result<MacroRun> {
         summary,
         headline,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_huge_t_end_is_refused_by_the_budget_with_or_without_dt() {
+        let k = RateMatrix::from_k_rows(&[vec![-0.1, 0.2], vec![0.1, -0.2]]).unwrap();
+        for (t_end, dt) in [(1e20, 1e17), (1e20, 1.0), (1e300, 1e-300)] {
+            let e = check_budget(&k, t_end, dt).unwrap_err();
+            assert!(e.is_bad_input() && e.to_string().contains("at most 10000000 are allowed"), "{e}");
+        }
+        check_budget(&k, 2000.0, 2.0).unwrap();
+    }
 }

@@ -517,3 +517,19 @@ fn feedback_bad_input_names_the_field_and_writes_nothing() {
     ];
     assert_refused(&cases, &out);
 }
+
+/// Issue 11, item 8: a huge --t-end without --dt made the RK4 cross-check
+/// allocate for ~1e21 sub-steps (`capacity overflow`, exit 101). With or
+/// without --dt, the work budget refuses it: exit 2, nothing written.
+#[test]
+fn a_huge_t_end_is_refused_by_the_sample_budget_not_a_capacity_overflow() {
+    let tmp = TempDir::new("macro-budget");
+    let out = tmp.join("out");
+    let k = "-0.1,0.2;0.1,-0.2";
+    let cases: Vec<(Vec<&str>, &str)> = vec![
+        (vec!["--k", k, "--x0", "1,0", "--t-end", "1e20"], "at most 10000000 are allowed"),
+        (vec!["--k", k, "--x0", "1,0", "--t-end", "1e20", "--dt", "1e17"], "at most 10000000 are allowed"),
+        (vec!["--k", k, "--x0", "1,0", "--t-end", "1e20", "--dt", "1"], "at most 10000000 are allowed"),
+    ];
+    assert_refused(&cases, &out);
+}
