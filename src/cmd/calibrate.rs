@@ -125,41 +125,21 @@ fn headline(c: &Calibration) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use clap::Parser;
-
-    type Cli = crate::cmd::common::TestCli<Args>;
 
     #[test]
     fn command_lines_parse_or_fail_as_documented() {
         let ok: &[&[&str]] = &[
-            &["x", "--from", "a", "--out", "o"],
-            &["x", "--from", "a", "--from", "b", "--detailed-balance", "--xbar", "micro", "--out", "o"],
-            &["x", "--from", "s", "--surface", "--out", "m.json", "--no-monotone"],
-            &[
-                "x",
-                "--from",
-                "a",
-                "--time-model",
-                "exact",
-                "--window",
-                "10",
-                "--steady-from",
-                "500",
-                "--out",
-                "o",
-            ],
+            &["--from", "a", "--out", "o"],
+            &["--from", "a", "--from", "b", "--detailed-balance", "--xbar", "micro", "--out", "o"],
+            &["--from", "s", "--surface", "--out", "m.json", "--no-monotone"],
+            &["--from", "a", "--time-model", "exact", "--window", "10", "--steady-from", "500", "--out", "o"],
         ];
-        for line in ok {
-            assert!(Cli::try_parse_from(*line).is_ok(), "{line:?}");
-        }
         let bad: &[&[&str]] = &[
-            &["x", "--out", "o"],
-            &["x", "--from", "a"],
-            &["x", "--from", "a", "--out", "o", "--time-model", "rk4"],
-            &["x", "--from", "a", "--out", "o", "--bootstrap", "-1"],
+            &["--out", "o"],
+            &["--from", "a"],
+            &["--from", "a", "--out", "o", "--time-model", "rk4"],
+            &["--from", "a", "--out", "o", "--bootstrap", "-1"],
         ];
-        for line in bad {
-            assert!(Cli::try_parse_from(*line).is_err(), "{line:?}");
-        }
+        crate::cmd::common::assert_command_lines::<Args>(ok, bad);
     }
 }

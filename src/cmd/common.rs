@@ -96,3 +96,16 @@ pub struct TestCli<A: clap::Args> {
     #[command(flatten)]
     pub args: A,
 }
+
+/// The table test of a subcommand: every line of `ok` parses, no line of
+/// `bad` does (lines without the program name). Returns the `ok` parses.
+#[cfg(test)]
+pub fn assert_command_lines<A: clap::Args + std::fmt::Debug>(ok: &[&[&str]], bad: &[&[&str]]) -> Vec<A> {
+    use clap::Parser;
+    let parse =
+        |line: &[&str]| TestCli::<A>::try_parse_from(std::iter::once("forager").chain(line.iter().copied()));
+    for line in bad {
+        assert!(parse(line).is_err(), "{line:?} parsed");
+    }
+    ok.iter().map(|line| parse(line).unwrap_or_else(|e| panic!("{line:?}: {e}")).args).collect()
+}

@@ -213,13 +213,6 @@ fn parse_k(text: &str) -> Result<Vec<Vec<f64>>> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use clap::Parser;
-
-    type Cli = crate::cmd::common::TestCli<Args>;
-
-    fn parse(line: &[&str]) -> std::result::Result<Args, clap::Error> {
-        Cli::try_parse_from(std::iter::once("macro").chain(line.iter().copied())).map(|c| c.args)
-    }
 
     #[test]
     fn command_lines_valid_and_invalid() {
@@ -232,9 +225,6 @@ mod tests {
             &["--from", "sim", "--out", "o"],
             &["--from", "sim", "--window", "11", "--tolerance", "0.001", "--epsilon", "1e-4", "--out", "o"],
         ];
-        for line in ok {
-            assert!(parse(line).is_ok(), "{line:?}: {:?}", parse(line).err());
-        }
         let bad: &[&[&str]] = &[
             &["--x0", "1,0", "--t-end", "10", "--out", "o"],
             &["--k", "-1,1;1,-1", "--rates", "r.json", "--x0", "1,0", "--t-end", "1", "--out", "o"],
@@ -245,10 +235,7 @@ mod tests {
             &["--k", "-1,1;1,-1", "--x0", "1,0", "--t-end", "1"],
             &["--k", "-1,1;1,-1", "--x0", "1,0", "--t-end", "x", "--out", "o"],
         ];
-        for line in bad {
-            assert!(parse(line).is_err(), "{line:?} parsed");
-        }
-        let a = parse(ok[0]).unwrap();
+        let a = &crate::cmd::common::assert_command_lines::<Args>(ok, bad)[0];
         assert_eq!((a.epsilon, a.tolerance.as_str(), a.window), (1e-3, "auto", 51));
     }
 

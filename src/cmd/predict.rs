@@ -44,24 +44,15 @@ pub fn exec(args: Args) -> Result<()> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use clap::Parser;
-
-    type Cli = crate::cmd::common::TestCli<Args>;
 
     #[test]
     fn command_lines_parse_or_fail_as_documented() {
         let ok: &[&[&str]] = &[
-            &["x", "--model", "m.json"],
-            &["x", "--model", "m.json", "--set", "arena.harvest_outer_radius=11", "--set", "swarm.speed=0.2"],
+            &["--model", "m.json"],
+            &["--model", "m.json", "--set", "arena.harvest_outer_radius=11", "--set", "swarm.speed=0.2"],
         ];
-        for line in ok {
-            assert!(Cli::try_parse_from(*line).is_ok(), "{line:?}");
-        }
-        let bad: &[&[&str]] =
-            &[&["x"], &["x", "--set", "a.b=1"], &["x", "--model"], &["x", "--model", "m", "--out", "o"]];
-        for line in bad {
-            assert!(Cli::try_parse_from(*line).is_err(), "{line:?}");
-        }
+        let bad: &[&[&str]] = &[&[], &["--set", "a.b=1"], &["--model"], &["--model", "m", "--out", "o"]];
+        crate::cmd::common::assert_command_lines::<Args>(ok, bad);
     }
 
     #[test]
