@@ -100,6 +100,12 @@ fn baseline_fit_matches_the_micro_steady_state_and_feeds_the_macro_model() {
     assert!(d["feedback"]["rms_fraction_error"].as_f64().is_some());
     // What `forager macro --rates` reads: K in the macro convention.
     macro_model::RateMatrix::from_k_rows(&k).expect("the macro model accepts the fitted K");
+    // Both files read back through their models and write the same bytes.
+    let (rates, series) = (Path::new(&out).join("rates.json"), Path::new(&out).join("rates_timeseries.csv"));
+    let text = std::fs::read_to_string(&rates).unwrap();
+    assert_eq!(forager::records::rates::Rates::read(&rates).unwrap().to_json().unwrap(), text);
+    let text = std::fs::read_to_string(&series).unwrap();
+    assert_eq!(forager::records::rates_timeseries::RatesTimeseries::read(&series).unwrap().to_csv(), text);
 }
 
 #[test]
@@ -190,6 +196,8 @@ fn a_surface_from_a_sweep_predicts_unseen_set_ups() {
     let o = run(&["calibrate", "--from", &sweep, "--surface", "--out", &model]);
     assert!(o.status.success(), "{}", stderr(&o));
     let m = json(&model);
+    let read = forager::records::surface::SurfaceModel::read(Path::new(&model)).unwrap();
+    assert_eq!(read.to_json().unwrap(), std::fs::read_to_string(&model).unwrap(), "model.json round trip");
     assert_eq!(m["solver"]["status"], "Solved");
     assert_eq!(m["fit"]["points"], 6);
     // Fig. 7-8 / Eq. 24: the storing fraction may only fall with r_h and with
