@@ -8,7 +8,11 @@
 //!
 //! Main modules:
 //! - [`bench`]: speed and memory of the simulation;
+//! - [`calibrate`]: the calibration pipeline (runs to K, intervals, count
+//!   estimates, rate series, feedback model; sweeps to rate surfaces);
 //! - [`error`]: the one error type ([`Error`], bad input told apart);
+//! - [`macro_runs`]: dx/dt = Kx and the Lyapunov monitor on a K, a micro
+//!   run, the K(t) a run showed, or the feedback model;
 //! - [`output`]: output folders and files that are never half-written;
 //! - [`records`]: one typed model per file format, one writer and one reader;
 //! - [`scenario`]: a scenario from a preset or a file, with overrides;
@@ -33,10 +37,12 @@
 #![deny(missing_docs)]
 
 pub mod bench;
+pub mod calibrate;
 pub mod claims;
 pub mod error;
 pub mod figures;
 pub mod frames;
+pub mod macro_runs;
 pub mod output;
 pub mod records;
 pub mod reproduce;
