@@ -6,20 +6,19 @@ use crate::problem::TimeModel;
 use nalgebra::{DMatrix, DVector};
 
 /// The equilibrium $\bar x$ of Eq. (2): $K \bar x = 0$, $\sum_i \bar x_i = 1$
-/// (Eq. 12). Solved by replacing the last row of K with ones; for a strongly
-/// connected graph that matrix is nonsingular.
+/// (Eq. 12), from macro_model's one implementation
+/// ([`macro_model::spectrum::equilibrium`], K's null space). A K that is not
+/// a valid rate matrix or has more than one equilibrium (the fitted graph is
+/// not strongly connected) is a numerical failure here.
 pub fn equilibrium(k: &DMatrix<f64>) -> Result<DVector<f64>, CalibrationError> {
-    let m = k.nrows();
-    let mut a = k.clone();
-    for i in 0..m {
-        a[(m - 1, i)] = 1.0;
-    }
-    let mut b = DVector::zeros(m);
-    b[m - 1] = 1.0;
-    a.lu().solve(&b).ok_or_else(|| CalibrationError::Numerical {
+    let numerical = |e: macro_model::MacroError| CalibrationError::Numerical {
         operation: "equilibrium of K",
-        detail: "K has more than one equilibrium (the fitted graph is not strongly connected)".into(),
-    })
+        detail: e.to_string(),
+    };
+    let rows: Vec<Vec<f64>> = k.row_iter().map(|r| r.iter().copied().collect()).collect();
+    let k = macro_model::RateMatrix::from_k_rows(&rows).map_err(numerical)?;
+    let eq = macro_model::spectrum::equilibrium(&k).map_err(numerical)?;
+    Ok(DVector::from_vec(eq.x_bar))
 }
 
 /// Principal matrix logarithm by inverse scaling and squaring: take
