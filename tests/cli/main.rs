@@ -6,6 +6,7 @@ mod bench;
 mod calibrate;
 mod claims;
 mod common;
+mod example;
 mod heldout;
 mod interrupt;
 mod macro_cmd;
