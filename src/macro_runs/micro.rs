@@ -6,12 +6,11 @@
 
 use super::{flagged, lyapunov_json, trajectory_csv, MacroOptions, MacroRun};
 use crate::error::{bad_input, Result};
-use crate::records::run::{read_scenario, Timeseries, SCENARIO, SUMMARY, TIMESERIES};
+use crate::records::run::{read_scenario, Summary, Timeseries, SCENARIO, SUMMARY, TIMESERIES};
 use macro_model::appendix_a::{predictions, target_from_n_storing, Predictions};
 use macro_model::lyapunov::{monitor_micro, noise_band, MicroOptions, NoiseBand};
 use macro_model::solve::Trajectory;
 use macro_model::stats::Stat;
-use serde::Deserialize;
 use serde_json::{json, Value};
 use std::path::Path;
 
@@ -24,38 +23,6 @@ pub struct MicroRunOptions {
     /// Half-width, in standard errors of the across-repeat mean, of the
     /// noise band (the flag's default is 3).
     pub noise_z: f64,
-}
-
-/// What `--from` takes from `summary.json`, every field optional: a folder
-/// written by hand needs only `timeseries.csv`, so this reads the facts it
-/// uses and not the whole of [`crate::records::run::Summary`] (whose
-/// serialised form it reads, see the test).
-#[derive(Debug, Clone, Default, Deserialize)]
-#[serde(default)]
-struct SummaryFacts {
-    robots: Option<f64>,
-    repeats: Option<f64>,
-    appendix_a: AppendixFacts,
-    steady_state: SteadyFacts,
-}
-
-#[derive(Debug, Clone, Default, Deserialize)]
-#[serde(default)]
-struct AppendixFacts {
-    n_storing: Option<f64>,
-    storing_fraction: Option<f64>,
-}
-
-#[derive(Debug, Clone, Default, Deserialize)]
-#[serde(default)]
-struct SteadyFacts {
-    storing_fraction: Option<MeanFact>,
-}
-
-#[derive(Debug, Clone, Default, Deserialize)]
-#[serde(default)]
-struct MeanFact {
-    mean: Option<f64>,
 }
 
 /// A `forager simulate` folder's task fractions and what it says about
@@ -115,20 +82,23 @@ impl MicroRun {
             sds.push(vec![h.sd / n, s.sd / n]);
         }
         let fractions = Trajectory::new(t, x).map_err(|e| bad_input(format!("{flag}: {TIMESERIES}: {e}")))?;
-        let facts: SummaryFacts = match std::fs::read_to_string(dir.join(SUMMARY)) {
-            Ok(text) => serde_json::from_str(&text).map_err(|e| {
-                bad_input(format!("{flag}: {SUMMARY} is not the summary of forager simulate: {e}"))
-            })?,
-            Err(_) => SummaryFacts::default(),
+        // summary.json through its one reader, when the folder has one.
+        let summary = match dir.join(SUMMARY).is_file() {
+            true => Some(Summary::read(&dir.join(SUMMARY))?),
+            false => None,
         };
         let scenario = match dir.join(SCENARIO).is_file() {
             true => Some(read_scenario(dir)?.0),
             false => None,
         };
-        let robots = facts.robots.or(scenario.as_ref().map(|s| s.swarm.robots as f64));
-        let repeats = facts.repeats.or(scenario.as_ref().map(|s| f64::from(s.run.repeats)));
-        let appendix_a_fraction =
-            facts.appendix_a.storing_fraction.or_else(|| Some(facts.appendix_a.n_storing? / robots?));
+        let robots =
+            summary.as_ref().map(|s| s.robots as f64).or(scenario.as_ref().map(|s| s.swarm.robots as f64));
+        let repeats = summary
+            .as_ref()
+            .map(|s| f64::from(s.repeats))
+            .or(scenario.as_ref().map(|s| f64::from(s.run.repeats)));
+        let appendix_a_fraction = summary.as_ref().map(|s| s.appendix_a.storing_fraction);
+        let steady_storing_fraction = summary.as_ref().map(|s| s.steady_state.storing_fraction.mean);
         let predictions = match &scenario {
             Some(s) => {
                 let (a, v_h) = (&s.arena, s.swarm.speed);
@@ -157,7 +127,7 @@ impl MicroRun {
             repeats,
             robots,
             appendix_a_fraction,
-            steady_storing_fraction: facts.steady_state.storing_fraction.and_then(|m| m.mean),
+            steady_storing_fraction,
             predictions,
         })
     }
@@ -321,7 +291,7 @@ mod tests {
     use crate::records::run::{write_folder, RunTables};
 
     #[test]
-    fn the_summary_facts_are_read_from_a_simulate_summary() {
+    fn a_simulate_folder_reads_with_its_summary_facts() {
         let mut sc = agent_sim::presets::get("baseline").unwrap().scenario;
         (sc.run.steps, sc.run.repeats) = (30, 2);
         let p = sc.check().unwrap();
@@ -329,16 +299,13 @@ mod tests {
         let dir = std::env::temp_dir().join(format!("forager-micro-{}", std::process::id()));
         std::fs::create_dir_all(&dir).unwrap();
         let summary = write_folder(&dir, &p, &tables, 0.1).unwrap();
-        let facts: SummaryFacts =
-            serde_json::from_str(&std::fs::read_to_string(dir.join(SUMMARY)).unwrap()).unwrap();
-        assert_eq!(facts.robots, Some(summary.robots as f64));
-        assert_eq!(facts.repeats, Some(2.0));
-        assert_eq!(facts.appendix_a.storing_fraction, Some(summary.appendix_a.storing_fraction));
-        let steady = facts.steady_state.storing_fraction.and_then(|m| m.mean);
-        assert_eq!(steady, Some(summary.steady_state.storing_fraction.mean));
         let run = MicroRun::read(&dir).unwrap();
+        std::fs::remove_dir_all(&dir).ok();
+        assert_eq!(run.robots, Some(summary.robots as f64));
+        assert_eq!(run.repeats, Some(2.0));
+        assert_eq!(run.appendix_a_fraction, Some(summary.appendix_a.storing_fraction));
+        assert_eq!(run.steady_storing_fraction, Some(summary.steady_state.storing_fraction.mean));
         assert_eq!(run.fractions.len(), 31);
         assert!(run.standard_errors.is_some() && run.predictions.is_some());
-        std::fs::remove_dir_all(&dir).ok();
     }
 }

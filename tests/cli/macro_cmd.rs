@@ -212,9 +212,14 @@ fn from_a_hand_written_simdir_v_is_computed_against_appendix_a() {
     .unwrap();
     std::fs::write(
         sim.join("summary.json"),
-        r#"{"scenario": "hand", "repeats": 4, "steps": 3, "seed": 1, "robots": 10,
-            "steady_state": {"from_step": 2, "to_step": 3, "storing_fraction": {"mean": 0.4, "sd": 0}},
-            "appendix_a": {"n_storing": 3.75, "storing_fraction": 0.375}}"#,
+        r#"{"scenario": "hand", "forager_version": "0.1.0", "repeats": 4, "steps": 3, "seed": 1,
+            "robots": 10, "objects": 10,
+            "steady_state": {"from_step": 2, "to_step": 3, "n_storing": {"mean": 4, "sd": 0},
+                "n_harvesting": {"mean": 6, "sd": 0}, "storing_fraction": {"mean": 0.4, "sd": 0},
+                "cache_objects": {"mean": 2, "sd": 0}},
+            "task_changes_total": {"mean": 4, "sd": 0}, "nest_deliveries_total": {"mean": 2, "sd": 0},
+            "appendix_a": {"n_storing": 3.75, "storing_fraction": 0.375},
+            "performance": {"wall_seconds": 0, "robot_steps_per_second": 0}}"#,
     )
     .unwrap();
     std::fs::write(
