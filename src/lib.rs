@@ -18,6 +18,7 @@
 //! - [`scenario`]: a scenario from a preset or a file, with overrides;
 //! - [`sweep`]: grids of scenarios, shards and their merge;
 //! - [`slurm`]: sweeps as Slurm array jobs;
+//! - [`readings`]: the claims under every reading of the paper;
 //! - [`runs`]: one scenario's run in memory, as figures and claims read it;
 //! - [`claims`]: the claims table (the 42 specs and their evaluator);
 //! - [`figures`]: the paper's figures from the runs at hand; [`frames`]:
@@ -44,6 +45,7 @@ pub mod figures;
 pub mod frames;
 pub mod macro_runs;
 pub mod output;
+pub mod readings;
 pub mod records;
 pub mod reproduce;
 pub mod runs;

@@ -32,6 +32,11 @@ pub struct Args {
     /// and page. The result is the same files as a fresh run.
     #[arg(long)]
     pub resume: bool,
+    /// Also judge every claim under each alternative reading of the paper,
+    /// one at a time (`all`, or options such as `drop_rule,decision`; see
+    /// MODEL.md "Readings registry"): writes readings.json and readings.md.
+    #[arg(long, value_name = "all|OPTION,...")]
+    pub readings: Option<String>,
 }
 
 /// A progress bar on stderr when it is a terminal; piped, nothing.
@@ -62,6 +67,7 @@ impl Progress for Bar {
 /// Runs `forager reproduce`.
 pub fn exec(args: Args) -> Result<()> {
     let plan = plan(args.repeats, args.quick)?;
+    let readings = args.readings.as_deref().map(forager::readings::select).transpose()?;
     let pool = pool(args.jobs)?;
     let start = Instant::now();
     let bar = Bar::new(plan.len() as u64 + 1);
@@ -78,6 +84,28 @@ pub fn exec(args: Args) -> Result<()> {
         eprintln!("reproduce --resume: {reused} runs reused, {ran} run; {tally}; {secs:.1} s -> {out}");
     } else {
         eprintln!("{} runs, {tally}; {secs:.1} s -> {out}", done.runs);
+    }
+    if let Some(readings) = readings {
+        let start = Instant::now();
+        let bar = crate::cmd::common::progress_bar(readings.len() as u64, "readings");
+        let table = forager::readings::run(&plan, &readings, &pool, Some(&done.report.claims), &|r| {
+            bar.set_message(r.name.clone());
+            bar.inc(1);
+        });
+        bar.finish_and_clear();
+        let table = table?;
+        forager::readings::write(&done.out, &table)?;
+        let robust = table.claims.iter().filter(|c| c.robust).count();
+        eprintln!(
+            "readings: {robust} of {} claims robust under {} readings; {:.1} s -> {}",
+            table.claims.len(),
+            table.readings.len(),
+            start.elapsed().as_secs_f64(),
+            done.out.join(forager::readings::READINGS_MD).display()
+        );
+        for (id, differ) in table.fragile() {
+            eprintln!("  {id}: depends on {}", differ.join(", "));
+        }
     }
     Ok(())
 }

@@ -10,6 +10,7 @@ mod example;
 mod heldout;
 mod interrupt;
 mod macro_cmd;
+mod readings;
 mod reproduce;
 mod simulate;
 mod sweep;

@@ -1,0 +1,365 @@
+//! Reading sensitivity: the claims table under every reasonable reading of
+//! the paper's ambiguous sentences (issue 13).
+//!
+//! Every ambiguous reading that moves numbers is a named scenario option,
+//! listed once in [`REGISTRY`] (MODEL.md's "Readings registry" table lists
+//! the same entries; a test checks that). [`run`] runs the paper's
+//! experiments under the default readings (the entry named `default`) and
+//! under each alternative reading one at a time (that option off its
+//! default, all others at default), and judges every claim under each:
+//! a claim is `robust` when its verdict is the same under every reading.
+//!
+//! `readings.json` ([`ReadingsTable`], one writer and one reader) is the
+//! contract: `{"readings": [{"name", "option", "value"}...], "claims":
+//! [{"id", "robust", "by_reading": [{"reading", "measured", "verdict"}...]}...]}`.
+
+use crate::claims;
+use crate::error::{bad_input, Context, Result};
+use crate::records::run::RunTables;
+use crate::reproduce::macro_part;
+use crate::runs::{RunData, Runs};
+use agent_sim::CheckedScenario;
+use reports::claims::Verdict;
+use serde::{Deserialize, Serialize};
+use std::fmt::Write as _;
+use std::path::Path;
+
+/// One ambiguous reading of the paper: a scenario option, its default and
+/// the other values a reasonable reader could choose.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Ambiguity {
+    /// The scenario option, `section.key`.
+    pub option: &'static str,
+    /// Its default (the value `forager presets --show baseline` prints).
+    pub default: &'static str,
+    /// The other readings, as option values.
+    pub alternatives: &'static [&'static str],
+    /// The sentences that admit more than one reading.
+    pub sentences: &'static str,
+}
+
+/// Every reading of the paper that is a choice and moves numbers.
+pub const REGISTRY: &[Ambiguity] = &[
+    Ambiguity {
+        option: "swarm.drop_rule",
+        default: "uniform-path",
+        alternatives: &["on-entry"],
+        sentences: "Sec. II-A \"A robot that arrives at the cache area ... drops its food object\"; \
+                    Sec. IV-A \"They drop their object at random locations along the path to the light source\"; \
+                    Sec. IV-B \"When robot i with a food object arrives in the transfer area, it drops the object\"",
+    },
+    Ambiguity {
+        option: "policy.decision",
+        default: "probabilistic",
+        alternatives: &["argmax"],
+        sentences: "Sec. II-B \"Each robot decides to change the current task or not, relying on the probability \
+                    obtained from Eq. (4). A robot can change the currently assigned task to task j if the \
+                    probability of task j is the largest among all tasks\"",
+    },
+];
+
+/// One reading to run: all options at default (`default`) or one off it.
+#[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Reading {
+    /// `default`, or `<option>=<value>`.
+    pub name: String,
+    /// The option set off its default (empty for `default`).
+    pub option: String,
+    /// Its value (empty for `default`).
+    pub value: String,
+}
+
+impl Reading {
+    fn default_reading() -> Self {
+        Reading { name: "default".into(), option: String::new(), value: String::new() }
+    }
+
+    fn alternative(option: &str, value: &str) -> Self {
+        Reading { name: format!("{option}={value}"), option: option.into(), value: value.into() }
+    }
+}
+
+/// The readings `--readings` names: `all`, or options of [`REGISTRY`]
+/// separated by commas (by `section.key` or by the key alone, e.g.
+/// `drop_rule,decision`); `default` always comes first.
+pub fn select(text: &str) -> Result<Vec<Reading>> {
+    let wanted: Vec<&str> = text.split(',').map(str::trim).filter(|w| !w.is_empty()).collect();
+    let mut out = vec![Reading::default_reading()];
+    let known = || REGISTRY.iter().map(|a| a.option).collect::<Vec<_>>().join(", ");
+    let all = wanted == ["all"];
+    if !all && wanted.is_empty() {
+        return Err(bad_input(format!("--readings: give `all` or options among {}", known())));
+    }
+    for w in &wanted {
+        if !all
+            && !REGISTRY.iter().any(|a| a.option == *w || a.option.split_once('.').map(|(_, k)| k) == Some(w))
+        {
+            return Err(bad_input(format!("--readings {w}: not a reading; known: all, {}", known())));
+        }
+    }
+    for a in REGISTRY {
+        let key = a.option.split_once('.').map_or(a.option, |(_, k)| k);
+        if all || wanted.iter().any(|w| *w == a.option || *w == key) {
+            out.extend(a.alternatives.iter().map(|v| Reading::alternative(a.option, v)));
+        }
+    }
+    Ok(out)
+}
+
+/// One claim under one reading.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ByReading {
+    /// The reading's name.
+    pub reading: String,
+    /// The measured value (none when not measured).
+    pub measured: Option<f64>,
+    /// The verdict.
+    pub verdict: Verdict,
+}
+
+/// One claim under every reading.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ClaimReadings {
+    /// The claim's id (as in `claims.json`).
+    pub id: String,
+    /// The same verdict under every reading.
+    pub robust: bool,
+    /// Its value and verdict under each reading, in reading order.
+    pub by_reading: Vec<ByReading>,
+}
+
+/// `readings.json`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ReadingsTable {
+    /// The readings run, `default` first.
+    pub readings: Vec<Reading>,
+    /// Every claim, in the claims table's order.
+    pub claims: Vec<ClaimReadings>,
+}
+
+/// Writes `readings.json` and `readings.md` into `dir`, each atomically.
+pub fn write(dir: &Path, table: &ReadingsTable) -> Result<()> {
+    crate::output::write_file_atomic(&dir.join(READINGS_JSON), table.to_json()?.as_bytes())?;
+    crate::output::write_file_atomic(&dir.join(READINGS_MD), table.to_markdown().as_bytes())
+}
+
+/// `readings.json`'s file name.
+pub const READINGS_JSON: &str = "readings.json";
+/// `readings.md`'s file name.
+pub const READINGS_MD: &str = "readings.md";
+
+impl ReadingsTable {
+    /// `readings.json`'s text.
+    pub fn to_json(&self) -> Result<String> {
+        Ok(serde_json::to_string_pretty(self)? + "\n")
+    }
+
+    /// Reads `readings.json` at `path`.
+    pub fn read(path: &Path) -> Result<Self> {
+        let text = std::fs::read_to_string(path)
+            .map_err(|e| bad_input(format!("{}: cannot read: {e}", path.display())))?;
+        serde_json::from_str(&text).map_err(|e| {
+            bad_input(format!("{}: not the readings.json of forager reproduce ({e})", path.display()))
+        })
+    }
+
+    /// The claims whose verdict depends on the reading, each with the
+    /// readings under which it differs from the default.
+    pub fn fragile(&self) -> Vec<(&str, Vec<&str>)> {
+        self.claims
+            .iter()
+            .filter(|c| !c.robust)
+            .map(|c| {
+                let base = &c.by_reading[0].verdict;
+                let differ =
+                    c.by_reading.iter().filter(|b| b.verdict != *base).map(|b| b.reading.as_str()).collect();
+                (c.id.as_str(), differ)
+            })
+            .collect()
+    }
+
+    /// `readings.md`: one line of summary, then a table of every claim.
+    pub fn to_markdown(&self) -> String {
+        let robust = self.claims.iter().filter(|c| c.robust).count();
+        let mut out = format!(
+            "# Claims under every reading\n\n{robust} of {} claims have the same verdict under all {} readings.\n\n",
+            self.claims.len(),
+            self.readings.len()
+        );
+        out.push_str("| claim | robust |");
+        for r in &self.readings {
+            let _ = write!(out, " {} |", r.name);
+        }
+        out.push_str("\n|---|---|");
+        out.push_str(&"---|".repeat(self.readings.len()));
+        out.push('\n');
+        for c in &self.claims {
+            let _ = write!(out, "| {} | {} |", c.id, if c.robust { "yes" } else { "**no**" });
+            for b in &c.by_reading {
+                let m = b.measured.map_or("-".into(), |m| format!("{m:.4}"));
+                let _ = write!(out, " {} ({m}) |", b.verdict);
+            }
+            out.push('\n');
+        }
+        out
+    }
+}
+
+/// `plan` with `reading` applied to every scenario.
+fn with_reading(plan: &[CheckedScenario], reading: &Reading) -> Result<Vec<CheckedScenario>> {
+    plan.iter()
+        .map(|p| {
+            let s = p.scenario().clone();
+            if reading.option.is_empty() {
+                return Ok(p.clone());
+            }
+            let s = s
+                .with_set(&format!("{}={}", reading.option, reading.value))
+                .map_err(|e| bad_input(format!("--readings {}: {e}", reading.name)))?;
+            crate::scenario::check(s)
+        })
+        .collect()
+}
+
+/// The claims table of `plan` under one reading, all in memory.
+fn claims_under(plan: &[CheckedScenario], pool: &rayon::ThreadPool) -> Result<reports::claims::ClaimsTable> {
+    use rayon::prelude::*;
+    let runs: Vec<RunData> = pool.install(|| {
+        plan.par_iter()
+            .with_max_len(1)
+            .map(|p| {
+                let tables = RunTables::from_records(&agent_sim::run_all(p, false)?);
+                let s = p.scenario();
+                RunData::new(s.name.clone(), s.clone(), s.to_toml_string(), tables)
+            })
+            .collect::<Result<_>>()
+    })?;
+    let runs: Runs = runs.into_iter().map(|r| (r.name.clone(), r)).collect();
+    let macro_out = pool.install(|| macro_part::run(&runs))?;
+    Ok(claims::table(&runs, &macro_out.findings))
+}
+
+/// Runs `plan` under every reading of `readings` (default first) and
+/// judges every claim under each; `on_reading` is told after each.
+///
+/// `default`, when given, is the claims table of `plan` itself (a reproduce
+/// just made it), so the default reading is not run twice.
+pub fn run(
+    plan: &[CheckedScenario],
+    readings: &[Reading],
+    pool: &rayon::ThreadPool,
+    default: Option<&reports::claims::ClaimsTable>,
+    on_reading: &(dyn Fn(&Reading) + Sync),
+) -> Result<ReadingsTable> {
+    let mut tables = Vec::with_capacity(readings.len());
+    for r in readings {
+        let table = match default {
+            Some(t) if r.option.is_empty() => t.clone(),
+            _ => claims_under(&with_reading(plan, r)?, pool)
+                .with_context(|| format!("the claims under reading {}", r.name))?,
+        };
+        tables.push(table);
+        on_reading(r);
+    }
+    let claims = tables[0]
+        .claims
+        .iter()
+        .enumerate()
+        .map(|(i, c)| {
+            let by_reading: Vec<ByReading> = tables
+                .iter()
+                .zip(readings)
+                .map(|(t, r)| ByReading {
+                    reading: r.name.clone(),
+                    measured: t.claims[i].measured,
+                    verdict: t.claims[i].verdict,
+                })
+                .collect();
+            let robust = by_reading.iter().all(|b| b.verdict == by_reading[0].verdict);
+            ClaimReadings { id: c.id.clone(), robust, by_reading }
+        })
+        .collect();
+    Ok(ReadingsTable { readings: readings.to_vec(), claims })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_registry_defaults_are_the_scenario_defaults() {
+        let toml = agent_sim::Scenario::default().to_toml_string();
+        for a in REGISTRY {
+            let (_, key) = a.option.split_once('.').unwrap();
+            let line = format!("{key} = \"{}\"", a.default);
+            assert!(toml.contains(&line), "{} default {} not in the scenario defaults", a.option, a.default);
+            for v in a.alternatives {
+                let s = agent_sim::Scenario::default().with_set(&format!("{}={v}", a.option)).unwrap();
+                assert!(s.to_toml_string().contains(&format!("{key} = \"{v}\"")), "{} = {v}", a.option);
+            }
+        }
+    }
+
+    #[test]
+    fn model_md_lists_every_reading_of_the_registry() {
+        let model = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/MODEL.md")).unwrap();
+        let section = model.split("## Readings registry").nth(1).expect("MODEL.md has a Readings registry");
+        for a in REGISTRY {
+            let row = section.lines().find(|l| l.contains(&format!("`{}`", a.option)));
+            let row = row.unwrap_or_else(|| panic!("MODEL.md's registry lacks {}", a.option));
+            assert!(row.contains(&format!("`{}`", a.default)), "{row}");
+            for v in a.alternatives {
+                assert!(row.contains(&format!("`{v}`")), "{row}");
+            }
+        }
+    }
+
+    #[test]
+    fn readings_are_selected_by_option_or_key() {
+        let all = select("all").unwrap();
+        assert_eq!(all[0].name, "default");
+        assert_eq!(all.len(), 1 + REGISTRY.iter().map(|a| a.alternatives.len()).sum::<usize>());
+        let one = select("drop_rule").unwrap();
+        assert_eq!(one.len(), 2);
+        assert_eq!(one[1], Reading::alternative("swarm.drop_rule", "on-entry"));
+        assert_eq!(select("swarm.drop_rule,decision").unwrap().len(), 3);
+        for bad in ["", "gravity", "all,x"] {
+            assert!(select(bad).unwrap_err().is_bad_input(), "{bad}");
+        }
+    }
+
+    #[test]
+    fn a_claim_is_robust_when_every_reading_gives_its_verdict() {
+        // Two readings of a smoke plan: the table has a row per claim and
+        // reading; robust is exactly "all verdicts equal".
+        let plan: Vec<CheckedScenario> = crate::reproduce::plan(Some(2), true)
+            .unwrap()
+            .into_iter()
+            .filter(|p| p.scenario().name == "baseline")
+            .collect();
+        let pool = crate::scenario::pool(2).unwrap();
+        let t = run(&plan, &select("drop_rule").unwrap(), &pool, None, &|_| {}).unwrap();
+        assert_eq!(t.claims.len(), claims::ids().len());
+        for c in &t.claims {
+            assert_eq!(c.by_reading.len(), 2);
+            assert_eq!(c.robust, c.by_reading[0].verdict == c.by_reading[1].verdict, "{}", c.id);
+        }
+        // The drop rule moves the baseline's storers (MODEL.md: 14.4 vs 18.7).
+        let row = t.claims.iter().find(|c| c.id == "fig3a-storing-about-20").unwrap();
+        let (a, b) = (row.by_reading[0].measured.unwrap(), row.by_reading[1].measured.unwrap());
+        assert!(b > a + 1.0, "{a} vs {b}");
+        let dir = std::env::temp_dir().join(format!("forager-readings-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let path = dir.join(READINGS_JSON);
+        std::fs::write(&path, t.to_json().unwrap()).unwrap();
+        let back = ReadingsTable::read(&path).unwrap();
+        std::fs::remove_dir_all(&dir).ok();
+        assert_eq!(back, t);
+        assert_eq!(back.to_json().unwrap(), t.to_json().unwrap());
+        assert!(t.to_markdown().contains("| fig3a-storing-about-20 |"));
+    }
+}
