@@ -155,16 +155,12 @@ pub const READINGS_MD: &str = "readings.md";
 impl ReadingsTable {
     /// `readings.json`'s text.
     pub fn to_json(&self) -> Result<String> {
-        Ok(serde_json::to_string_pretty(self)? + "\n")
+        crate::records::json_text(self)
     }
 
     /// Reads `readings.json` at `path`.
     pub fn read(path: &Path) -> Result<Self> {
-        let text = std::fs::read_to_string(path)
-            .map_err(|e| bad_input(format!("{}: cannot read: {e}", path.display())))?;
-        serde_json::from_str(&text).map_err(|e| {
-            bad_input(format!("{}: not the readings.json of forager reproduce ({e})", path.display()))
-        })
+        crate::records::read_json(path, "the readings.json of forager reproduce", "")
     }
 
     /// The claims whose verdict depends on the reading, each with the

@@ -104,7 +104,7 @@ impl MacroRun {
     /// Writes `trajectory.csv` and `summary.json` into the folder `out`
     /// (replaced whole on success); returns it.
     pub fn write(&self, out: &Path) -> Result<PathBuf> {
-        let summary = serde_json::to_string_pretty(&self.summary)? + "\n";
+        let summary = crate::records::json_text(&self.summary)?;
         let staged = Staged::new(out)?;
         std::fs::write(staged.file("trajectory.csv"), &self.trajectory_csv)?;
         std::fs::write(staged.file("summary.json"), summary)?;

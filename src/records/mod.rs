@@ -16,3 +16,22 @@ pub mod rates_timeseries;
 pub mod run;
 pub mod surface;
 pub mod sweep;
+
+use crate::error::{bad_input, Result};
+use serde::{de::DeserializeOwned, Serialize};
+use std::path::Path;
+
+/// A JSON document's text as forager writes every JSON file: pretty-printed,
+/// with a final newline.
+pub fn json_text<T: Serialize>(doc: &T) -> Result<String> {
+    Ok(serde_json::to_string_pretty(doc)? + "\n")
+}
+
+/// Reads the JSON document at `path` as a `T`. Both failures are bad input
+/// naming the file: it cannot be read, or it is not `what` (e.g. "the
+/// summary.json of forager simulate"), then `hint` (e.g. "; rerun simulate").
+pub fn read_json<T: DeserializeOwned>(path: &Path, what: &str, hint: &str) -> Result<T> {
+    let text = std::fs::read_to_string(path)
+        .map_err(|e| bad_input(format!("{}: cannot read: {e}", path.display())))?;
+    serde_json::from_str(&text).map_err(|e| bad_input(format!("{}: not {what} ({e}){hint}", path.display())))
+}

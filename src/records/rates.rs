@@ -240,7 +240,8 @@ impl Rates {
     /// file has always been written through `serde_json::Value`), numbers as
     /// serde_json writes them, `null` for an absent or non-finite value.
     pub fn to_json(&self) -> Result<String> {
-        Ok(serde_json::to_string_pretty(&serde_json::to_value(self)?)? + "\n")
+        // Through a Value: its keys come out sorted, as the file always had them.
+        super::json_text(&serde_json::to_value(self)?)
     }
 
     /// Reads `rates.json` at `path` (missing fields take their defaults).

@@ -666,19 +666,12 @@ impl Summary {
 
     /// `summary.json`'s text.
     pub fn to_json(&self) -> Result<String> {
-        Ok(serde_json::to_string_pretty(self)? + "\n")
+        super::json_text(self)
     }
 
     /// Reads `summary.json` at `path`.
     pub fn read(path: &Path) -> Result<Self> {
-        let text = std::fs::read_to_string(path)
-            .map_err(|e| bad_input(format!("{}: cannot read: {e}", path.display())))?;
-        serde_json::from_str(&text).map_err(|e| {
-            bad_input(format!(
-                "{}: not the summary.json of forager simulate ({e}); remove it or rerun simulate",
-                path.display()
-            ))
-        })
+        super::read_json(path, "the summary.json of forager simulate", "; remove it or rerun simulate")
     }
 }
 

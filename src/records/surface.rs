@@ -30,7 +30,8 @@ impl SurfaceModel {
     /// The file's text: keys in alphabetical order at every level (as it
     /// has always been written, through `serde_json::Value`).
     pub fn to_json(&self) -> Result<String> {
-        Ok(serde_json::to_string_pretty(&serde_json::to_value(self)?)? + "\n")
+        // Through a Value: its keys come out sorted, as the file always had them.
+        super::json_text(&serde_json::to_value(self)?)
     }
 
     /// Reads a surface file; its `kind` must be [`KIND`].

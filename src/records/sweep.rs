@@ -52,7 +52,7 @@ pub struct SweepMeta {
 impl SweepMeta {
     /// `sweep.json`'s text.
     pub fn to_json(&self) -> Result<String> {
-        Ok(serde_json::to_string_pretty(self)? + "\n")
+        super::json_text(self)
     }
 
     /// Reads `dir/sweep.json`.
