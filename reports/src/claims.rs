@@ -45,6 +45,46 @@ impl fmt::Display for Verdict {
     }
 }
 
+/// What decides a claim, so that a theorem is not read as a measurement.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+#[non_exhaustive]
+pub enum Evidence {
+    /// Measured on micro (agent-based) runs.
+    Swarm,
+    /// Measured on a rate matrix K fitted to or estimated from runs, or on
+    /// Eq. (2) solved with it.
+    Macro,
+    /// A statement about Eq. (2) for any K, decided by a proof or by
+    /// (counter)examples on random K whatever the swarm does; shown for
+    /// completeness.
+    Theorem,
+}
+
+impl Evidence {
+    /// Every kind, in the order tables group them.
+    pub const ALL: [Evidence; 3] = [Evidence::Swarm, Evidence::Macro, Evidence::Theorem];
+
+    /// A heading for a group of rows of this kind.
+    pub fn heading(&self) -> &'static str {
+        match self {
+            Evidence::Swarm => "Measured on the swarm (micro runs)",
+            Evidence::Macro => "Measured on a macro rate matrix K (fitted or estimated from the runs)",
+            Evidence::Theorem => "Theorems: true or false for any K, not measurements",
+        }
+    }
+}
+
+impl fmt::Display for Evidence {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(match self {
+            Evidence::Swarm => "swarm",
+            Evidence::Macro => "macro",
+            Evidence::Theorem => "theorem",
+        })
+    }
+}
+
 /// |measured - expected| <= tol * |expected|.
 pub fn within_relative(measured: f64, expected: f64, tol: f64) -> bool {
     (measured - expected).abs() <= tol * expected.abs()
@@ -154,6 +194,13 @@ pub struct Claim {
     pub tolerance: String,
     /// The verdict.
     pub verdict: Verdict,
+    /// What decides the claim ([`Evidence`]).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub evidence: Option<Evidence>,
+    /// The one measured value the verdict hinges on, when other rows hinge
+    /// on it too (e.g. "baseline steady n_s").
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub depends_on: Option<String>,
     /// Caveats (reading chosen, scenario used).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub note: Option<String>,
@@ -183,8 +230,22 @@ impl Claim {
             test: test.describe(),
             tolerance: test.tolerance(),
             verdict: test.judge(measured),
+            evidence: None,
+            depends_on: None,
             note: None,
         }
+    }
+
+    /// Says what decides the claim.
+    pub fn evidence(mut self, evidence: Evidence) -> Claim {
+        self.evidence = Some(evidence);
+        self
+    }
+
+    /// Names the measured value the verdict hinges on.
+    pub fn depends_on(mut self, value: impl Into<String>) -> Claim {
+        self.depends_on = Some(value.into());
+        self
     }
 
     /// Adds a note.
@@ -235,14 +296,22 @@ impl ClaimsTable {
         (n(Verdict::Holds), n(Verdict::DoesNotHold), n(Verdict::NotMeasured))
     }
 
-    /// The cells of each row, in [`COLUMNS`] order (notes appended to the claim).
+    /// The cells of each row, in [`COLUMNS`] order (notes and what the
+    /// verdict depends on appended to the claim).
     pub fn rows(&self) -> Vec<[String; 9]> {
         self.claims
             .iter()
             .map(|c| {
-                let claim = match &c.note {
-                    Some(n) => format!("{} (note: {n})", c.claim),
-                    None => c.claim.clone(),
+                let extra: Vec<String> = [
+                    c.note.as_ref().map(|n| format!("note: {n}")),
+                    c.depends_on.as_ref().map(|d| format!("depends on: {d}")),
+                ]
+                .into_iter()
+                .flatten()
+                .collect();
+                let claim = match extra.is_empty() {
+                    false => format!("{} ({})", c.claim, extra.join("; ")),
+                    true => c.claim.clone(),
                 };
                 [
                     c.id.clone(),
@@ -259,16 +328,34 @@ impl ClaimsTable {
             .collect()
     }
 
-    /// `claims.md`: a heading, the verdict counts and a markdown table.
+    /// `claims.md`: a heading, the verdict counts and a markdown table;
+    /// when rows say what decides them, one table per [`Evidence`] kind
+    /// (rows in table order within each).
     pub fn to_markdown(&self) -> String {
         let (h, d, n) = self.counts();
         let mut out = String::from("# Claims: the paper against forager\n\n");
         out.push_str(&format!("{h} hold, {d} do not hold, {n} not measured.\n\n"));
-        out.push_str(&format!("| {} |\n", COLUMNS.join(" | ")));
-        out.push_str(&format!("|{}\n", "---|".repeat(COLUMNS.len())));
-        for row in self.rows() {
-            let cells: Vec<String> = row.iter().map(|c| md_cell(c)).collect();
-            out.push_str(&format!("| {} |\n", cells.join(" | ")));
+        let rows = self.rows();
+        let mut groups: Vec<(Option<Evidence>, Vec<&[String; 9]>)> = Vec::new();
+        for kind in Evidence::ALL.map(Some).into_iter().chain([None]) {
+            let of_kind: Vec<&[String; 9]> =
+                self.claims.iter().zip(&rows).filter(|(c, _)| c.evidence == kind).map(|(_, r)| r).collect();
+            if !of_kind.is_empty() {
+                groups.push((kind, of_kind));
+            }
+        }
+        let headed = groups.iter().any(|(kind, _)| kind.is_some());
+        for (g, (kind, group)) in groups.into_iter().enumerate() {
+            if headed {
+                let title = kind.map_or("Evidence not stated", |k| k.heading());
+                out.push_str(&format!("{}## {title}\n\n", if g > 0 { "\n" } else { "" }));
+            }
+            out.push_str(&format!("| {} |\n", COLUMNS.join(" | ")));
+            out.push_str(&format!("|{}\n", "---|".repeat(COLUMNS.len())));
+            for row in group {
+                let cells: Vec<String> = row.iter().map(|c| md_cell(c)).collect();
+                out.push_str(&format!("| {} |\n", cells.join(" | ")));
+            }
         }
         out
     }
@@ -310,6 +397,40 @@ mod tests {
         assert!(within_relative(-9.0, -10.0, 0.1));
         assert!(within_absolute(1.0, 1.5, 0.5));
         assert!(!within_absolute(1.0, 1.6, 0.5));
+    }
+
+    #[test]
+    fn markdown_groups_rows_by_evidence_and_json_names_it() {
+        let row =
+            |id: &str| Claim::judged(id, "c", "s", "p", "u", Test::AtMost { bound: 1.0 }, Some(0.5), None);
+        let t = ClaimsTable {
+            claims: vec![
+                row("a").evidence(Evidence::Theorem),
+                row("b").evidence(Evidence::Swarm).depends_on("baseline steady n_s"),
+                row("c").evidence(Evidence::Macro),
+                row("d").evidence(Evidence::Swarm),
+            ],
+        };
+        let md = t.to_markdown();
+        let at = |needle: &str| md.find(needle).unwrap_or_else(|| panic!("{needle} missing:\n{md}"));
+        // Swarm rows first (b before d, table order), then macro, then theorems.
+        assert!(at(Evidence::Swarm.heading()) < at("| b |"));
+        assert!(at("| b |") < at("| d |") && at("| d |") < at(Evidence::Macro.heading()));
+        assert!(
+            at("| c |") < at(Evidence::Theorem.heading()) && at(Evidence::Theorem.heading()) < at("| a |")
+        );
+        assert!(md.contains("| b | c (depends on: baseline steady n_s) |"), "{md}");
+        assert_eq!(md.matches("depends on").count(), 1);
+        assert_eq!(md.matches("| id |").count(), 3);
+        let json = t.to_json().unwrap();
+        assert!(
+            json.contains("\"evidence\": \"theorem\"")
+                && json.contains("\"depends_on\": \"baseline steady n_s\"")
+        );
+        assert_eq!(ClaimsTable::from_json(&json).unwrap(), t);
+        // Without evidence: one table, no headings, as before.
+        let plain = ClaimsTable { claims: vec![row("x")] };
+        assert!(!plain.to_markdown().contains("## ") && !plain.to_json().unwrap().contains("evidence"));
     }
 
     #[test]
