@@ -112,8 +112,40 @@ pub struct MacroFindings {
     /// Eq. (5): late / early window estimate of k_hs (harvesting -> storing)
     /// in the baseline run, with its standard error.
     pub eq5_rate_ratio: Option<(f64, f64)>,
+    /// Eq. (10) when Eq. (7) fails: (cases where the whole sum of Eq. 10's
+    /// terms was positive, cases) over random strongly connected K with
+    /// M = 3..6, x uniform on the simplex, x̄ = K's equilibrium.
+    pub m3_eq10_sum_positive: Option<(usize, usize)>,
+    /// The same K and x with x̄ uniform on the simplex instead (not K's
+    /// equilibrium): (cases where the sum was positive, cases).
+    pub m3_eq10_sum_positive_random_target: Option<(usize, usize)>,
+    /// Sec. III on the swarm against the paper's target x̄ (Appendix A,
+    /// Eq. 24): V of the baseline's mean fractions and its rise beyond the
+    /// noise band of the repeats.
+    pub micro_v_paper_target: Option<NoiseRise>,
     /// Why a field is missing (e.g. "calibration failed: ...").
     pub notes: Vec<String>,
+}
+
+/// V (Eq. 8) of a measured series against a target, and its rise beyond
+/// the series' noise ([`macro_model::lyapunov::noise_band`]: V's pointwise
+/// band for x_i ± z standard errors of the mean; a rise counts when the
+/// band at a later step lies wholly above an earlier band).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct NoiseRise {
+    /// The band half-width in standard errors.
+    pub z: f64,
+    /// The largest rise of the band's floor above the earlier minimum of its
+    /// ceiling (0: V non-increasing within its noise).
+    pub increase: f64,
+    /// The step of that minimum.
+    pub from: Option<f64>,
+    /// The step the floor was that high.
+    pub at: Option<f64>,
+    /// V at the first step.
+    pub v_start: f64,
+    /// V averaged over the steady window [T/2, T].
+    pub v_steady: f64,
 }
 
 /// Where a claim's value comes from.
@@ -349,6 +381,9 @@ mod tests {
             eq14_two_group_misses: Some((0, 100)),
             kt_v_rise: Some(0.0),
             eq5_rate_ratio: Some((0.5, 0.1)),
+            m3_eq10_sum_positive: Some((2, 100)),
+            m3_eq10_sum_positive_random_target: Some((9, 100)),
+            micro_v_paper_target: None,
             notes: vec![],
         };
         let t = table(&Runs::new(), &m);

@@ -3,7 +3,7 @@
 //! mean, V(t) of Eq. (8) for both, the fitted rates across the presets that
 //! vary r_h and the storing speed, and the findings the claims table reads.
 
-use crate::claims::MacroFindings;
+use crate::claims::{MacroFindings, NoiseRise};
 use crate::error::Result;
 use crate::figures::FigureOut;
 use crate::runs::{RunData, Runs};
@@ -11,11 +11,13 @@ use calibration::{
     fit_constant_rates, macro_agreement, rate_series, window_rates, Bootstrap, ConstantFit,
     ConstantFitOptions, Observations, StepWindow, TaskGraph, TimeModel,
 };
-use macro_model::claims::{section_iii, SectionIII};
+use macro_model::claims::{random_distribution, random_rate_matrix, section_iii, Family, SectionIII};
 use macro_model::lyapunov::{
-    monitor_macro, monitor_micro, v, LyapunovMonitor, MicroOptions, MonitorOptions, Target,
+    eq10_terms, monitor_macro, monitor_micro, noise_band, v, LyapunovMonitor, MicroOptions, MonitorOptions,
+    Target,
 };
 use macro_model::solve::{exact, PiecewiseConstant, StepMethod, Stepper, Trajectory};
+use macro_model::stats::{steady_window, window_mean, Stat};
 use macro_model::RateMatrix;
 use reports::macro_figs::{lyapunov, micro_vs_macro, MicroMacro, TaskFraction, VTrace};
 use reports::sweep::{rates_sweep, RateCurve, RateSweep};
@@ -145,11 +147,8 @@ fn lyapunov_part(
     let r = &series.report;
     findings.m2_fitted_v_rise =
         Some(if r.initial > 0.0 { r.max_increase / r.initial } else { r.max_increase });
-    let micro = monitor_micro(
-        &Trajectory::new(t.clone(), mean)?,
-        &target,
-        MicroOptions { window: 50, tolerance: None, epsilon: 1e-3 },
-    )?;
+    let mean = Trajectory::new(t.clone(), mean)?;
+    let micro = monitor_micro(&mean, &target, MicroOptions { window: 50, tolerance: None, epsilon: 1e-3 })?;
     let tol = micro.report.tolerance;
     findings.micro_v_rise = Some(if tol > 0.0 { micro.report.max_increase / tol } else { f64::INFINITY });
     let (kt_t, kt_v) = match measured {
@@ -168,6 +167,7 @@ fn lyapunov_part(
     let a = &base.scenario.arena;
     let x_s = a.cache_outer_radius / (a.cache_outer_radius + a.harvest_outer_radius);
     let appendix = Target::new(vec![1.0 - x_s, x_s])?;
+    findings.micro_v_paper_target = Some(beyond_noise(&mean, &per_repeat, &appendix, base.steps())?);
     let traces = [
         VTrace {
             label: "macro, dx/dt = K x (fitted K), x̄ = its equilibrium".into(),
@@ -210,6 +210,37 @@ fn lyapunov_part(
             x_s
         ),
         svg: lyapunov("baseline", &traces)?,
+    })
+}
+
+/// Half-width, in standard errors, of V's noise band (`forager macro
+/// --from`'s default `--noise-z`).
+const NOISE_Z: f64 = 3.0;
+
+/// V of the mean fractions against `target` and its rise beyond the noise
+/// band of the repeats (standard errors = sd across repeats / sqrt(R),
+/// pointwise, as `forager macro --from` judges a run).
+fn beyond_noise(
+    mean: &Trajectory,
+    per_repeat: &[Vec<[f64; 2]>],
+    target: &Target,
+    steps: u64,
+) -> Result<NoiseRise> {
+    let se: Vec<Vec<f64>> = (0..mean.len())
+        .map(|s| {
+            (0..2).map(|i| Stat::of(&per_repeat.iter().map(|r| r[s][i]).collect::<Vec<_>>()).se()).collect()
+        })
+        .collect();
+    let band = noise_band(mean, &se, target, NOISE_Z, 1)?;
+    let vs: Vec<f64> = mean.x.iter().map(|x| v(x, target)).collect();
+    let (from, to) = steady_window(steps);
+    Ok(NoiseRise {
+        z: NOISE_Z,
+        increase: band.significant_increase,
+        from: band.from,
+        at: band.at,
+        v_start: vs.first().copied().unwrap_or(f64::NAN),
+        v_steady: window_mean(&vs, from as usize, to as usize),
     })
 }
 
@@ -265,7 +296,35 @@ pub fn surveys(findings: &mut MacroFindings) -> Result<()> {
     findings.m3_reversible_survey = Some(s.m3_reversible_rose);
     findings.eq14_printed_not_negative = Some(s.eq14_printed_not_negative);
     findings.eq14_two_group_misses = Some(s.eq14_two_group_misses);
+    let [stationary, random] = eq10_sum_survey()?;
+    findings.m3_eq10_sum_positive = Some(stationary);
+    findings.m3_eq10_sum_positive_random_target = Some(random);
     Ok(())
+}
+
+/// Eq. (10)'s whole sum where Eq. (7) fails: for M = 3..6, 100 random
+/// strongly connected K each (almost surely not reversible) and x uniform
+/// on the simplex; x̄ = K's equilibrium, then x̄ uniform on the simplex
+/// (not K's equilibrium). Returns (cases where the sum was positive beyond
+/// rounding, cases) for each target. Stream 300 + M of [`SURVEY_SEED`].
+fn eq10_sum_survey() -> Result<[(usize, usize); 2]> {
+    let mut out = [(0, 0); 2];
+    for m in 3..=6 {
+        let mut rng = agent_sim::repeat_rng(SURVEY_SEED, 300 + m as u32);
+        for _ in 0..100 {
+            let k = random_rate_matrix(m, Family::StronglyConnected, &mut rng)?;
+            let x = random_distribution(m, &mut rng);
+            let stationary = Target::new(macro_model::spectrum::equilibrium(&k)?.x_bar)?;
+            let random = Target::new(random_distribution(m, &mut rng))?;
+            for (slot, target) in out.iter_mut().zip([stationary, random]) {
+                let sum: f64 = eq10_terms(&k, &x, &target).iter().map(|t| t.value).sum();
+                // The survey's rounding floor for a rate of V (macro_model::claims::survey).
+                slot.0 += usize::from(sum > 1e-10 * k.max_exit_rate() * v(&x, &target).max(1.0));
+                slot.1 += 1;
+            }
+        }
+    }
+    Ok(out)
 }
 
 fn micro_macro_figure(
