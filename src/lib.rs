@@ -19,7 +19,7 @@
 //! - [`sweep`]: grids of scenarios, shards and their merge;
 //! - [`slurm`]: sweeps as Slurm array jobs;
 //! - [`runs`]: one scenario's run in memory, as figures and claims read it;
-//! - [`claims`]: the claims table (the 42 specs and their evaluator);
+//! - [`claims`]: the claims table (one spec per checkable statement, with its evidence kind, and their evaluator);
 //! - [`figures`]: the paper's figures from the runs at hand; [`frames`]:
 //!   pictures of the arena (Fig. 2, `forager snapshot`);
 //! - [`reproduce`]: reproduce's plan, runs, macro part (with the Section III

@@ -1,7 +1,7 @@
 //! The claims table: one row per claim the paper makes, each with its test
 //! and tolerance fixed here, in code, before any data is read.
 //!
-//! [`specs`] lists the 42 claims ([`Spec`]: the paper's words, the test,
+//! [`specs`] lists the claims ([`Spec`]: the paper's words, the test,
 //! where the value comes from), [`table`] evaluates them on the runs at hand
 //! ([`Runs`]) and the macro part's [`MacroFindings`], giving the
 //! [`ClaimsTable`] that `claims.json` ([`crate::records::claims`]),
@@ -43,7 +43,7 @@ pub use specs::specs;
 
 use crate::runs::Runs;
 use macro_model::stats::Stat;
-use reports::claims::{Claim, ClaimsTable, Test};
+use reports::claims::{Claim, ClaimsTable, Evidence, Test};
 
 /// A value forager measured, with its spread and a remark.
 #[derive(Debug, Clone, PartialEq, Default)]
@@ -179,6 +179,11 @@ pub struct Spec {
     pub how: Source,
     /// The reading chosen, when the paper's words allow more than one.
     pub reading: Option<&'static str>,
+    /// What decides the claim: swarm runs, a macro K, or a theorem.
+    pub evidence: Evidence,
+    /// The one measured value the verdict hinges on, when other rows hinge
+    /// on it too.
+    pub depends_on: Option<&'static str>,
 }
 
 /// The claims table from the runs at hand and the macro findings: every
@@ -210,7 +215,11 @@ pub fn table(runs: &Runs, macro_findings: &MacroFindings) -> ClaimsTable {
                 },
             };
             let unit = s.unit.replace("MEAN_CURVE", specs::MEAN_CURVE);
-            let mut c = Claim::judged(s.id, s.claim, s.source, s.paper, unit, s.test, m.value, m.spread);
+            let mut c = Claim::judged(s.id, s.claim, s.source, s.paper, unit, s.test, m.value, m.spread)
+                .evidence(s.evidence);
+            if let Some(d) = s.depends_on {
+                c = c.depends_on(d);
+            }
             let notes: Vec<String> =
                 [s.reading.map(|x| format!("reading: {x}")), m.note, missing].into_iter().flatten().collect();
             if !notes.is_empty() {
@@ -309,10 +318,11 @@ mod tests {
         assert!(claim(&t, "fig3-double-both-same-fractions").measured.unwrap().abs() < 1e-12);
         // 40 % by hand
         assert!((claim(&t, "fig8d-baseline-40-percent").measured.unwrap() - 0.4).abs() < 1e-12);
-        // ramp over 100 steps, no overshoot: does not hold
+        // ramp over 100 steps, then flat: the steady window has no spread to
+        // compare an early peak with (0 / 0), so nothing is measured
         let o = claim(&t, "fig3-early-overshoot");
-        assert!(o.measured.unwrap().abs() < 1e-12);
-        assert_eq!(o.verdict, Verdict::DoesNotHold);
+        assert_eq!(o.verdict, Verdict::NotMeasured, "{o:?}");
+        assert!(o.note.as_ref().unwrap().contains("early peak 20.000"), "{o:?}");
         // deliveries exactly linear -> ratio 1
         assert!((claim(&t, "fig4b-deliveries-linear").measured.unwrap() - 1.0).abs() < 1e-12);
         // constant change rate: early / late = 1 < 3, does not hold
@@ -344,28 +354,158 @@ mod tests {
         assert_eq!(claim(&t, "fig5b-no-threshold-noisier").verdict, Verdict::NotMeasured);
     }
 
+    /// A kidnapping at step 100 of 300 over two repeats whose storing
+    /// fraction is `x(t, base)`, base 0.38 and 0.42 (50 robots).
+    fn kidnapped(x: impl Fn(usize, f64) -> f64) -> ClaimsTable {
+        let steps = 300;
+        let mut run = synthetic("kidnap-1000", steps, &[(31.0, 19.0, 0.0), (29.0, 21.0, 0.0)], 1, 0.0);
+        run.scenario.events[0].step = 100;
+        for (rep, base) in run.repeats.iter_mut().zip([0.38, 0.42]) {
+            for t in 0..=steps {
+                rep.n_storing[t] = 50.0 * x(t, base);
+                rep.n_harvesting[t] = 50.0 * (1.0 - x(t, base));
+            }
+        }
+        let mut runs = Runs::new();
+        runs.insert("kidnap-1000".into(), run);
+        table(&runs, &MacroFindings::default())
+    }
+
+    /// Back to the old level linearly over the 50 steps after the event.
+    fn ramp_back(t: usize, base: f64) -> f64 {
+        if t < 100 {
+            base
+        } else {
+            base * ((t - 100).min(50) as f64 / 50.0)
+        }
+    }
+
     #[test]
     fn recovery_counts_steps_back_to_the_band() {
         // x_s = 0.4 before the event at 100 (two repeats, 0.38 and 0.42:
         // sd 0.0283, band 0.0566), 0 at the event, back to 0.4 linearly
         // over 50 steps: within the band from 0.4 - 0.0566 = 0.3434, i.e.
         // 0.4 k / 50 >= 0.3434 at k = 43 (42.9).
-        let steps = 300;
-        let mut run = synthetic("kidnap-1000", steps, &[(31.0, 19.0, 0.0), (29.0, 21.0, 0.0)], 1, 0.0);
-        run.scenario.events[0].step = 100;
-        for (rep, base) in run.repeats.iter_mut().zip([0.38, 0.42]) {
-            for t in 0..=steps {
-                let x = if t < 100 { base } else { base * ((t - 100).min(50) as f64 / 50.0) };
-                rep.n_storing[t] = 50.0 * x;
-                rep.n_harvesting[t] = 50.0 * (1.0 - x);
-            }
-        }
-        let mut runs = Runs::new();
-        runs.insert("kidnap-1000".into(), run);
-        let t = table(&runs, &MacroFindings::default());
+        let t = kidnapped(ramp_back);
         let c = claim(&t, "fig10-kidnap-recovers");
         assert_eq!(c.measured, Some(43.0), "{c:?}");
         assert_eq!(c.verdict, Verdict::Holds);
+        // The level after the event is 0.4 too, with the same band.
+        assert_eq!(claim(&t, "fig10-kidnap-settles-at-new-level").measured, Some(43.0));
+    }
+
+    #[test]
+    fn recovery_counts_only_the_entry_that_lasts() {
+        // As above, but x_s dips to 0.2 over steps 160..170 after entering
+        // the band at 143: inside for good from 170.
+        let t = kidnapped(|t, base| if (160..170).contains(&t) { 0.2 } else { ramp_back(t, base) });
+        for id in ["fig10-kidnap-recovers", "fig10-kidnap-settles-at-new-level"] {
+            let c = claim(&t, id);
+            assert_eq!(c.measured, Some(70.0), "{c:?}");
+            assert!(c.note.as_ref().unwrap().contains("inside for good from step 170"), "{c:?}");
+        }
+    }
+
+    #[test]
+    fn the_storing_demand_is_reduced_after_its_peak() {
+        // Cache 20 before the event at 100, 40 on steps 100..200, then 10:
+        // the 50-step mean peaks at 40; the last half after the event,
+        // [200, 300], averages 10: 10 / 40 = 0.25.
+        let steps = 300;
+        let mut run = synthetic("kidnap-1000", steps, &[(30.0, 20.0, 20.0)], 1, 0.0);
+        run.scenario.events[0].step = 100;
+        for t in 0..=steps {
+            run.repeats[0].cache_objects[t] = match t {
+                0..100 => 20.0,
+                100..200 => 40.0,
+                _ => 10.0,
+            };
+        }
+        let mut runs = Runs::new();
+        runs.insert("kidnap-1000".into(), run);
+        let c = claim(&table(&runs, &MacroFindings::default()), "fig10-kidnap-demand-reduced").clone();
+        assert_eq!(c.measured, Some(0.25), "{c:?}");
+        assert_eq!(c.verdict, Verdict::Holds);
+    }
+
+    #[test]
+    fn paired_and_balance_rows_by_hand() {
+        // Two repeats (n_h, n_s, cache) = (31, 19, 30) and (29, 21, 10), 50
+        // objects, steady after a 100-step ramp (T = 400).
+        let reps = [(31.0, 19.0, 30.0), (29.0, 21.0, 10.0)];
+        let mut runs = Runs::new();
+        runs.insert("baseline".into(), synthetic("baseline", 400, &reps, 100, 0.1));
+        // 100 robots changing task 3x as often as the 50 of the baseline.
+        runs.insert("double-robots".into(), synthetic("double-robots", 400, &[(70.0, 30.0, 20.0)], 100, 0.3));
+        runs.insert("double-both".into(), synthetic("double-both", 400, &[(60.0, 40.0, 40.0)], 100, 0.0));
+        let t = table(&runs, &MacroFindings::default());
+        // n_s / cache per repeat: 19 / 30 and 21 / 10.
+        let m = claim(&t, "fig3-storers-match-cache");
+        assert!((m.measured.unwrap() - (19.0 / 30.0 + 2.1) / 2.0).abs() < 1e-12, "{m:?}");
+        assert_eq!(m.verdict, Verdict::DoesNotHold);
+        // (n_s / d_s) / (n_h / d_h), d_h = 50 - cache: (19/30)/(31/20), (21/10)/(29/40).
+        let b = claim(&t, "sec5a-groups-equal-to-demand");
+        let by_hand = ((19.0 / 30.0) / (31.0 / 20.0) + 2.1 / (29.0 / 40.0)) / 2.0;
+        assert!((b.measured.unwrap() - by_hand).abs() < 1e-12, "{b:?}");
+        // x_s = 0.4: 0.1 from a half.
+        assert_eq!(claim(&t, "sec5a-groups-equal-halves").verdict, Verdict::DoesNotHold);
+        // Every curve ramps over 100 steps: the 50-step mean enters 10 % of
+        // its steady value at 118 (see faster_ramp_reaches_the_level_earlier)
+        // and stays: 118 / 400.
+        for id in ["fig3cd-fractions-settle", "sec5a-cache-reaches-equilibrium"] {
+            let c = claim(&t, id);
+            assert_eq!(c.measured, Some(118.0 / 400.0), "{c:?}");
+            assert_eq!(c.verdict, Verdict::Holds);
+        }
+        // Cumulative changes 0.3 t: at T twice their value at T/2.
+        let flat = claim(&t, "fig4a-double-robots-changes-flat");
+        assert!((flat.measured.unwrap() - 2.0).abs() < 1e-12);
+        assert_eq!(flat.verdict, Verdict::DoesNotHold);
+        // Totals 3x, per robot 1.5x: neither reading holds.
+        let total = claim(&t, "fig4a-double-robots-changes-do-not-increase");
+        assert!((total.measured.unwrap() - 3.0).abs() < 1e-12);
+        let per_robot = claim(&t, "fig4a-double-robots-changes-per-robot-do-not-increase");
+        assert!((per_robot.measured.unwrap() - 1.5).abs() < 1e-12, "{per_robot:?}");
+        assert_eq!(per_robot.verdict, Verdict::DoesNotHold);
+        // Rows say what decides them and what they hinge on.
+        assert_eq!(m.evidence, Some(reports::claims::Evidence::Swarm));
+        assert_eq!(m.depends_on.as_deref(), Some("baseline steady n_s"));
+        // double-robots' cache 20, the baseline's (30 + 10) / 2 = 20: ratio 1.
+        let same = claim(&t, "fig3-double-robots-cache-unchanged");
+        assert!((same.measured.unwrap() - 1.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn storing_fractions_are_compared_with_demand_fractions_in_every_set_up() {
+        // x_s = 0.4 and cache = 0.4 x objects in each run of the method:
+        // x_s / (cache / objects) = 1 everywhere.
+        let runs_with = |fast_cache: f64| {
+            let mut runs = Runs::new();
+            for &name in specs::METHOD_RUNS {
+                let objects = agent_sim::presets::get(name).unwrap().scenario.swarm.objects as f64;
+                let robots = agent_sim::presets::get(name).unwrap().scenario.swarm.robots as f64;
+                let cache = if name == "storing-fast" { fast_cache } else { 0.4 } * objects;
+                let rep = (0.6 * robots, 0.4 * robots, cache);
+                runs.insert(name.into(), synthetic(name, 400, &[rep], 100, 0.1));
+            }
+            runs
+        };
+        let c = claim(
+            &table(&runs_with(0.4), &MacroFindings::default()),
+            "sec7-fractions-equal-demand-fractions",
+        )
+        .clone();
+        assert!((c.measured.unwrap() - 1.0).abs() < 1e-12, "{c:?}");
+        assert_eq!(c.verdict, Verdict::Holds);
+        // storing-fast with twice the demand: 0.4 / 0.8 = 0.5 is farthest from 1.
+        let c = claim(
+            &table(&runs_with(0.8), &MacroFindings::default()),
+            "sec7-fractions-equal-demand-fractions",
+        )
+        .clone();
+        assert!((c.measured.unwrap() - 0.5).abs() < 1e-12, "{c:?}");
+        assert!(c.note.as_ref().unwrap().contains("storing-fast 0.500"));
+        assert_eq!(c.verdict, Verdict::DoesNotHold);
     }
 
     #[test]
@@ -383,7 +523,14 @@ mod tests {
             eq5_rate_ratio: Some((0.5, 0.1)),
             m3_eq10_sum_positive: Some((2, 100)),
             m3_eq10_sum_positive_random_target: Some((9, 100)),
-            micro_v_paper_target: None,
+            micro_v_paper_target: Some(NoiseRise {
+                z: 3.0,
+                increase: 0.0,
+                from: None,
+                at: None,
+                v_start: 0.3,
+                v_steady: 0.01,
+            }),
             notes: vec![],
         };
         let t = table(&Runs::new(), &m);
@@ -398,13 +545,38 @@ mod tests {
             "eq14-two-group-implies-decrease",
             "sec3-macro-kt-v-non-increasing",
             "sec3-micro-v-non-increasing",
+            "eq10-m3-whole-sum-can-be-positive",
+            "eq10-m3-whole-sum-off-equilibrium-can-be-positive",
+            "sec3-micro-v-paper-target",
         ] {
             assert_eq!(claim(&t, id).verdict, Verdict::Holds, "{id}");
         }
-        let printed =
-            MacroFindings { eq14_printed_not_negative: Some((100, 100)), kt_v_rise: Some(0.02), ..m.clone() };
+        assert_eq!(
+            claim(&t, "eq13-v-decreasing-m2-survey").evidence,
+            Some(reports::claims::Evidence::Theorem)
+        );
+        assert_eq!(claim(&t, "eq5-rates-decrease").evidence, Some(reports::claims::Evidence::Macro));
+        let rose =
+            NoiseRise { increase: 0.02, from: Some(42.0), at: Some(72.0), ..m.micro_v_paper_target.unwrap() };
+        let printed = MacroFindings {
+            eq14_printed_not_negative: Some((100, 100)),
+            kt_v_rise: Some(0.02),
+            micro_v_paper_target: Some(rose),
+            m3_eq10_sum_positive: Some((0, 100)),
+            ..m.clone()
+        };
         let t = table(&Runs::new(), &printed);
-        for id in ["eq14-printed-negative", "sec3-macro-kt-v-non-increasing"] {
+        assert!(claim(&t, "sec3-micro-v-paper-target")
+            .note
+            .as_ref()
+            .unwrap()
+            .contains("rise from step 42 to 72"));
+        for id in [
+            "eq14-printed-negative",
+            "sec3-macro-kt-v-non-increasing",
+            "sec3-micro-v-paper-target",
+            "eq10-m3-whole-sum-can-be-positive",
+        ] {
             assert_eq!(claim(&t, id).verdict, Verdict::DoesNotHold, "{id}");
         }
         let none_rose = MacroFindings { m3_survey: Some((0, 100)), ..m };

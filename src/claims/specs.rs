@@ -1,20 +1,36 @@
-//! The 42 claims of the table, each with its test fixed before any data is
+//! The claims of the table, each with its test fixed before any data is
 //! read (the tolerance rules are in [`crate::claims`]), and the few readings
 //! of a run they share.
 
 use super::curves::{
-    self, cache_objects, difference, first_reaching, last, mean_curve, n_storing, nest_deliveries, overshoot,
-    ratio, sd_curve, settling_step, slope, steady, steady_fluctuation, storing_fraction, task_changes,
-    window,
+    cache_objects, difference, excursion, first_reaching, last, mean_curve, moving_mean, n_harvesting,
+    n_storing, nest_deliveries, overshoot, per_repeat, ratio, sd_curve, settling_step, slope, stays_within,
+    steady, steady_fluctuation, steady_relative_fluctuation, steady_slope, storing_fraction, switch_rates,
+    task_changes, window, Column, SwitchRates, MOVING_WINDOW,
 };
 use super::{Measured, Source, Spec};
+use crate::records::run::RepeatRun;
 use crate::runs::{RunData, Runs};
 use macro_model::stats::{window_mean, Stat};
-use reports::claims::Test;
+use reports::claims::{Evidence, Test};
 
 const STEADY: &str = "mean ± sd across repeats of each repeat's average over steps [T/2, T]";
 const RATIO: &str = "ratio of steady means ± standard error";
 pub(super) const MEAN_CURVE: &str = "steps, on the mean curve across repeats (50-step trailing mean)";
+
+/// The measured values several rows hinge on (`depends_on`).
+const BASE_NS: &str = "baseline steady n_s";
+const BASE_CACHE: &str = "baseline steady cache count";
+const BASE_CHANGES: &str = "baseline total task changes";
+
+/// Task indices of the two-task arena.
+const H: usize = 0;
+const S: usize = 1;
+
+/// The runs of the proposed method (Eq. 4, 6) without an event: every
+/// set-up the paper varies for it.
+pub(super) const METHOD_RUNS: &[&str] =
+    &["baseline", "double-both", "double-robots", "arena-15", "storing-slow", "storing-fast", "delay-50"];
 
 fn r<'a>(runs: &'a Runs, name: &str) -> &'a RunData {
     &runs[name]
@@ -24,12 +40,19 @@ fn fraction(run: &RunData) -> Stat {
     steady(run, storing_fraction)
 }
 
-fn ratio_of(runs: &Runs, a: &str, b: &str, col: curves::Column) -> Measured {
+fn ratio_of(runs: &Runs, a: &str, b: &str, col: Column) -> Measured {
     Measured::pair(ratio(steady(r(runs, a), col), steady(r(runs, b), col)))
 }
 
-fn total_ratio(runs: &Runs, a: &str, b: &str, col: curves::Column) -> Measured {
+fn total_ratio(runs: &Runs, a: &str, b: &str, col: Column) -> Measured {
     Measured::pair(ratio(last(r(runs, a), col), last(r(runs, b), col)))
+}
+
+/// Each repeat's steady `a` over its steady `b`: two quantities of one run
+/// are paired repeat by repeat, so the spread is their sd across repeats.
+fn paired_ratio(run: &RunData, a: Column, b: Column) -> Stat {
+    let (from, to) = window(run);
+    per_repeat(run, |rep| window_mean(&a(rep), from, to) / window_mean(&b(rep), from, to))
 }
 
 /// Steady value of `col` on the mean curve (for time-course claims).
@@ -39,16 +62,22 @@ fn curve_steady(run: &RunData, curve: &[f64]) -> f64 {
 }
 
 /// First step the moving mean of `col` reaches 90 % of its steady value.
-fn t90(run: &RunData, col: curves::Column) -> Option<usize> {
+fn t90(run: &RunData, col: Column) -> Option<usize> {
     let c = mean_curve(run, col);
     first_reaching(&c, 0.9 * curve_steady(run, &c))
 }
 
 /// First step from which the moving mean of `col` stays within 10 % of its
 /// steady value.
-fn settle(run: &RunData, col: curves::Column) -> Option<usize> {
+fn settle(run: &RunData, col: Column) -> Option<usize> {
     let c = mean_curve(run, col);
     settling_step(&c, curve_steady(run, &c), 0.1)
+}
+
+/// [`settle`] as a fraction of the run; a curve that ends outside its band
+/// counts as 1 (it settles at the last step at best).
+fn settled_at(run: &RunData, col: Column) -> f64 {
+    settle(run, col).map_or(1.0, |t| t as f64 / run.steps() as f64)
 }
 
 fn step_difference(a: Option<usize>, b: Option<usize>, what: &str) -> Measured {
@@ -58,18 +87,32 @@ fn step_difference(a: Option<usize>, b: Option<usize>, what: &str) -> Measured {
     }
 }
 
-fn curve_overshoot(run: &RunData, col: curves::Column) -> f64 {
+fn curve_overshoot(run: &RunData, col: Column) -> f64 {
     let c = mean_curve(run, col);
     overshoot(&c, curve_steady(run, &c))
 }
 
-/// Fig. 4(a): changes per step over steps 0-200 against the steady window.
+/// Sec. V.A: the early peak of n_s against the steady window's own spread
+/// ([`super::curves::Excursion::ratio`]).
+fn early_overshoot(run: &RunData) -> Measured {
+    let c = mean_curve(run, n_storing);
+    let (from, to) = window(run);
+    match excursion(&c, from, to) {
+        Some(e) => Measured::plain(e.ratio()).note(format!(
+            "early peak {:.3} at step {}, steady {:.3}, largest {MOVING_WINDOW}-step mean in [T/2, T] {:.3}",
+            e.early_peak, e.early_at, e.steady, e.steady_max
+        )),
+        None => Measured::default().note("no 50-step mean before T/2: the run is too short"),
+    }
+}
+
+/// Fig. 4(a): changes per step over steps 0-200 against those after it.
 fn steep_then_gentle(run: &RunData) -> Measured {
     let c = mean_curve(run, task_changes);
-    let (from, to) = window(run);
+    let end = run.steps() as usize;
     let early = slope(&c, 0, 200);
-    let late = slope(&c, from, to);
-    Measured::plain(early / late).note(format!("{early:.3} vs {late:.3} changes per step"))
+    let late = slope(&c, 200, end);
+    Measured::plain(early / late).note(format!("{early:.3} then {late:.3} changes per step"))
 }
 
 /// Fig. 4(b): delivery rate in the second half of [200, T] over the first.
@@ -81,23 +124,188 @@ fn linear_deliveries(run: &RunData) -> Measured {
     Measured::plain(b / a).note(format!("{a:.3} then {b:.3} deliveries per step"))
 }
 
-/// Fig. 10: steps after the kidnapping until the mean storing fraction is
-/// back within 2 sd of its level before the event.
-fn recovery(run: &RunData) -> Measured {
-    let Some(ev) = run.kidnap_step().map(|e| e as usize) else {
-        return Measured::default().note("the run has no kidnapping of storers");
-    };
+/// Fig. 4(a) per robot: the total-changes ratio of `a` over `b` divided by
+/// their ratio of robots.
+fn per_robot_total_ratio(runs: &Runs, a: &str, b: &str, col: Column) -> Measured {
+    let (ra, rb) = (r(runs, a), r(runs, b));
+    let (v, se) = ratio(last(ra, col), last(rb, col));
+    let k = ra.robots() / rb.robots();
+    let (pa, pb) = (last(ra, col).mean / ra.robots(), last(rb, col).mean / rb.robots());
+    Measured::pair((v / k, se / k)).note(format!("{pa:.2} vs {pb:.2} per robot"))
+}
+
+/// Fig. 4(a) in time: each repeat's cumulative `col` at T over its value at
+/// T/2.
+fn growth_over_steady_window(run: &RunData, col: Column) -> Measured {
+    let (from, to) = window(run);
+    Measured::stat(per_repeat(run, |rep| {
+        let v = col(rep);
+        v[to.min(v.len() - 1)] / v[from]
+    }))
+}
+
+/// The storing fraction of a kidnapping run around its event: the levels
+/// before it (steps [event/2, event - 1]) and after it (the last half of
+/// the rest, [(event + T)/2, T]), each with a band of 2 sd across repeats
+/// (the mean sd over the same window).
+struct Kidnap {
+    event: usize,
+    mean: Vec<f64>,
+    before: (f64, f64),
+    after: (f64, f64),
+}
+
+fn kidnap(run: &RunData) -> Option<Kidnap> {
+    let event = run.kidnap_step()? as usize;
     let mean = mean_curve(run, storing_fraction);
     let sd = sd_curve(run, storing_fraction);
-    let (from, to) = (ev / 2, ev.saturating_sub(1));
-    let level = window_mean(&mean, from, to);
-    let band = 2.0 * window_mean(&sd, from, to);
-    let back = (ev..mean.len()).find(|&t| (mean[t] - level).abs() <= band);
-    match back {
-        Some(t) => Measured::plain((t - ev) as f64)
-            .note(format!("x_s before: {level:.3}, band ± {band:.3}; back at step {t}")),
-        None => Measured::plain((mean.len() - ev) as f64)
-            .note(format!("x_s never back within {level:.3} ± {band:.3}; the value is a lower bound")),
+    let level = |from: usize, to: usize| (window_mean(&mean, from, to), 2.0 * window_mean(&sd, from, to));
+    let end = mean.len().saturating_sub(1);
+    let (before, after) = (level(event / 2, event.saturating_sub(1)), level((event + end) / 2, end));
+    Some(Kidnap { event, mean, before, after })
+}
+
+/// Fig. 10: steps after the kidnapping until the mean storing fraction
+/// enters the band of `level` (its level before the event, or its own new
+/// level) and stays inside to the end of the run.
+fn stays_back(run: &RunData, new_level: bool) -> Measured {
+    let Some(k) = kidnap(run) else {
+        return Measured::default().note("the run has no kidnapping of storers");
+    };
+    let (level, band) = if new_level { k.after } else { k.before };
+    let levels = format!("x_s before {:.3}, after {:.3}; band ± {band:.3}", k.before.0, k.after.0);
+    match stays_within(&k.mean, k.event, level, band) {
+        Some(t) => {
+            Measured::plain((t - k.event) as f64).note(format!("{levels}; inside for good from step {t}"))
+        }
+        None => Measured::plain((k.mean.len() - k.event) as f64)
+            .note(format!("{levels}; ends outside {level:.3} ± {band:.3}; the value is a lower bound")),
+    }
+}
+
+/// Fig. 10: the mean cache count over the last half of the rest of the run
+/// after the kidnapping, over the peak of its 50-step mean since the event.
+fn demand_reduced(run: &RunData) -> Measured {
+    let Some(event) = run.kidnap_step().map(|e| e as usize) else {
+        return Measured::default().note("the run has no kidnapping of storers");
+    };
+    let c = mean_curve(run, cache_objects);
+    let end = c.len().saturating_sub(1);
+    let peak =
+        moving_mean(&c, MOVING_WINDOW)[event.min(end)..].iter().flatten().copied().fold(f64::NAN, f64::max);
+    let late = window_mean(&c, (event + end) / 2, end);
+    Measured::plain(late / peak).note(format!("cache peak {peak:.2} after the event, then {late:.2}"))
+}
+
+/// Sec. V.A, Eq. (15) reading: each repeat's (n_s / d_s) / (n_h / d_h) from
+/// its steady averages, with d_s = the cache count and d_h = the objects
+/// outside the cache (Eq. 22's d_h = N - d_s).
+fn demand_balance(run: &RunData) -> Stat {
+    let (from, to) = window(run);
+    let objects = run.scenario.swarm.objects as f64;
+    per_repeat(run, |rep| {
+        let m = |v: Vec<f64>| window_mean(&v, from, to);
+        let (h, s, c) = (m(n_harvesting(rep)), m(n_storing(rep)), m(cache_objects(rep)));
+        (s / c) / (h / (objects - c))
+    })
+}
+
+/// Sec. VII: the steady storing fraction x_s over the storing demand's
+/// fraction d_s / (d_s + d_h) = cache / objects, for each run of the
+/// method; the value farthest from 1.
+fn robots_as_demands(runs: &Runs) -> Measured {
+    let c: Vec<(&str, f64)> = METHOD_RUNS
+        .iter()
+        .map(|&n| {
+            let run = r(runs, n);
+            let demand = steady(run, cache_objects).mean / run.scenario.swarm.objects as f64;
+            (n, fraction(run).mean / demand)
+        })
+        .collect();
+    let worst =
+        c.iter().map(|p| p.1).fold(1.0_f64, |w, v| if (v - 1.0).abs() > (w - 1.0).abs() { v } else { w });
+    let each: Vec<String> = c.iter().map(|(n, v)| format!("{n} {v:.3}")).collect();
+    Measured::plain(worst).note(format!("x_s / (cache / objects): {}", each.join(", ")))
+}
+
+/// Sec. V.A, Fig. 3(c)-(d): the latest settling step of x_s among the three
+/// runs of Fig. 3, as a fraction of the run.
+fn fig3_fractions_settle(runs: &Runs) -> Measured {
+    let names = ["baseline", "double-both", "double-robots"];
+    let at: Vec<f64> = names.iter().map(|n| settled_at(r(runs, n), storing_fraction)).collect();
+    let each: Vec<String> = names.iter().zip(&at).map(|(n, a)| format!("{n} {a:.3}")).collect();
+    Measured::plain(at.iter().copied().fold(f64::NEG_INFINITY, f64::max))
+        .note(format!("x_s settles at {} of the run", each.join(", ")))
+}
+
+/// The storing speed runs' cache count against equal speeds: the ratio
+/// nearer 1, as |ratio - 1| with its standard error.
+fn cache_changes_with_speed(runs: &Runs) -> Measured {
+    let slow =
+        ratio(steady(r(runs, "storing-slow"), cache_objects), steady(r(runs, "baseline"), cache_objects));
+    let fast =
+        ratio(steady(r(runs, "storing-fast"), cache_objects), steady(r(runs, "baseline"), cache_objects));
+    let nearer = if (slow.0 - 1.0).abs() <= (fast.0 - 1.0).abs() { slow } else { fast };
+    Measured::pair(((nearer.0 - 1.0).abs(), nearer.1))
+        .note(format!("cache over equal speeds: storers x0.5 {:.3}, x4 {:.3}", slow.0, fast.0))
+}
+
+/// The steady window's states classed by the cache count against the
+/// repeat's own mean over the window: above (`true`) or below (`false`).
+fn cache_above_mean(rep: &RepeatRun, (from, to): (usize, usize)) -> Vec<Option<bool>> {
+    let cache: Vec<f64> = rep.counts.iter().map(|c| f64::from(c.caches[0])).collect();
+    let level = window_mean(&cache, from, to);
+    let inside = |t: usize| (from..=to).contains(&t);
+    cache.iter().enumerate().map(|(t, &c)| (inside(t) && c != level).then_some(c > level)).collect()
+}
+
+/// Every state classed by the sign of d - n = cache count - n_s (Eq. 6's
+/// sign, global counts): `true` for d > n, `false` for d < n.
+fn demand_exceeds_storers(rep: &RepeatRun) -> Vec<Option<bool>> {
+    rep.counts.iter().map(|c| (c.caches[0] != c.n[S]).then_some(c.caches[0] > c.n[S])).collect()
+}
+
+fn negated(classes: Vec<Option<bool>>) -> Vec<Option<bool>> {
+    classes.into_iter().map(|c| c.map(|b| !b)).collect()
+}
+
+/// rate(true) / rate(false) of [`SwitchRates`], with the two rates and
+/// counts in the note.
+fn rate_ratio(s: SwitchRates, what: &str, yes: &str, no: &str) -> Measured {
+    let m = Measured::pair(s.ratio());
+    m.note(format!(
+        "{what} {:.5} per robot-step {yes}, {:.5} {no} ({} and {} changes)",
+        s.rate(true),
+        s.rate(false),
+        s.changes[1],
+        s.changes[0]
+    ))
+}
+
+/// Sec. V.A: k_hs (or k_sh, `to_storing` false) with the cache above the
+/// repeat's mean over the steady window against below it (or the reverse).
+fn switching_by_demand(run: &RunData, to_storing: bool) -> Measured {
+    let w = window(run);
+    let states = (w.0, w.1);
+    if to_storing {
+        let s = switch_rates(run, H, S, states, |rep| cache_above_mean(rep, w));
+        rate_ratio(s, "k_hs", "with the cache above its mean", "below")
+    } else {
+        let s = switch_rates(run, S, H, states, |rep| negated(cache_above_mean(rep, w)));
+        rate_ratio(s, "k_sh", "with the cache below its mean", "above")
+    }
+}
+
+/// Eq. (15)-(17): k_hs when d > n against d < n (or k_sh when d < n
+/// against d > n), over the whole run.
+fn rates_follow_demand(run: &RunData, to_storing: bool) -> Measured {
+    let states = (0, run.steps() as usize);
+    if to_storing {
+        let s = switch_rates(run, H, S, states, demand_exceeds_storers);
+        rate_ratio(s, "k_hs", "when cache > n_s", "when cache < n_s")
+    } else {
+        let s = switch_rates(run, S, H, states, |rep| negated(demand_exceeds_storers(rep)));
+        rate_ratio(s, "k_sh", "when cache < n_s", "when cache > n_s")
     }
 }
 
@@ -105,8 +313,12 @@ fn survey(s: Option<(usize, usize)>, what: &str) -> Option<Measured> {
     s.map(|(k, n)| Measured::plain(k as f64).note(format!("{what} in {k} of {n} cases")))
 }
 
+/// The reading of the rows a theorem settles (MODEL.md §3).
+const THEOREM: &str = "holds for every K by a theorem: towards K's own equilibrium V (half the chi-square divergence) never rises along dx/dt = K x (macro_model::lyapunov::dissipation); shown for completeness, not a measurement";
+
 /// Every claim of the table, in the order the paper makes them.
 pub fn specs() -> Vec<Spec> {
+    use Evidence::{Macro as MacroK, Swarm, Theorem};
     use Source::{Macro, Runs as R};
     vec![
         // Section V.A, Fig. 3
@@ -119,6 +331,8 @@ pub fn specs() -> Vec<Spec> {
             test: Test::Relative { expected: 20.0, tol: 0.25 },
             how: R(&["baseline"], |x| Measured::stat(steady(r(x, "baseline"), n_storing))),
             reading: None,
+            evidence: Swarm,
+            depends_on: Some(BASE_NS),
         },
         Spec {
             id: "fig3b-cache-about-20",
@@ -129,6 +343,8 @@ pub fn specs() -> Vec<Spec> {
             test: Test::Relative { expected: 20.0, tol: 0.25 },
             how: R(&["baseline"], |x| Measured::stat(steady(r(x, "baseline"), cache_objects))),
             reading: None,
+            evidence: Swarm,
+            depends_on: Some(BASE_CACHE),
         },
         Spec {
             id: "eq20-storing-appendix-a",
@@ -139,16 +355,20 @@ pub fn specs() -> Vec<Spec> {
             test: Test::Relative { expected: 18.75, tol: 0.25 },
             how: R(&["baseline"], |x| Measured::stat(steady(r(x, "baseline"), n_storing))),
             reading: None,
+            evidence: Swarm,
+            depends_on: Some(BASE_NS),
         },
         Spec {
-            id: "fig3-early-overshoot",
-            claim: "There is some overshoot of n_s early in the run (tipping effect)",
+            id: "fig3-storers-match-cache",
+            claim: "Baseline: about as many robots store as there are objects in the transfer area",
             source: "Sec. V.A",
-            paper: "some overshoot",
-            unit: "(peak of the 50-step mean of the mean n_s curve - steady) / steady",
-            test: Test::AtLeast { bound: 0.05 },
-            how: R(&["baseline"], |x| Measured::plain(curve_overshoot(r(x, "baseline"), n_storing))),
-            reading: Some("read as an overshoot of n_s; 'some' = at least 5 % above the steady value"),
+            paper: "\"almost the same number of storing robots as the number of food objects in the transfer area will be maintained\"",
+            unit: "n_s / cache objects, each repeat's averages over [T/2, T], mean ± sd across repeats",
+            test: Test::Relative { expected: 1.0, tol: 0.10 },
+            how: R(&["baseline"], |x| Measured::stat(paired_ratio(r(x, "baseline"), n_storing, cache_objects))),
+            reading: Some("'almost the same' = the table's 'the same' rule, the ratio within 10 % of 1; the baseline, the run the sentence follows"),
+            evidence: Swarm,
+            depends_on: Some(BASE_NS),
         },
         Spec {
             id: "fig3-double-both-storing-doubles",
@@ -159,6 +379,8 @@ pub fn specs() -> Vec<Spec> {
             test: Test::Relative { expected: 2.0, tol: 0.25 },
             how: R(&["double-both", "baseline"], |x| ratio_of(x, "double-both", "baseline", n_storing)),
             reading: None,
+            evidence: Swarm,
+            depends_on: Some(BASE_NS),
         },
         Spec {
             id: "fig3-double-both-cache-doubles",
@@ -169,6 +391,8 @@ pub fn specs() -> Vec<Spec> {
             test: Test::Relative { expected: 2.0, tol: 0.25 },
             how: R(&["double-both", "baseline"], |x| ratio_of(x, "double-both", "baseline", cache_objects)),
             reading: None,
+            evidence: Swarm,
+            depends_on: Some(BASE_CACHE),
         },
         Spec {
             id: "fig3-double-both-same-fractions",
@@ -181,6 +405,20 @@ pub fn specs() -> Vec<Spec> {
                 Measured::pair(difference(fraction(r(x, "double-both")), fraction(r(x, "baseline"))))
             }),
             reading: None,
+            evidence: Swarm,
+            depends_on: Some(BASE_NS),
+        },
+        Spec {
+            id: "fig3cd-fractions-settle",
+            claim: "In all three runs of Fig. 3 the proportion of robots on each task converges to a stable state",
+            source: "Fig. 3(c)-(d), Sec. V.A",
+            paper: "\"the proportion of robots assigned to each task converges to a stable state\"",
+            unit: "settling step of x_s (stays within 10 % of its steady value) / run length, the latest of baseline, double-both, double-robots; on the mean curve across repeats (50-step trailing mean)",
+            test: Test::AtMost { bound: 0.5 },
+            how: R(&["baseline", "double-both", "double-robots"], fig3_fractions_settle),
+            reading: Some("'converges to a stable state' = settles (the table's rule) no later than T/2, so the steady window [T/2, T] is stable; x_s's band (10 % of ~0.3) is narrower than x_h's, so x_s decides"),
+            evidence: Swarm,
+            depends_on: None,
         },
         Spec {
             id: "fig3-double-robots-cache-20",
@@ -190,7 +428,21 @@ pub fn specs() -> Vec<Spec> {
             unit: STEADY,
             test: Test::Relative { expected: 20.0, tol: 0.25 },
             how: R(&["double-robots"], |x| Measured::stat(steady(r(x, "double-robots"), cache_objects))),
-            reading: None,
+            reading: Some("'remain at 20' read as 'about 20' (25 %); fig3-double-robots-cache-unchanged reads it as unchanged from the baseline"),
+            evidence: Swarm,
+            depends_on: None,
+        },
+        Spec {
+            id: "fig3-double-robots-cache-unchanged",
+            claim: "Doubling only the robots leaves the objects in the transfer area where they were",
+            source: "Fig. 3(b), Sec. V.A",
+            paper: "\"the objects in the transfer area remain at 20\"",
+            unit: "cache objects, 100 robots / 50 objects over 50/50; ratio of steady means ± standard error",
+            test: Test::Relative { expected: 1.0, tol: 0.10 },
+            how: R(&["double-robots", "baseline"], |x| ratio_of(x, "double-robots", "baseline", cache_objects)),
+            reading: Some("'remain' = unchanged from the 50/50 run: the table's 'the same' rule (ratio within 10 % of 1)"),
+            evidence: Swarm,
+            depends_on: Some(BASE_CACHE),
         },
         Spec {
             id: "fig3-double-robots-lower-fraction",
@@ -203,17 +455,93 @@ pub fn specs() -> Vec<Spec> {
                 Measured::pair(ratio(fraction(r(x, "double-robots")), fraction(r(x, "baseline"))))
             }),
             reading: None,
+            evidence: Swarm,
+            depends_on: Some(BASE_NS),
+        },
+        Spec {
+            id: "sec5a-high-demand-more-switching-to-storing",
+            claim: "Harvesters switch to storing more often when many objects wait in the transfer area",
+            source: "Sec. V.A",
+            paper: "\"when the group harvesting the resource confronts a higher task demand at the transfer area ... some harvesting robots have a higher probability of switching to the storing subtask\"",
+            unit: "Eq. (5) k_hs (changes per harvester-step, from transitions.csv) with the cache above its repeat's mean over [T/2, T] / below it, baseline, pooled over repeats ± Poisson standard error",
+            test: Test::AtLeast { bound: 1.05 },
+            how: R(&["baseline"], |x| switching_by_demand(r(x, "baseline"), true)),
+            reading: Some("the demand is the cache count (Sec. IV-B), global rather than each robot's view; the steady window, so the start-up's learning does not decide; 'higher' = the table's 'more' rule"),
+            evidence: Swarm,
+            depends_on: None,
+        },
+        Spec {
+            id: "sec5a-low-demand-more-switching-to-harvesting",
+            claim: "Storers switch to harvesting more often when few objects wait in the transfer area",
+            source: "Sec. V.A",
+            paper: "\"When the storing group experiences a lower task demand, some robots storing objects will therefore be more likely to switch to the harvesting task\"",
+            unit: "Eq. (5) k_sh (changes per storer-step) with the cache below its repeat's mean over [T/2, T] / above it, baseline, pooled over repeats ± Poisson standard error",
+            test: Test::AtLeast { bound: 1.05 },
+            how: R(&["baseline"], |x| switching_by_demand(r(x, "baseline"), false)),
+            reading: Some("as sec5a-high-demand-more-switching-to-storing, the other direction"),
+            evidence: Swarm,
+            depends_on: None,
+        },
+        Spec {
+            id: "sec5a-cache-reaches-equilibrium",
+            claim: "The number of objects in the transfer area reaches an equilibrium",
+            source: "Fig. 3(b), Sec. V.A",
+            paper: "\"The number of objects remaining in the transfer area will gradually reach the equilibrium state\"",
+            unit: "settling step of the cache count (stays within 10 % of its steady value) / run length, baseline; on the mean curve across repeats (50-step trailing mean)",
+            test: Test::AtMost { bound: 0.5 },
+            how: R(&["baseline"], |x| Measured::plain(settled_at(r(x, "baseline"), cache_objects))),
+            reading: Some("'reach the equilibrium state' = settles (the table's rule) no later than T/2; 'gradually' is not scored"),
+            evidence: Swarm,
+            depends_on: None,
+        },
+        Spec {
+            id: "sec5a-groups-equal-halves",
+            claim: "The two groups become equal in size: half the robots store",
+            source: "Fig. 3(c)-(d), Sec. V.A",
+            paper: "\"the proportion of the two groups will become equal\"",
+            unit: STEADY,
+            test: Test::Absolute { expected: 0.5, tol: 0.05 },
+            how: R(&["baseline"], |x| Measured::stat(fraction(r(x, "baseline")))),
+            reading: Some("first of two readings: the proportions x_h and x_s become equal, 50 %, within 0.05 (the per-cent rule); sec5a-groups-equal-to-demand is the other"),
+            evidence: Swarm,
+            depends_on: Some(BASE_NS),
+        },
+        Spec {
+            id: "sec5a-groups-equal-to-demand",
+            claim: "Each group's robots per object of its demand become equal (Eq. 15: n_s / d_s = n_h / d_h)",
+            source: "Sec. V.A, Eq. (15), (21)",
+            paper: "\"the proportion of the two groups will become equal\"",
+            unit: "(n_s / d_s) / (n_h / d_h), d_s = cache objects, d_h = objects - d_s, each repeat's averages over [T/2, T], baseline, mean ± sd across repeats",
+            test: Test::Relative { expected: 1.0, tol: 0.10 },
+            how: R(&["baseline"], |x| Measured::stat(demand_balance(r(x, "baseline")))),
+            reading: Some("second reading: x_i / x̄_i equal for both groups with x̄ estimated by the demands (Eq. 15), i.e. n_s / d_s = n_h / d_h; d_h = objects outside the cache, as Eq. (22) takes d_h = N - d_s; 'equal' = the 'the same' rule"),
+            evidence: Swarm,
+            depends_on: Some(BASE_NS),
+        },
+        Spec {
+            id: "fig3-early-overshoot",
+            claim: "There is some overshoot of n_s early in the run (tipping effect)",
+            source: "Sec. V.A",
+            paper: "\"There is some overshoot at an earlier time due to the tipping effect\"",
+            unit: "(early peak - steady) / (largest 50-step mean in [T/2, T] - steady), 50-step trailing mean of the mean n_s curve, early = before T/2, baseline",
+            test: Test::AtLeast { bound: 1.05 },
+            how: R(&["baseline"], |x| early_overshoot(r(x, "baseline"))),
+            reading: Some("an overshoot is a peak beyond the steady state's own spread: the early peak rises above the steady value at least 5 % more (the 'more' rule) than the largest rise the steady window [T/2, T] itself shows, on the same smoothed curve"),
+            evidence: Swarm,
+            depends_on: None,
         },
         // Fig. 4
         Spec {
             id: "fig4a-changes-steep-then-gentle",
             claim: "Task changes rise steeply in the first 200 steps, then gently",
             source: "Fig. 4(a), Sec. V.A",
-            paper: "steep increase, then a gentle slope",
-            unit: "changes per step over steps 0-200 / over [T/2, T], mean curve",
-            test: Test::AtLeast { bound: 3.0 },
+            paper: "\"during the first 200 simulation time steps, a steep increase is observed at the number of task changes, but after that time, the curve follows a gentle slope\"",
+            unit: "changes per step over steps 0-200 / over steps 200-T, mean curve, baseline",
+            test: Test::AtLeast { bound: 2.0 },
             how: R(&["baseline"], |x| steep_then_gentle(r(x, "baseline"))),
-            reading: Some("'steep then gentle' = the early rate at least 3x the steady-window rate"),
+            reading: Some("'steep, then gentle' = the early rate at least twice the later one (the table's 'many more' rule); 'after that time' = steps 200 to T"),
+            evidence: Swarm,
+            depends_on: None,
         },
         Spec {
             id: "fig4a-double-robots-changes-do-not-increase",
@@ -221,9 +549,37 @@ pub fn specs() -> Vec<Spec> {
             source: "Fig. 4(a), Sec. V.A",
             paper: "does not increase",
             unit: "total task changes, 100 robots / 50 objects over 50/50, ± standard error",
-            test: Test::AtMost { bound: 1.0 },
+            test: Test::AtMost { bound: 1.05 },
             how: R(&["double-robots", "baseline"], |x| total_ratio(x, "double-robots", "baseline", task_changes)),
-            reading: Some("read as: no more task changes in total than the 50/50 run"),
+            reading: Some("first of three readings: the swarm's total, as Fig. 4(a) plots it, is not more than the 50/50 run's; 'does not increase' = not 'more' by the table's rule (ratio below 1.05)"),
+            evidence: Swarm,
+            depends_on: Some(BASE_CHANGES),
+        },
+        Spec {
+            id: "fig4a-double-robots-changes-per-robot-do-not-increase",
+            claim: "With more robots than objects each robot does not change task more often",
+            source: "Fig. 4(a), Sec. V.A",
+            paper: "\"When there are more robots than objects (blue line), the number of task changes does not increase\"",
+            unit: "total task changes per robot, 100 robots / 50 objects over 50/50, ± standard error",
+            test: Test::AtMost { bound: 1.05 },
+            how: R(&["double-robots", "baseline"], |x| {
+                per_robot_total_ratio(x, "double-robots", "baseline", task_changes)
+            }),
+            reading: Some("second reading: per robot, so swarms of different size compare; not 'more' by the table's rule"),
+            evidence: Swarm,
+            depends_on: Some(BASE_CHANGES),
+        },
+        Spec {
+            id: "fig4a-double-robots-changes-flat",
+            claim: "With more robots than objects the task-change curve stays flat",
+            source: "Fig. 4(a), Sec. V.A",
+            paper: "\"When there are more robots than objects (blue line), the number of task changes does not increase\"",
+            unit: "cumulative task changes at T / at T/2, 100 robots / 50 objects, mean ± sd across repeats",
+            test: Test::AtMost { bound: 1.05 },
+            how: R(&["double-robots"], |x| growth_over_steady_window(r(x, "double-robots"), task_changes)),
+            reading: Some("third reading: the blue curve itself does not increase in time over the steady window; not 'more' by the table's rule"),
+            evidence: Swarm,
+            depends_on: None,
         },
         Spec {
             id: "fig4b-deliveries-linear",
@@ -234,6 +590,8 @@ pub fn specs() -> Vec<Spec> {
             test: Test::Relative { expected: 1.0, tol: 0.15 },
             how: R(&["baseline"], |x| linear_deliveries(r(x, "baseline"))),
             reading: Some("'linear' = the two halves' rates within 15 % of each other (after the 200-step start-up)"),
+            evidence: Swarm,
+            depends_on: None,
         },
         Spec {
             id: "fig4b-double-both-more-deliveries",
@@ -244,6 +602,8 @@ pub fn specs() -> Vec<Spec> {
             test: Test::AtLeast { bound: 1.05 },
             how: R(&["double-both", "baseline"], |x| total_ratio(x, "double-both", "baseline", nest_deliveries)),
             reading: None,
+            evidence: Swarm,
+            depends_on: None,
         },
         // Fig. 5
         Spec {
@@ -257,6 +617,8 @@ pub fn specs() -> Vec<Spec> {
                 step_difference(t90(r(x, "no-threshold"), cache_objects), t90(r(x, "baseline"), cache_objects), "t90")
             }),
             reading: None,
+            evidence: Swarm,
+            depends_on: None,
         },
         Spec {
             id: "fig5b-no-threshold-fewer-storers",
@@ -267,6 +629,8 @@ pub fn specs() -> Vec<Spec> {
             test: Test::AtMost { bound: 0.95 },
             how: R(&["no-threshold", "baseline"], |x| ratio_of(x, "no-threshold", "baseline", n_storing)),
             reading: None,
+            evidence: Swarm,
+            depends_on: Some(BASE_NS),
         },
         Spec {
             id: "fig5b-no-threshold-noisier",
@@ -281,7 +645,26 @@ pub fn specs() -> Vec<Spec> {
                     steady_fluctuation(r(x, "baseline"), n_storing),
                 ))
             }),
-            reading: Some("'variations' read as fluctuation in time within a run"),
+            reading: Some("first of two readings: 'variations' = fluctuation in time within a run, in robots, as the figure shows it; fig5b-no-threshold-noisier-relative divides by the mean"),
+            evidence: Swarm,
+            depends_on: None,
+        },
+        Spec {
+            id: "fig5b-no-threshold-noisier-relative",
+            claim: "Without thresholds n_s varies more relative to its mean",
+            source: "Fig. 5(b), Sec. V.A",
+            paper: "\"fewer robots with larger variations are assigned to the storing task\"",
+            unit: "coefficient of variation in time of n_s over [T/2, T] (sd / mean, mean over repeats), no-threshold / threshold, ± standard error",
+            test: Test::AtLeast { bound: 1.05 },
+            how: R(&["no-threshold", "baseline"], |x| {
+                Measured::pair(ratio(
+                    steady_relative_fluctuation(r(x, "no-threshold"), n_storing),
+                    steady_relative_fluctuation(r(x, "baseline"), n_storing),
+                ))
+            }),
+            reading: Some("second reading: the two runs have different means, so the sd in time is divided by each repeat's mean; 'larger' = the 'more' rule"),
+            evidence: Swarm,
+            depends_on: None,
         },
         Spec {
             id: "fig5c-no-threshold-many-more-changes",
@@ -292,6 +675,8 @@ pub fn specs() -> Vec<Spec> {
             test: Test::AtLeast { bound: 2.0 },
             how: R(&["no-threshold", "baseline"], |x| total_ratio(x, "no-threshold", "baseline", task_changes)),
             reading: None,
+            evidence: Swarm,
+            depends_on: Some(BASE_CHANGES),
         },
         // Fig. 6
         Spec {
@@ -305,16 +690,34 @@ pub fn specs() -> Vec<Spec> {
                 step_difference(settle(r(x, "known-target"), n_storing), settle(r(x, "baseline"), n_storing), "settling")
             }),
             reading: Some("'quickly' compared with the threshold run under the same conditions"),
+            evidence: Swarm,
+            depends_on: None,
         },
         Spec {
             id: "fig6b-known-target-fewer-changes",
-            claim: "With the known target fewer task changes are needed",
+            claim: "With the known target fewer task changes are needed than with the threshold method",
             source: "Fig. 6(b), Sec. V.A",
             paper: "fewer task changes",
             unit: "total task changes, known-target / threshold, ± standard error",
             test: Test::AtMost { bound: 0.95 },
             how: R(&["known-target", "baseline"], |x| total_ratio(x, "known-target", "baseline", task_changes)),
-            reading: None,
+            reading: Some("first of two readings: against the threshold method (Fig. 5's black line); fig6b-known-target-fewer-changes-than-no-threshold compares with Fig. 5's red line"),
+            evidence: Swarm,
+            depends_on: Some(BASE_CHANGES),
+        },
+        Spec {
+            id: "fig6b-known-target-fewer-changes-than-no-threshold",
+            claim: "With the known target fewer task changes are needed than without thresholds",
+            source: "Fig. 6(b), Sec. V.A",
+            paper: "\"fewer task changes are needed using this approach under the same simulation conditions with Fig. 5\"",
+            unit: "total task changes, known-target / no-threshold, ± standard error",
+            test: Test::AtMost { bound: 0.95 },
+            how: R(&["known-target", "no-threshold"], |x| {
+                total_ratio(x, "known-target", "no-threshold", task_changes)
+            }),
+            reading: Some("second reading: 'Fig. 5' as the method Fig. 5 compares with, Eq. (18) without thresholds"),
+            evidence: Swarm,
+            depends_on: None,
         },
         Spec {
             id: "fig6a-known-target-same-storers",
@@ -325,6 +728,32 @@ pub fn specs() -> Vec<Spec> {
             test: Test::Relative { expected: 1.0, tol: 0.10 },
             how: R(&["known-target", "baseline"], |x| ratio_of(x, "known-target", "baseline", n_storing)),
             reading: None,
+            evidence: Swarm,
+            depends_on: Some(BASE_NS),
+        },
+        Spec {
+            id: "fig6a-known-target-storing-about-20",
+            claim: "With the known target about 20 robots store",
+            source: "Fig. 6(a), Sec. V.A",
+            paper: "\"In Fig. 3(a) and Fig. 6(a), the number of robots performing storing tasks (n_s) is approximately 20\"",
+            unit: STEADY,
+            test: Test::Relative { expected: 20.0, tol: 0.25 },
+            how: R(&["known-target"], |x| Measured::stat(steady(r(x, "known-target"), n_storing))),
+            reading: None,
+            evidence: Swarm,
+            depends_on: None,
+        },
+        Spec {
+            id: "eq20-known-target-appendix-a",
+            claim: "With the known target n_s is near Appendix A's 3/8 x 50",
+            source: "Eq. (20), Fig. 6(a), Sec. V.A",
+            paper: "\"which is similar to the theoretical expectation\" (18.8)",
+            unit: STEADY,
+            test: Test::Relative { expected: 18.75, tol: 0.25 },
+            how: R(&["known-target"], |x| Measured::stat(steady(r(x, "known-target"), n_storing))),
+            reading: None,
+            evidence: Swarm,
+            depends_on: None,
         },
         // Fig. 7
         Spec {
@@ -333,9 +762,11 @@ pub fn specs() -> Vec<Spec> {
             source: "Fig. 7(b), Sec. V.B",
             paper: "a little less than 10",
             unit: STEADY,
-            test: Test::AtMost { bound: 10.0 },
+            test: Test::Between { lo: 7.5, hi: 10.0 },
             how: R(&["arena-15"], |x| Measured::stat(steady(r(x, "arena-15"), n_storing))),
-            reading: None,
+            reading: Some("'a little less than 10' = the table's 'about 10' band (25 %) on its side below 10: 7.5 to 10"),
+            evidence: Swarm,
+            depends_on: None,
         },
         Spec {
             id: "eq20-arena-15-appendix-a",
@@ -346,6 +777,37 @@ pub fn specs() -> Vec<Spec> {
             test: Test::Relative { expected: 8.333_333_333_333_334, tol: 0.25 },
             how: R(&["arena-15"], |x| Measured::stat(steady(r(x, "arena-15"), n_storing))),
             reading: None,
+            evidence: Swarm,
+            depends_on: None,
+        },
+        Spec {
+            id: "fig7-arena-15-lower-transfer-rate",
+            claim: "With a 15 m harvest radius fewer objects are transferred per step",
+            source: "Sec. V.B",
+            paper: "\"the object-transfer rate is reduced\"",
+            unit: "nest deliveries per step over [T/2, T] (each repeat), 15 m over 5 m, ratio of means ± standard error",
+            test: Test::AtMost { bound: 0.95 },
+            how: R(&["arena-15", "baseline"], |x| {
+                Measured::pair(ratio(
+                    steady_slope(r(x, "arena-15"), nest_deliveries),
+                    steady_slope(r(x, "baseline"), nest_deliveries),
+                ))
+            }),
+            reading: Some("in the steady state the cache count is flat, so the rate objects reach the transfer area equals the rate they reach the nest, which runs.csv records; 'reduced' = the 'fewer' rule"),
+            evidence: Swarm,
+            depends_on: None,
+        },
+        Spec {
+            id: "fig7-arena-15-more-harvesters",
+            claim: "With a 15 m harvest radius more robots harvest",
+            source: "Sec. V.B",
+            paper: "\"more robots are assigned to the foraging task\"",
+            unit: "n_h, 15 m over 5 m; RATIO",
+            test: Test::AtLeast { bound: 1.05 },
+            how: R(&["arena-15", "baseline"], |x| ratio_of(x, "arena-15", "baseline", n_harvesting)),
+            reading: Some("'the foraging task' = the harvesting subtask (the sentence's robots 'gather food objects and transport them to the transfer area')"),
+            evidence: Swarm,
+            depends_on: Some(BASE_NS),
         },
         Spec {
             id: "fig7-arena-15-half-storers",
@@ -356,6 +818,20 @@ pub fn specs() -> Vec<Spec> {
             test: Test::Relative { expected: 0.5, tol: 0.25 },
             how: R(&["arena-15", "baseline"], |x| ratio_of(x, "arena-15", "baseline", n_storing)),
             reading: None,
+            evidence: Swarm,
+            depends_on: Some(BASE_NS),
+        },
+        Spec {
+            id: "fig7a-arena-15-fewer-cache-objects",
+            claim: "With a 15 m harvest radius fewer objects wait in the transfer area",
+            source: "Fig. 7(a), Sec. V.B",
+            paper: "\"the lower number of food objects present in the transfer area\"",
+            unit: "cache objects, 15 m over 5 m; RATIO",
+            test: Test::AtMost { bound: 0.95 },
+            how: R(&["arena-15", "baseline"], |x| ratio_of(x, "arena-15", "baseline", cache_objects)),
+            reading: None,
+            evidence: Swarm,
+            depends_on: Some(BASE_CACHE),
         },
         // Fig. 8
         Spec {
@@ -367,6 +843,8 @@ pub fn specs() -> Vec<Spec> {
             test: Test::Absolute { expected: 0.40, tol: 0.05 },
             how: R(&["baseline"], |x| Measured::stat(fraction(r(x, "baseline")))),
             reading: None,
+            evidence: Swarm,
+            depends_on: Some(BASE_NS),
         },
         Spec {
             id: "fig8b-storing-slow-more-storers",
@@ -377,6 +855,20 @@ pub fn specs() -> Vec<Spec> {
             test: Test::AtLeast { bound: 1.05 },
             how: R(&["storing-slow", "baseline"], |x| ratio_of(x, "storing-slow", "baseline", n_storing)),
             reading: None,
+            evidence: Swarm,
+            depends_on: Some(BASE_NS),
+        },
+        Spec {
+            id: "fig8b-storing-fast-fewer-storers",
+            claim: "Storers four times faster: fewer robots are assigned to storing",
+            source: "Fig. 8(b), Sec. V.C",
+            paper: "\"fewer robots are needed to transport objects to the nest\"",
+            unit: RATIO,
+            test: Test::AtMost { bound: 0.95 },
+            how: R(&["storing-fast", "baseline"], |x| ratio_of(x, "storing-fast", "baseline", n_storing)),
+            reading: None,
+            evidence: Swarm,
+            depends_on: Some(BASE_NS),
         },
         Spec {
             id: "fig8d-storing-fast-30-percent",
@@ -387,20 +879,48 @@ pub fn specs() -> Vec<Spec> {
             test: Test::Absolute { expected: 0.30, tol: 0.05 },
             how: R(&["storing-fast"], |x| Measured::stat(fraction(r(x, "storing-fast")))),
             reading: None,
+            evidence: Swarm,
+            depends_on: None,
+        },
+        Spec {
+            id: "fig8a-cache-changes-with-speed",
+            claim: "With storers at half or four times the speed, the objects in the transfer area change",
+            source: "Fig. 8(a), Sec. V.C",
+            paper: "\"In each case, the number of objects in the transfer area changes\"",
+            unit: "|cache ratio - 1| for the storing-speed run nearer equal speeds (x0.5 or x4 over x1), ratio of steady means ± standard error",
+            test: Test::AtLeast { bound: 0.05 },
+            how: R(&["storing-slow", "storing-fast", "baseline"], cache_changes_with_speed),
+            reading: Some("'changes' = the ratio at least 5 % beyond 1 either way (the 'more / fewer' rule without a direction), 'in each case' = in both runs, so the one nearer 1 decides"),
+            evidence: Swarm,
+            depends_on: Some(BASE_CACHE),
         },
         // Fig. 9
+        Spec {
+            id: "fig9-delay-fewer-deliveries",
+            claim: "With a 50-step pause after each task change fewer objects are stored",
+            source: "Fig. 9, Sec. V.D",
+            paper: "\"the performances are overall worse\"",
+            unit: "total deliveries, delay-50 / no delay, ± standard error",
+            test: Test::AtMost { bound: 0.95 },
+            how: R(&["delay-50", "baseline"], |x| total_ratio(x, "delay-50", "baseline", nest_deliveries)),
+            reading: Some("'performance' as Sec. V.A measures it, the objects stored in the nest (Fig. 4(b)); 'worse' = the 'fewer' rule; the overshoots, settling and task changes the paper lists next are rows of their own"),
+            evidence: Swarm,
+            depends_on: None,
+        },
         Spec {
             id: "fig9-delay-overshoots",
             claim: "A 50-step pause after each task change causes overshoots",
             source: "Fig. 9, Sec. V.D",
             paper: "many overshoots",
-            unit: "overshoot of n_s (as fig3-early-overshoot), delay-50 minus no delay",
+            unit: "(peak of the 50-step mean of the mean n_s curve - steady) / steady, delay-50 minus no delay",
             test: Test::AtLeast { bound: 0.05 },
             how: R(&["delay-50", "baseline"], |x| {
                 let (d, b) = (curve_overshoot(r(x, "delay-50"), n_storing), curve_overshoot(r(x, "baseline"), n_storing));
                 Measured::plain(d - b).note(format!("overshoot {d:.3} vs {b:.3}"))
             }),
             reading: Some("'overshoots' = the n_s peak at least 5 points (of the steady value) higher than without delay"),
+            evidence: Swarm,
+            depends_on: None,
         },
         Spec {
             id: "fig9-delay-settles-later",
@@ -413,6 +933,8 @@ pub fn specs() -> Vec<Spec> {
                 step_difference(settle(r(x, "delay-50"), n_storing), settle(r(x, "baseline"), n_storing), "settling")
             }),
             reading: None,
+            evidence: Swarm,
+            depends_on: None,
         },
         Spec {
             id: "fig9-delay-more-changes",
@@ -423,6 +945,8 @@ pub fn specs() -> Vec<Spec> {
             test: Test::AtLeast { bound: 1.05 },
             how: R(&["delay-50", "baseline"], |x| total_ratio(x, "delay-50", "baseline", task_changes)),
             reading: None,
+            evidence: Swarm,
+            depends_on: Some(BASE_CHANGES),
         },
         Spec {
             id: "fig9-delay-same-storers",
@@ -433,6 +957,8 @@ pub fn specs() -> Vec<Spec> {
             test: Test::Relative { expected: 1.0, tol: 0.10 },
             how: R(&["delay-50", "baseline"], |x| ratio_of(x, "delay-50", "baseline", n_storing)),
             reading: None,
+            evidence: Swarm,
+            depends_on: Some(BASE_NS),
         },
         Spec {
             id: "fig9-delay-same-cache",
@@ -443,17 +969,45 @@ pub fn specs() -> Vec<Spec> {
             test: Test::Relative { expected: 1.0, tol: 0.10 },
             how: R(&["delay-50", "baseline"], |x| ratio_of(x, "delay-50", "baseline", cache_objects)),
             reading: None,
+            evidence: Swarm,
+            depends_on: Some(BASE_CACHE),
         },
         // Fig. 10
         Spec {
+            id: "fig10-kidnap-demand-reduced",
+            claim: "After every storer is kidnapped the storing demand rises and is eventually reduced again",
+            source: "Fig. 10(a), Sec. V.E",
+            paper: "\"it eventually reduces the task demand of the storing task\"",
+            unit: "mean cache count over the last half of the steps after the event / peak of its 50-step mean since the event",
+            test: Test::AtMost { bound: 0.95 },
+            how: R(&["kidnap-1000"], |x| demand_reduced(r(x, "kidnap-1000"))),
+            reading: Some("the storing task's demand is the cache count (Sec. IV-B); 'reduces' = the late level at least 5 % below the post-event peak (the 'lower' rule)"),
+            evidence: Swarm,
+            depends_on: None,
+        },
+        Spec {
             id: "fig10-kidnap-recovers",
-            claim: "After every storer is kidnapped the proportion converges to a stable state within a short time",
+            claim: "After every storer is kidnapped the proportion returns to its old level within a short time and stays there",
             source: "Fig. 10, Sec. V.E",
             paper: "within a short time",
-            unit: "steps after the event until the mean x_s is within 2 sd (across repeats) of its pre-event level",
+            unit: "steps after the event until the mean x_s stays within 2 sd (across repeats) of its pre-event level to the end of the run",
             test: Test::AtMost { bound: 300.0 },
-            how: R(&["kidnap-1000"], |x| recovery(r(x, "kidnap-1000"))),
-            reading: Some("the storing fraction, not the count, is compared: the swarm is smaller after the event and Eq. (24) keeps the fraction; 'short' = at most 300 steps (15 % of the run)"),
+            how: R(&["kidnap-1000"], |x| stays_back(r(x, "kidnap-1000"), false)),
+            reading: Some("first of two readings: back to the level before the event (the storing fraction, not the count: the swarm is smaller after the event and Eq. (24) keeps the fraction), entering the band for good; 'short' = at most 300 steps (15 % of the run)"),
+            evidence: Swarm,
+            depends_on: None,
+        },
+        Spec {
+            id: "fig10-kidnap-settles-at-new-level",
+            claim: "After every storer is kidnapped the proportion settles at a new stable level within a short time",
+            source: "Fig. 10, Sec. V.E",
+            paper: "\"A new proportion of robots are assigned to each task, and the proportion converges to a stable state within a short time\"",
+            unit: "steps after the event until the mean x_s stays within 2 sd (across repeats) of its own level over the last half of the steps after the event",
+            test: Test::AtMost { bound: 300.0 },
+            how: R(&["kidnap-1000"], |x| stays_back(r(x, "kidnap-1000"), true)),
+            reading: Some("second reading: 'a new proportion' need not be the old one, so the band is around the level the run ends at; 'short' = at most 300 steps"),
+            evidence: Swarm,
+            depends_on: None,
         },
         // Section II-III, the macroscopic model
         Spec {
@@ -465,6 +1019,8 @@ pub fn specs() -> Vec<Spec> {
             test: Test::AtMost { bound: 0.95 },
             how: Macro(|m| m.eq5_rate_ratio.map(Measured::pair)),
             reading: None,
+            evidence: MacroK,
+            depends_on: None,
         },
         Spec {
             id: "eq13-v-decreasing-m2-fitted",
@@ -474,7 +1030,9 @@ pub fn specs() -> Vec<Spec> {
             unit: "largest rise of V between samples / V(0)",
             test: Test::AtMost { bound: 1e-9 },
             how: Macro(|m| m.m2_fitted_v_rise.map(Measured::plain)),
-            reading: Some("x̄ = the fitted K's own equilibrium (the only point Eq. 2 converges to)"),
+            reading: Some(THEOREM),
+            evidence: Theorem,
+            depends_on: None,
         },
         Spec {
             id: "eq13-v-decreasing-m2-survey",
@@ -484,7 +1042,9 @@ pub fn specs() -> Vec<Spec> {
             unit: "random 2-task K, 200 cases, x̄ = K's equilibrium (cases where V rose)",
             test: Test::AtMost { bound: 0.0 },
             how: Macro(|m| survey(m.m2_survey, "V rose")),
-            reading: None,
+            reading: Some(THEOREM),
+            evidence: Theorem,
+            depends_on: None,
         },
         Spec {
             id: "eq10-m3-v-can-rise",
@@ -494,7 +1054,9 @@ pub fn specs() -> Vec<Spec> {
             unit: "random strongly connected K, M = 3..6, 100 cases each, x̄ = K's equilibrium (cases where V rose)",
             test: Test::AtLeast { bound: 1.0 },
             how: Macro(|m| survey(m.m3_survey, "V rose")),
-            reading: Some("Eq. (10) read as its value, dV/dt; Eq. (7) (detailed balance) not imposed"),
+            reading: Some("Eq. (10) read as its value, dV/dt, Eq. (7) not imposed; cannot hold for any K by a theorem: towards K's own equilibrium V never rises along dx/dt = K x, whatever M (macro_model::lyapunov::dissipation); eq10-m3-whole-sum-can-be-positive reads Eq. (10) as written"),
+            evidence: Theorem,
+            depends_on: None,
         },
         Spec {
             id: "eq10-m3-terms-can-be-positive",
@@ -504,7 +1066,33 @@ pub fn specs() -> Vec<Spec> {
             unit: "the cases of eq10-m3-v-can-rise (cases where some term of Eq. 10 was positive)",
             test: Test::AtLeast { bound: 1.0 },
             how: Macro(|m| survey(m.m3_eq10_terms, "a term of Eq. (10) was positive")),
-            reading: Some("Eq. (10) read term by term, as Eq. (11) asks each term to be negative"),
+            reading: Some("Eq. (10) read term by term, as Eq. (11) asks each term to be negative; a statement about Eq. (10) for random K, not about the swarm"),
+            evidence: Theorem,
+            depends_on: None,
+        },
+        Spec {
+            id: "eq10-m3-whole-sum-can-be-positive",
+            claim: "For M >= 3 without the balancing condition Eq. (7), Eq. (10)'s whole expression can be positive",
+            source: "Eq. (7), (10), Sec. III",
+            paper: "\"If there are more than two types of tasks, (M >= 3), Eq. (10) might produce a positive value\"",
+            unit: "random strongly connected K (not reversible), M = 3..6, 100 cases each, x uniform on the simplex, x̄ = K's equilibrium (cases where the sum of Eq. 10's terms was positive beyond rounding)",
+            test: Test::AtLeast { bound: 1.0 },
+            how: Macro(|m| survey(m.m3_eq10_sum_positive, "the sum of Eq. (10) was positive")),
+            reading: Some("Eq. (10) as written, its last line summed over the edges, where Eq. (7) fails because K is not reversible; cannot hold for any K by a theorem: with x̄ stationary the sum equals dV/dt exactly, Eq. (7) or not (the difference is Σ_ij (u_i - 1) u_j (k_ji x̄_j - k_ij x̄_i) = 0 by antisymmetry and inflow = outflow, u = x / x̄), so it is forager's dissipation, <= 0"),
+            evidence: Theorem,
+            depends_on: None,
+        },
+        Spec {
+            id: "eq10-m3-whole-sum-off-equilibrium-can-be-positive",
+            claim: "For M >= 3, with a target x̄ that is not K's equilibrium (Eq. 7 fails), Eq. (10)'s whole expression can be positive",
+            source: "Eq. (7), (10), Sec. III",
+            paper: "\"If there are more than two types of tasks, (M >= 3), Eq. (10) might produce a positive value\"",
+            unit: "the K and x of eq10-m3-whole-sum-can-be-positive with x̄ uniform on the simplex (cases where the sum of Eq. 10's terms was positive)",
+            test: Test::AtLeast { bound: 1.0 },
+            how: Macro(|m| survey(m.m3_eq10_sum_positive_random_target, "the sum of Eq. (10) was positive")),
+            reading: Some("the other way Eq. (7) fails: x̄ is not stationary for K; what decides the sign is x̄ being K's equilibrium, not M or Eq. (7); decided by examples on random K"),
+            evidence: Theorem,
+            depends_on: None,
         },
         Spec {
             id: "eq7-m3-reversible-v-decreasing",
@@ -514,7 +1102,9 @@ pub fn specs() -> Vec<Spec> {
             unit: "random reversible K, M = 3..6, 100 cases each (cases where V rose)",
             test: Test::AtMost { bound: 0.0 },
             how: Macro(|m| survey(m.m3_reversible_survey, "V rose")),
-            reading: None,
+            reading: Some(THEOREM),
+            evidence: Theorem,
+            depends_on: None,
         },
         Spec {
             id: "eq14-printed-negative",
@@ -524,7 +1114,9 @@ pub fn specs() -> Vec<Spec> {
             unit: "random strongly connected K, x and x̄ on the simplex, M = 3..6, 100 cases each (cases where Eq. 14 as printed was not < 0)",
             test: Test::AtMost { bound: 0.0 },
             how: Macro(|m| survey(m.eq14_printed_not_negative, "Eq. (14) as printed was not negative")),
-            reading: Some("Eq. (14) as printed: under Eq. (12), 1 - Σ_{k≠i} x_k = x_i and 1 - Σ_{k≠i} x̄_k = x̄_i, so its bracket is 0 (macro_model::lyapunov::eq14_terms)"),
+            reading: Some("Eq. (14) as printed: under Eq. (12), 1 - Σ_{k≠i} x_k = x_i and 1 - Σ_{k≠i} x̄_k = x̄_i, so its bracket is 0 for every K (macro_model::lyapunov::eq14_terms)"),
+            evidence: Theorem,
+            depends_on: None,
         },
         Spec {
             id: "eq14-two-group-implies-decrease",
@@ -534,27 +1126,130 @@ pub fn specs() -> Vec<Spec> {
             unit: "the draws of eq14-printed-negative (cases where every two-group term was <= 0 yet dV/dt > 0)",
             test: Test::AtMost { bound: 0.0 },
             how: Macro(|m| survey(m.eq14_two_group_misses, "every two-group term was <= 0 while V rose")),
-            reading: Some("the text's reduction, ((1 - x_i)/(1 - x̄_i) - x_i/x̄_i) k_ij (x_i - x̄_i) per edge (macro_model::lyapunov::eq14_two_group_terms); x̄ random, not K's equilibrium"),
+            reading: Some("the text's reduction, ((1 - x_i)/(1 - x̄_i) - x_i/x̄_i) k_ij (x_i - x̄_i) per edge (macro_model::lyapunov::eq14_two_group_terms); x̄ random, not K's equilibrium; decided by counterexamples on random K"),
+            evidence: Theorem,
+            depends_on: None,
+        },
+        Spec {
+            id: "eq17-k-hs-higher-when-demand-exceeds-storers",
+            claim: "Harvesters switch to storing at a higher rate while the demand exceeds the storers (d > n)",
+            source: "Eq. (6), (15)-(17), Sec. III",
+            paper: "\"decreasing the threshold θ_i(t) for task i, which induces an increasing number of robots performing that task, so the transition rates k_ij and k_ji are regulated adaptively\"",
+            unit: "Eq. (5) k_hs (changes per harvester-step, from transitions.csv) at steps with cache > n_s / with cache < n_s, whole run, baseline, pooled over repeats ± Poisson standard error",
+            test: Test::AtLeast { bound: 1.05 },
+            how: R(&["baseline"], |x| rates_follow_demand(r(x, "baseline"), true)),
+            reading: Some("d and n are the global cache count and n_s (each robot sees them within 3 m); the sign of d - n is the sign Eq. (6) acts on; the whole run, as the sentence is about the regulation over time; 'higher' = the 'more' rule"),
+            evidence: Swarm,
+            depends_on: None,
+        },
+        Spec {
+            id: "eq17-k-sh-higher-when-storers-exceed-demand",
+            claim: "Storers switch to harvesting at a higher rate while the storers exceed the demand (d < n)",
+            source: "Eq. (6), (15)-(17), Sec. III",
+            paper: "\"the transition rates k_ij and k_ji are regulated adaptively at the overall system level\"",
+            unit: "Eq. (5) k_sh (changes per storer-step) at steps with cache < n_s / with cache > n_s, whole run, baseline, pooled over repeats ± Poisson standard error",
+            test: Test::AtLeast { bound: 1.05 },
+            how: R(&["baseline"], |x| rates_follow_demand(r(x, "baseline"), false)),
+            reading: Some("as eq17-k-hs-higher-when-demand-exceeds-storers, k_ji"),
+            evidence: Swarm,
+            depends_on: None,
         },
         Spec {
             id: "sec3-macro-kt-v-non-increasing",
-            claim: "Along dx/dt = K(t) x with the rates the swarm showed, V does not rise",
+            claim: "Along Eq. (2) driven by the swarm's own time-varying Eq. (5) rates, V towards the fitted K's equilibrium never rises",
             source: "Eq. (2), (5), (8), (11), Sec. III",
             paper: "dV/dt < 0",
             unit: "largest rise of V / V(0) along Eq. (2) with K(t) = Eq. (5) over ±25 steps (baseline, Euler steps), x̄ = fitted equilibrium",
             test: Test::AtMost { bound: 1e-9 },
             how: Macro(|m| m.kt_v_rise.map(Measured::plain)),
-            reading: Some("as forager macro --rates-timeseries --rate-column window on the baseline's calibration"),
+            reading: Some("tests whether the measured K(t) keeps Eq. (11) at every step; no theorem covers a K(t) whose own equilibrium moves, so a rise is a finding, not noise: the trajectory is computed from the rates, and 1e-9 is rounding (as forager macro --rates-timeseries --rate-column window on the baseline's calibration)"),
+            evidence: MacroK,
+            depends_on: None,
         },
         Spec {
             id: "sec3-micro-v-non-increasing",
-            claim: "The swarm converges to the target distribution: V of the micro mean does not rise",
+            claim: "V of the swarm's mean fractions towards the fitted K's equilibrium never rises beyond its smoothed noise",
             source: "Sec. III (Eq. 8, 11), Sec. V",
             paper: "converge almost certainly",
             unit: "largest rise of the 50-step mean of V(micro mean x), baseline, x̄ = fitted equilibrium, over the monitor's noise tolerance",
             test: Test::AtMost { bound: 1.0 },
             how: Macro(|m| m.micro_v_rise.map(Measured::plain)),
-            reading: Some("x̄ = the equilibrium of the K fitted to the run; tolerance = 6 robust sd of V's noise / sqrt(50) (macro_model::lyapunov::auto_tolerance)"),
+            reading: Some("tests Eq. (11) on the swarm with x̄ = the equilibrium of the K fitted to the run, not the paper's target (that is sec3-micro-v-paper-target); any rise counts, the early overshoot the paper itself reports included; tolerance = 6 robust sd of V's noise / sqrt(50) (macro_model::lyapunov::auto_tolerance)"),
+            evidence: Swarm,
+            depends_on: None,
+        },
+        Spec {
+            id: "sec3-micro-v-paper-target",
+            claim: "The robot population converges to the paper's target x̄ (Appendix A): V of the swarm's mean fractions does not rise beyond its noise",
+            source: "Sec. III (Eq. 8, 11), Appendix A (Eq. 24)",
+            paper: "\"the robot population will converge almost certainly to x̄\"",
+            unit: "largest rise of V(micro mean x) beyond its noise band (x ± 3 standard errors of the mean across repeats, pointwise), baseline, x̄ = Eq. (24)'s (1 - r_s/(r_s + r_h), r_s/(r_s + r_h))",
+            test: Test::AtMost { bound: 1e-12 },
+            how: Macro(|m| {
+                m.micro_v_paper_target.map(|b| {
+                    Measured::plain(b.increase).note(format!(
+                        "V(0) = {:.4}, V over [T/2, T] = {:.4}; rise from step {} to {}",
+                        b.v_start,
+                        b.v_steady,
+                        b.from.map_or("-".into(), |t| t.to_string()),
+                        b.at.map_or("-".into(), |t| t.to_string())
+                    ))
+                })
+            }),
+            reading: Some("x̄ = the paper's desired distribution; a rise counts when V's band at a later step lies wholly above an earlier band (macro_model::lyapunov::noise_band, the verdict of forager macro --from); 1e-12 is rounding"),
+            evidence: Swarm,
+            depends_on: None,
+        },
+        // Sections VI-VII
+        Spec {
+            id: "sec7-fractions-equal-demand-fractions",
+            claim: "In every set-up of the method the storing fraction equals the storing demand's fraction",
+            source: "Sec. VII (Sec. II-B)",
+            paper: "\"regulating the fraction of robots proportionally to the fraction of task demands\"",
+            unit: "x_s / (cache objects / objects), steady means, the value farthest from 1 over baseline, double-both, double-robots, arena-15, storing-slow, storing-fast, delay-50",
+            test: Test::Relative { expected: 1.0, tol: 0.10 },
+            how: R(METHOD_RUNS, robots_as_demands),
+            reading: Some("fractions of robots proportional to fractions of demands that both sum to 1 must be equal (Sec. II-B: 'equal to the proportion of subtasks to be done'); d_s = the cache count, d_h = objects outside it; 'equal' = the 'the same' rule in each set-up"),
+            evidence: Swarm,
+            depends_on: None,
         },
     ]
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::records::run::Counts;
+
+    fn repeat(states: &[(u32, u32)]) -> RepeatRun {
+        let counts = states
+            .iter()
+            .enumerate()
+            .map(|(t, &(s, c))| Counts {
+                step: t as u64,
+                n: vec![10 - s, s],
+                caches: vec![c],
+                task_changes: 0,
+                nest_deliveries: 0,
+            })
+            .collect();
+        RepeatRun { repeat: 0, counts, changes: vec![] }
+    }
+
+    #[test]
+    fn states_are_classed_by_demand() {
+        // (n_s, cache) per step.
+        let rep = repeat(&[(0, 0), (2, 9), (3, 1), (3, 9), (1, 0)]);
+        // Window [1, 3]: mean cache 19 / 3 = 6.33; outside the window: none.
+        assert_eq!(cache_above_mean(&rep, (1, 3)), vec![None, Some(true), Some(false), Some(true), None]);
+        // d > n: 9 > 2, 9 > 3; d < n: 1 < 3, 0 < 1; d = n: left out.
+        assert_eq!(
+            demand_exceeds_storers(&rep),
+            vec![None, Some(true), Some(false), Some(true), Some(false)]
+        );
+        assert_eq!(negated(vec![None, Some(true)]), vec![None, Some(false)]);
+        // A window whose mean is a count: its states at the mean are left out.
+        let flat = repeat(&[(0, 4), (0, 4), (0, 2), (0, 6)]);
+        assert_eq!(cache_above_mean(&flat, (0, 3)), vec![None, None, Some(false), Some(true)]);
+    }
 }

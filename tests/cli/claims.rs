@@ -6,7 +6,7 @@ use forager::claims::{ids, specs, table, MacroFindings};
 use forager::records::claims;
 use forager::reproduce::macro_part;
 use forager::runs::{RunData, Runs};
-use reports::claims::Verdict;
+use reports::claims::{Evidence, Verdict};
 use std::path::Path;
 
 #[test]
@@ -21,11 +21,43 @@ fn the_table_has_one_row_per_spec_in_order_and_says_why_nothing_is_measured() {
     assert_eq!(unique.len(), rows.len());
     for c in &t.claims {
         assert_eq!(c.verdict, Verdict::NotMeasured, "{}", c.id);
+        assert!(c.evidence.is_some(), "{} says nothing of its evidence", c.id);
         assert!(
             c.note.as_deref().is_some_and(|n| n.contains("needs runs") || n.contains("macro part")),
             "{c:?}"
         );
     }
+}
+
+/// The rows a theorem settles are marked as such, so the table does not
+/// present them as measurements (issue 16, section 4).
+#[test]
+fn theorem_rows_are_marked_and_measured_rows_are_not() {
+    let t = table(&Runs::new(), &MacroFindings::default());
+    let kind = |id: &str| t.claims.iter().find(|c| c.id == id).unwrap_or_else(|| panic!("{id}")).evidence;
+    for id in [
+        "eq13-v-decreasing-m2-fitted",
+        "eq13-v-decreasing-m2-survey",
+        "eq7-m3-reversible-v-decreasing",
+        "eq10-m3-v-can-rise",
+        "eq10-m3-whole-sum-can-be-positive",
+    ] {
+        assert_eq!(kind(id), Some(Evidence::Theorem), "{id}");
+    }
+    for id in ["eq5-rates-decrease", "sec3-macro-kt-v-non-increasing"] {
+        assert_eq!(kind(id), Some(Evidence::Macro), "{id}");
+    }
+    for id in ["fig3a-storing-about-20", "sec3-micro-v-non-increasing", "sec3-micro-v-paper-target"] {
+        assert_eq!(kind(id), Some(Evidence::Swarm), "{id}");
+    }
+    // Every row whose value reads a run is swarm evidence.
+    for (s, c) in specs().iter().zip(&t.claims) {
+        if matches!(s.how, forager::claims::Source::Runs(..)) {
+            assert_eq!(c.evidence, Some(Evidence::Swarm), "{}", c.id);
+        }
+    }
+    let hinge = t.claims.iter().filter(|c| c.depends_on.as_deref() == Some("baseline steady n_s")).count();
+    assert!(hinge >= 4, "the rows the baseline's n_s decides: {hinge}");
 }
 
 /// `forager report` on a simulate folder writes the table the library

@@ -77,10 +77,10 @@ fn reproduce_quick_page_shows_every_figure_and_every_claim_has_a_verdict() {
     let claims: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(dir.join("claims.json")).unwrap()).unwrap();
     let rows = claims["claims"].as_array().unwrap();
-    // The rows are the library's table, in order (the issue's 42 claims).
+    // The rows are the library's table, in order (issue 16: 70 rows).
     let in_file: Vec<&str> = rows.iter().map(|r| r["id"].as_str().unwrap()).collect();
     assert_eq!(in_file, ids());
-    assert_eq!(ids().len(), 42);
+    assert_eq!(ids().len(), 70);
     for r in rows {
         let v = r["verdict"].as_str().unwrap();
         assert!(["holds", "does_not_hold", "not_measured"].contains(&v), "verdict {v} in {r}");
@@ -90,6 +90,10 @@ fn reproduce_quick_page_shows_every_figure_and_every_claim_has_a_verdict() {
         if v != "not_measured" {
             assert!(r["measured"].is_number(), "{r}");
         }
+        // Every row says what decides it; a named dependency is a value.
+        let evidence = r["evidence"].as_str().unwrap_or_default();
+        assert!(["swarm", "macro", "theorem"].contains(&evidence), "evidence {evidence:?} in {r}");
+        assert!(r.get("depends_on").is_none_or(|d| d.as_str().is_some_and(|d| !d.is_empty())), "{r}");
     }
     // Every claim is measured when every preset ran.
     for r in rows {
