@@ -8,6 +8,7 @@
 
 use crate::error::Result;
 use crate::markup::md_cell;
+use crate::number::sig4;
 use serde::{Deserialize, Serialize};
 use std::fmt;
 
@@ -123,9 +124,9 @@ impl Test {
     pub fn tolerance(&self) -> String {
         match *self {
             Test::Relative { expected, tol } => {
-                format!("{}% relative (± {})", sig(100.0 * tol), sig(tol * expected.abs()))
+                format!("{}% relative (± {})", sig4(100.0 * tol), sig4(tol * expected.abs()))
             }
-            Test::Absolute { tol, .. } => format!("{tol} absolute"),
+            Test::Absolute { tol, .. } => format!("{} absolute", sig4(tol)),
             Test::AtMost { .. } | Test::AtLeast { .. } | Test::Between { .. } => "bound as stated".into(),
         }
     }
@@ -197,23 +198,9 @@ impl Claim {
     pub fn measured_text(&self) -> String {
         match (self.measured, self.spread) {
             (None, _) => "-".into(),
-            (Some(m), None) => sig(m),
-            (Some(m), Some(s)) => format!("{} ± {}", sig(m), sig(s)),
+            (Some(m), None) => sig4(m),
+            (Some(m), Some(s)) => format!("{} ± {}", sig4(m), sig4(s)),
         }
-    }
-}
-
-/// `v` with 4 significant digits, trailing zeros trimmed.
-fn sig(v: f64) -> String {
-    if v == 0.0 || !v.is_finite() {
-        return format!("{v}");
-    }
-    let digits = (3 - v.abs().log10().floor() as i32).clamp(0, 12) as usize;
-    let s = format!("{v:.digits$}");
-    if s.contains('.') {
-        s.trim_end_matches('0').trim_end_matches('.').to_string()
-    } else {
-        s
     }
 }
 
@@ -310,14 +297,5 @@ mod tests {
         assert!(within_relative(-9.0, -10.0, 0.1));
         assert!(within_absolute(1.0, 1.5, 0.5));
         assert!(!within_absolute(1.0, 1.6, 0.5));
-    }
-
-    #[test]
-    fn significant_digits() {
-        assert_eq!(sig(18.75), "18.75");
-        assert_eq!(sig(18.7512), "18.75");
-        assert_eq!(sig(0.0123456), "0.01235");
-        assert_eq!(sig(1234.6), "1235");
-        assert_eq!(sig(2.0), "2");
     }
 }

@@ -21,7 +21,7 @@
 //!   parameter).
 //! - [`claims`]: [`claims::Claim`], [`claims::Verdict`], [`claims::Test`];
 //!   `claims.md` and `claims.json`. [`page`]: the self-contained
-//!   `index.html`.
+//!   `index.html`. [`number`]: numbers for people (four significant digits).
 //!
 //! ```
 //! use reports::paper_figs::fig7;
@@ -45,6 +45,7 @@ pub mod decimate;
 pub mod error;
 pub mod macro_figs;
 pub mod markup;
+pub mod number;
 pub mod page;
 pub mod panels;
 pub mod paper_figs;

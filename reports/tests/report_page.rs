@@ -54,7 +54,8 @@ fn claims_verdicts_and_markdown() {
     assert_eq!(v, vec![Verdict::Holds, Verdict::DoesNotHold, Verdict::NotMeasured]);
     assert_eq!(t.counts(), (1, 1, 1));
     assert_eq!(t.claims[0].test, "|m - 18.75| <= 0.15 * |18.75|");
-    assert_eq!(t.claims[0].tolerance, "15% relative (± 2.812)");
+    // 0.15 x 18.75 = 2.8125 exactly: the tie goes away from zero (reports::number).
+    assert_eq!(t.claims[0].tolerance, "15% relative (± 2.813)");
     assert_eq!(t.claims[0].measured_text(), "19.4 ± 1.3");
     let md = t.to_markdown();
     let rows: Vec<&str> = md.lines().filter(|l| l.starts_with('|')).collect();
