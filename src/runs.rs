@@ -12,13 +12,83 @@
 
 use crate::error::{bad_input, Context, Result};
 use crate::records::run::{RunFolder, RunTables};
-use agent_sim::{EventAction, Scenario, Task};
+use agent_sim::{presets, EventAction, Scenario, Task};
 use reports::trace::{AppendixARef, RepeatTrace, ScenarioTrace};
 use std::collections::BTreeMap;
 use std::path::Path;
 
 /// Runs by scenario name (the preset names: `baseline`, `double-both`, ...).
 pub type Runs = BTreeMap<String, RunData>;
+
+/// How a run's scenario compares with the preset of its name
+/// ([`RunData::preset_match`]).
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub enum PresetMatch {
+    /// The preset's scenario, up to how long and how often it ran (the
+    /// `[run]` block: steps, repeats, seed), with the preset's event steps
+    /// scaled to the run's length as `reproduce --quick` scales them
+    /// ([`with_steps`]).
+    Matches,
+    /// The preset's, except for these fields (dotted keys of
+    /// `scenario.toml`, e.g. `swarm.drop_rule`, or `events`).
+    Differs(Vec<String>),
+    /// No preset has the run's name.
+    NoPreset,
+}
+
+impl PresetMatch {
+    /// True for [`PresetMatch::Matches`].
+    pub fn matches(&self) -> bool {
+        *self == PresetMatch::Matches
+    }
+
+    /// What a reader should know about the run `name`, or `None` when it
+    /// matches its preset: "differs from the preset baseline in
+    /// swarm.drop_rule" or "no preset is named ...".
+    pub fn warning(&self, name: &str) -> Option<String> {
+        match self {
+            PresetMatch::Matches => None,
+            PresetMatch::Differs(fields) => {
+                Some(format!("differs from the preset {name} in {}", fields.join(", ")))
+            }
+            PresetMatch::NoPreset => Some(format!("no preset is named {name}: a scenario of its own")),
+        }
+    }
+}
+
+/// `s` run for `steps` steps: `run.steps` set and every event step scaled
+/// by `steps / run.steps` (rounded down), so an event keeps its place in
+/// the run (the kidnapping at step 1000 of 2000 is at step 300 of 600).
+pub fn with_steps(mut s: Scenario, steps: u64) -> Scenario {
+    let full = s.run.steps;
+    s.run.steps = steps;
+    for e in &mut s.events {
+        if let Some(scaled) = (e.step * steps).checked_div(full) {
+            e.step = scaled;
+        }
+    }
+    s
+}
+
+/// The dotted keys under which `a` and `b` differ (`prefix` in front).
+fn differing_keys(prefix: &str, a: &toml::Value, b: &toml::Value, out: &mut Vec<String>) {
+    match (a, b) {
+        (toml::Value::Table(a), toml::Value::Table(b)) => {
+            let mut keys: Vec<&String> = a.keys().chain(b.keys()).collect();
+            keys.sort_unstable();
+            keys.dedup();
+            for k in keys {
+                let path = if prefix.is_empty() { k.clone() } else { format!("{prefix}.{k}") };
+                match (a.get(k), b.get(k)) {
+                    (Some(x), Some(y)) => differing_keys(&path, x, y, out),
+                    _ => out.push(path),
+                }
+            }
+        }
+        _ if a == b => {}
+        _ => out.push(prefix.to_string()),
+    }
+}
 
 /// A scenario's run: the tables it wrote and every repeat's counts at steps
 /// 0..=steps as f64 series (Figs. 3-10 and the claims are read off those).
@@ -107,6 +177,29 @@ impl RunData {
     /// N at the start.
     pub fn robots(&self) -> f64 {
         self.scenario.swarm.robots as f64
+    }
+
+    /// How the run's scenario compares with the preset of its name: the
+    /// claims measured on a run that is not its preset say so.
+    pub fn preset_match(&self) -> PresetMatch {
+        let Some(preset) = presets::get(&self.name) else { return PresetMatch::NoPreset };
+        let expected = with_steps(preset.scenario, self.scenario.run.steps);
+        let table = |s: &Scenario| {
+            let mut v = toml::Value::try_from(s).unwrap_or(toml::Value::Boolean(false));
+            if let toml::Value::Table(t) = &mut v {
+                // Who ran it how long and how often is not the experiment.
+                t.remove("name");
+                t.remove("run");
+            }
+            v
+        };
+        let mut fields = Vec::new();
+        differing_keys("", &table(&self.scenario), &table(&expected), &mut fields);
+        if fields.is_empty() {
+            PresetMatch::Matches
+        } else {
+            PresetMatch::Differs(fields)
+        }
     }
 
     /// The step of the first kidnapping of storers, if any (Fig. 10).
@@ -209,6 +302,34 @@ mod tests {
         let after = &tr.appendix_a[1];
         assert!((after.n_storing / after.robots - 0.375).abs() < 1e-12);
         assert!(after.robots <= 50.0);
+    }
+
+    #[test]
+    fn a_run_is_its_preset_up_to_steps_repeats_and_seed() {
+        let run = |s: Scenario| RunData::from_traces(&s.name.clone(), s, vec![]);
+        let preset = |name: &str| agent_sim::presets::get(name).unwrap().scenario;
+        assert_eq!(run(preset("baseline")).preset_match(), PresetMatch::Matches);
+        // reproduce --quick's plan: 600 steps, 3 repeats, the event scaled to step 300.
+        let mut quick = with_steps(preset("kidnap-1000"), 600);
+        quick.run.repeats = 3;
+        quick.run.seed = 7;
+        assert_eq!(quick.events[0].step, 300);
+        assert!(run(quick.clone()).preset_match().matches());
+        // The event elsewhere is another experiment.
+        quick.events[0].step = 200;
+        assert_eq!(run(quick).preset_match(), PresetMatch::Differs(vec!["events".into()]));
+        let on_entry = preset("baseline").with_set("swarm.drop_rule=on-entry").unwrap();
+        let m = run(on_entry).preset_match();
+        assert_eq!(m, PresetMatch::Differs(vec!["swarm.drop_rule".into()]));
+        assert_eq!(m.warning("baseline").unwrap(), "differs from the preset baseline in swarm.drop_rule");
+        let two = preset("arena-15").with_set("swarm.robots=60").unwrap().with_set("policy.eta=2").unwrap();
+        assert_eq!(
+            run(two).preset_match(),
+            PresetMatch::Differs(vec!["policy.eta".into(), "swarm.robots".into()])
+        );
+        let own = Scenario { name: "my run".into(), ..preset("baseline") };
+        assert_eq!(run(own).preset_match(), PresetMatch::NoPreset);
+        assert_eq!(PresetMatch::Matches.warning("baseline"), None);
     }
 
     #[test]

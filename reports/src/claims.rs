@@ -8,7 +8,7 @@
 
 use crate::error::Result;
 use crate::markup::md_cell;
-use crate::number::sig4;
+use crate::number::{humanize_numbers, sig4};
 use serde::{Deserialize, Serialize};
 use std::fmt;
 
@@ -155,6 +155,17 @@ pub struct Claim {
     pub tolerance: String,
     /// The verdict.
     pub verdict: Verdict,
+    /// The runs (scenario names) the value was measured on, e.g.
+    /// `["baseline", "no-threshold"]`; empty for a claim about the macro
+    /// model alone (the Section III surveys of random rate matrices).
+    #[serde(default)]
+    pub scenarios: Vec<String>,
+    /// Whether every run of `scenarios` has the scenario of the preset of
+    /// its name (`false`: at least one differs, e.g. a baseline run with
+    /// another drop rule, so the value is not the paper's experiment);
+    /// `None` when no run was measured.
+    #[serde(default)]
+    pub scenario_matches_preset: Option<bool>,
     /// Caveats (reading chosen, scenario used).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub note: Option<String>,
@@ -184,7 +195,37 @@ impl Claim {
             test: test.describe(),
             tolerance: test.tolerance(),
             verdict: test.judge(measured),
+            scenarios: Vec::new(),
+            scenario_matches_preset: None,
             note: None,
+        }
+    }
+
+    /// Names the runs the value was measured on and whether they are the
+    /// presets of their names (see [`Claim::scenarios`]).
+    pub fn measured_on(mut self, scenarios: Vec<String>, matches_preset: Option<bool>) -> Claim {
+        self.scenarios = scenarios;
+        self.scenario_matches_preset = matches_preset;
+        self
+    }
+
+    /// Measured on a run that is not the preset of its name.
+    pub fn flagged(&self) -> bool {
+        self.scenario_matches_preset == Some(false)
+    }
+
+    /// "baseline, no-threshold", with "(not the preset)" when
+    /// [`Claim::flagged`]; "no run" for a claim on the macro model alone,
+    /// "-" for one not measured that names no run.
+    pub fn measured_on_text(&self) -> String {
+        if self.scenarios.is_empty() {
+            return if self.verdict == Verdict::NotMeasured { "-" } else { "no run" }.into();
+        }
+        let names = self.scenarios.join(", ");
+        if self.flagged() {
+            format!("{names} (not the preset)")
+        } else {
+            names
         }
     }
 
@@ -212,8 +253,23 @@ pub struct ClaimsTable {
 }
 
 /// Column headers of `claims.md` and of the HTML table.
-pub const COLUMNS: [&str; 9] =
-    ["id", "claim", "source", "paper", "forager (measured)", "unit", "test", "tolerance", "verdict"];
+pub const COLUMNS: [&str; 10] = [
+    "id",
+    "claim",
+    "source",
+    "measured on",
+    "paper",
+    "forager (measured)",
+    "unit",
+    "test",
+    "tolerance",
+    "verdict",
+];
+
+/// The index of the "measured on" column in [`COLUMNS`].
+pub const MEASURED_ON_COLUMN: usize = 3;
+/// The index of the "verdict" column in [`COLUMNS`].
+pub const VERDICT_COLUMN: usize = 9;
 
 impl ClaimsTable {
     /// Number of claims with each verdict: (holds, does not hold, not measured).
@@ -222,8 +278,10 @@ impl ClaimsTable {
         (n(Verdict::Holds), n(Verdict::DoesNotHold), n(Verdict::NotMeasured))
     }
 
-    /// The cells of each row, in [`COLUMNS`] order (notes appended to the claim).
-    pub fn rows(&self) -> Vec<[String; 9]> {
+    /// The cells of each row, in [`COLUMNS`] order, for people: notes
+    /// appended to the claim, numbers with four significant digits
+    /// ([`crate::number`]; `claims.json` keeps every digit).
+    pub fn rows(&self) -> Vec<[String; 10]> {
         self.claims
             .iter()
             .map(|c| {
@@ -235,11 +293,12 @@ impl ClaimsTable {
                     c.id.clone(),
                     claim,
                     c.source.clone(),
+                    c.measured_on_text(),
                     c.paper_value.clone(),
                     c.measured_text(),
                     c.unit.clone(),
-                    c.test.clone(),
-                    c.tolerance.clone(),
+                    humanize_numbers(&c.test),
+                    humanize_numbers(&c.tolerance),
                     c.verdict.to_string(),
                 ]
             })

@@ -6,7 +6,7 @@
 //! beside the page. The markup is also well-formed XML (XHTML syntax), so
 //! tests can parse it with an XML parser.
 
-use crate::claims::{ClaimsTable, Verdict, COLUMNS};
+use crate::claims::{ClaimsTable, Verdict, COLUMNS, MEASURED_ON_COLUMN, VERDICT_COLUMN};
 use crate::error::{ReportError, Result};
 use crate::markup::escape;
 use serde::{Deserialize, Serialize};
@@ -60,6 +60,7 @@ pub struct ReportPage {
 const CSS: &str = "body{font-family:sans-serif;max-width:1200px;margin:2em auto;padding:0 1em;color:#111}\
 table{border-collapse:collapse;font-size:0.9em}th,td{border:1px solid #bbb;padding:4px 6px;vertical-align:top;text-align:left}\
 th{background:#eee}td.holds{background:#d8f0d8}td.does_not_hold{background:#f6d3d3}td.not_measured{background:#eee}\
+td.flagged{background:#ffe9a8}\
 figure{margin:2em 0}figure svg,figure img{max-width:100%;height:auto}figcaption{font-size:0.95em;color:#333}\
 pre{background:#f6f6f6;padding:0.8em;overflow-x:auto;font-size:0.85em}";
 
@@ -85,7 +86,9 @@ fn verdict_class(v: Verdict) -> &'static str {
     }
 }
 
-/// The claims as an HTML `<table>`.
+/// The claims as an HTML `<table>`: the verdict cell in the colour of its
+/// verdict, the "measured on" cell marked when the run is not the preset
+/// of its name.
 pub fn claims_html(table: &ClaimsTable) -> String {
     let (h, d, n) = table.counts();
     let mut out = format!("<p>{h} hold, {d} do not hold, {n} not measured.</p>\n<table>\n<tr>");
@@ -95,12 +98,19 @@ pub fn claims_html(table: &ClaimsTable) -> String {
     out.push_str("</tr>\n");
     for (claim, row) in table.claims.iter().zip(table.rows()) {
         out.push_str("<tr>");
-        let last = row.len() - 1;
         for (i, cell) in row.iter().enumerate() {
-            if i == last {
-                let _ = write!(out, r#"<td class="{}">{}</td>"#, verdict_class(claim.verdict), escape(cell));
-            } else {
-                let _ = write!(out, "<td>{}</td>", escape(cell));
+            let class = match i {
+                VERDICT_COLUMN => Some(verdict_class(claim.verdict)),
+                MEASURED_ON_COLUMN if claim.flagged() => Some("flagged"),
+                _ => None,
+            };
+            match class {
+                Some(c) => {
+                    let _ = write!(out, r#"<td class="{c}">{}</td>"#, escape(cell));
+                }
+                None => {
+                    let _ = write!(out, "<td>{}</td>", escape(cell));
+                }
             }
         }
         out.push_str("</tr>\n");

@@ -3,7 +3,7 @@
 mod common;
 use common::*;
 
-use reports::claims::{Claim, ClaimsTable, Test, Verdict};
+use reports::claims::{Claim, ClaimsTable, Test, Verdict, COLUMNS};
 use reports::page::{strip_prologue, Embed, PageFigure, ReportPage, ScenarioText};
 use reports::paper_figs::fig7;
 use reports::synthetic::scenario;
@@ -62,7 +62,8 @@ fn claims_verdicts_and_markdown() {
     assert_eq!(rows.len(), 2 + 3, "header, rule, three claims:\n{md}");
     // every row has the same number of unescaped cell separators
     let seps = |l: &str| l.replace("\\|", "").matches('|').count();
-    assert!(rows.iter().all(|r| seps(r) == 10), "{md}");
+    // (one more column since the table names the runs: 10 columns, 11 separators)
+    assert!(rows.iter().all(|r| seps(r) == 11), "{md}");
     assert!(md.contains("1 hold, 1 do not hold, 1 not measured."));
     assert!(rows[2].contains("50 robots \\| 50 objects"));
     assert!(rows[4].ends_with("| not measured |"));
@@ -147,4 +148,43 @@ fn page_refuses_figures_outside_its_folder() {
 fn prologue_is_stripped() {
     assert_eq!(strip_prologue("<?xml version=\"1.0\"?>\n<!DOCTYPE svg>\n<svg/>"), "<svg/>");
     assert_eq!(strip_prologue("<svg/>"), "<svg/>");
+}
+
+/// The table is for people: four significant digits, the runs named and
+/// flagged when they are not the preset of their name; claims.json keeps
+/// every digit.
+#[test]
+fn claims_table_cells_are_for_people_and_json_keeps_every_digit() {
+    let c = Claim::judged(
+        "eq20",
+        "n_s agrees with Eq. (20)",
+        "Eq. (20)",
+        "8.3",
+        "robots",
+        Test::Relative { expected: 25.0 / 3.0, tol: 0.25 },
+        Some(3.961_123_456),
+        Some(0.300_249_9),
+    )
+    .measured_on(vec!["arena-15".into()], Some(false));
+    let t = ClaimsTable { claims: vec![c] };
+    let row = &t.rows()[0];
+    let cell = |name: &str| &row[COLUMNS.iter().position(|c| *c == name).unwrap()];
+    assert_eq!(cell("test"), "|m - 8.333| <= 0.25 * |8.333|");
+    assert_eq!(cell("forager (measured)"), "3.961 ± 0.3002");
+    assert_eq!(cell("tolerance"), "25% relative (± 2.083)");
+    assert_eq!(cell("measured on"), "arena-15 (not the preset)");
+    let html = reports::page::claims_html(&t);
+    assert!(html.contains("<td class=\"flagged\">arena-15 (not the preset)</td>"), "{html}");
+    assert!(!html.contains("8.333333333333334"), "{html}");
+    let json = t.to_json().unwrap();
+    assert!(json.contains("8.333333333333334"), "{json}");
+    assert!(json.contains("\"measured\": 3.961123456"), "{json}");
+    assert!(json.contains("\"scenarios\": [\n        \"arena-15\"\n      ]"), "{json}");
+    assert!(json.contains("\"scenario_matches_preset\": false"), "{json}");
+    assert_eq!(ClaimsTable::from_json(&json).unwrap(), t);
+    // A claim on the macro model alone names no run.
+    let survey =
+        Claim::judged("s", "survey", "Sec. III", "-", "cases", Test::AtMost { bound: 0.0 }, Some(0.0), None);
+    assert_eq!(survey.measured_on_text(), "no run");
+    assert!(!survey.flagged());
 }

@@ -44,6 +44,7 @@ pub use specs::specs;
 use crate::runs::Runs;
 use macro_model::stats::Stat;
 use reports::claims::{Claim, ClaimsTable, Test};
+use std::collections::BTreeMap;
 
 /// A value forager measured, with its spread and a remark.
 #[derive(Debug, Clone, PartialEq, Default)]
@@ -112,8 +113,30 @@ pub struct MacroFindings {
     /// Eq. (5): late / early window estimate of k_hs (harvesting -> storing)
     /// in the baseline run, with its standard error.
     pub eq5_rate_ratio: Option<(f64, f64)>,
+    /// The run the fields read off a micro run were measured on
+    /// (`m2_fitted_v_rise`, `micro_v_rise`, `kt_v_rise`, `eq5_rate_ratio`;
+    /// the baseline), named in their claims' rows.
+    pub run: Option<String>,
     /// Why a field is missing (e.g. "calibration failed: ...").
     pub notes: Vec<String>,
+}
+
+impl MacroFindings {
+    /// These findings without those read off a micro run (the fields
+    /// [`MacroFindings::run`] names): what the Section III surveys of
+    /// random rate matrices give alone. A macro claim whose value this
+    /// loses was measured on [`MacroFindings::run`]. (A new finding read
+    /// off a run is cleared here too.)
+    pub fn surveys_only(&self) -> MacroFindings {
+        MacroFindings {
+            m2_fitted_v_rise: None,
+            micro_v_rise: None,
+            kt_v_rise: None,
+            eq5_rate_ratio: None,
+            run: None,
+            ..self.clone()
+        }
+    }
 }
 
 /// Where a claim's value comes from.
@@ -151,34 +174,51 @@ pub struct Spec {
 
 /// The claims table from the runs at hand and the macro findings: every
 /// row of [`specs`], judged by its test, or "not measured" with the reason.
+/// Each row names the runs it was measured on and whether each is the
+/// preset of its name ([`crate::runs::RunData::preset_match`]).
 pub fn table(runs: &Runs, macro_findings: &MacroFindings) -> ClaimsTable {
+    let matches: BTreeMap<&str, bool> =
+        runs.iter().map(|(name, run)| (name.as_str(), run.preset_match().matches())).collect();
+    let on = |names: Vec<String>| {
+        let all = names.iter().map(|n| matches.get(n.as_str()).copied()).collect::<Option<Vec<bool>>>();
+        let matches = all.filter(|a| !a.is_empty()).map(|a| a.iter().all(|&m| m));
+        (names, matches)
+    };
+    let surveys_only = macro_findings.surveys_only();
     let claims = specs()
         .into_iter()
         .map(|s| {
-            let (m, missing) = match s.how {
+            let (m, missing, scenarios) = match s.how {
                 Source::Runs(needs, f) => {
+                    let names = needs.iter().map(|n| n.to_string()).collect();
                     let missing: Vec<&str> =
                         needs.iter().copied().filter(|n| !runs.contains_key(*n)).collect();
                     if missing.is_empty() {
-                        (f(runs), None)
+                        (f(runs), None, names)
                     } else {
-                        (Measured::default(), Some(format!("needs runs {}", missing.join(", "))))
+                        (Measured::default(), Some(format!("needs runs {}", missing.join(", "))), names)
                     }
                 }
                 Source::Macro(f) => match f(macro_findings) {
-                    Some(m) => (m, None),
+                    Some(m) => {
+                        let read_off_run = f(&surveys_only).is_none();
+                        let names = macro_findings.run.iter().filter(|_| read_off_run).cloned().collect();
+                        (m, None, names)
+                    }
                     None => {
                         let why = if macro_findings.notes.is_empty() {
                             "the macro part was not run".to_string()
                         } else {
                             macro_findings.notes.join("; ")
                         };
-                        (Measured::default(), Some(why))
+                        (Measured::default(), Some(why), Vec::new())
                     }
                 },
             };
             let unit = s.unit.replace("MEAN_CURVE", specs::MEAN_CURVE);
-            let mut c = Claim::judged(s.id, s.claim, s.source, s.paper, unit, s.test, m.value, m.spread);
+            let (scenarios, matches) = on(scenarios);
+            let mut c = Claim::judged(s.id, s.claim, s.source, s.paper, unit, s.test, m.value, m.spread)
+                .measured_on(scenarios, matches);
             let notes: Vec<String> =
                 [s.reading.map(|x| format!("reading: {x}")), m.note, missing].into_iter().flatten().collect();
             if !notes.is_empty() {
@@ -291,6 +331,41 @@ mod tests {
     }
 
     #[test]
+    fn rows_name_their_runs_and_flag_those_that_are_not_their_preset() {
+        let mut runs = Runs::new();
+        let mut base = synthetic("baseline", 400, &[(30.0, 20.0, 20.0)], 100, 0.1);
+        runs.insert("double-both".into(), synthetic("double-both", 400, &[(60.0, 40.0, 40.0)], 100, 0.0));
+        runs.insert("baseline".into(), base.clone());
+        let findings = MacroFindings {
+            eq5_rate_ratio: Some((0.5, 0.1)),
+            run: Some("baseline".into()),
+            ..MacroFindings::default()
+        };
+        let t = table(&runs, &findings);
+        let c = claim(&t, "fig3a-storing-about-20");
+        assert_eq!(
+            (c.scenarios.clone(), c.scenario_matches_preset),
+            (vec!["baseline".to_string()], Some(true))
+        );
+        let d = claim(&t, "fig3-double-both-storing-doubles");
+        assert_eq!(d.scenarios.len(), 2);
+        assert_eq!(d.scenario_matches_preset, Some(true));
+        assert_eq!(claim(&t, "eq5-rates-decrease").scenario_matches_preset, Some(true));
+        // Missing runs: the row names what it needs, and judges no preset.
+        let f = claim(&t, "fig5b-no-threshold-fewer-storers");
+        assert!(f.scenarios.contains(&"no-threshold".to_string()));
+        assert_eq!(f.scenario_matches_preset, None);
+        // The baseline with another drop rule: every row measured on it is flagged.
+        base.scenario.swarm.drop_rule = agent_sim::DropRule::OnEntry;
+        runs.insert("baseline".into(), base);
+        let t = table(&runs, &findings);
+        assert_eq!(claim(&t, "fig3a-storing-about-20").scenario_matches_preset, Some(false));
+        assert_eq!(claim(&t, "fig3-double-both-storing-doubles").scenario_matches_preset, Some(false));
+        assert_eq!(claim(&t, "eq5-rates-decrease").scenario_matches_preset, Some(false));
+        assert!(claim(&t, "fig3a-storing-about-20").flagged());
+    }
+
+    #[test]
     fn faster_ramp_reaches_the_level_earlier() {
         let mut runs = Runs::new();
         runs.insert("baseline".into(), synthetic("baseline", 600, &[(30.0, 20.0, 20.0)], 200, 0.1));
@@ -349,6 +424,7 @@ mod tests {
             eq14_two_group_misses: Some((0, 100)),
             kt_v_rise: Some(0.0),
             eq5_rate_ratio: Some((0.5, 0.1)),
+            run: Some("baseline".into()),
             notes: vec![],
         };
         let t = table(&Runs::new(), &m);
@@ -366,6 +442,13 @@ mod tests {
         ] {
             assert_eq!(claim(&t, id).verdict, Verdict::Holds, "{id}");
         }
+        // Findings read off the baseline name it (not in `runs`: no verdict
+        // on the preset); the surveys of random rate matrices name no run.
+        assert_eq!(claim(&t, "eq5-rates-decrease").scenarios, vec!["baseline".to_string()]);
+        assert_eq!(claim(&t, "sec3-micro-v-non-increasing").scenarios, vec!["baseline".to_string()]);
+        assert_eq!(claim(&t, "eq5-rates-decrease").scenario_matches_preset, None);
+        assert!(claim(&t, "eq10-m3-v-can-rise").scenarios.is_empty());
+        assert_eq!(claim(&t, "eq10-m3-v-can-rise").scenario_matches_preset, None);
         let printed =
             MacroFindings { eq14_printed_not_negative: Some((100, 100)), kt_v_rise: Some(0.02), ..m.clone() };
         let t = table(&Runs::new(), &printed);

@@ -54,7 +54,10 @@ pub fn run(runs: &Runs) -> Result<MacroOut> {
             out.skipped.push("micro-vs-macro: needs runs baseline".into());
             out.findings.notes.push("needs runs baseline".into());
         }
-        Some(base) => baseline_part(base, &mut out),
+        Some(base) => {
+            out.findings.run = Some(base.name.clone());
+            baseline_part(base, &mut out)
+        }
     }
     sweep_part(runs, &mut out);
     if let Err(e) = surveys(&mut out.findings) {

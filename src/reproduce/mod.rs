@@ -31,7 +31,7 @@ use crate::figures::{self, Drawn, FigureOut, MACRO_FIGURES, PAPER_FIGURES};
 use crate::output::{resumable_folder, Staged};
 use crate::records::claims::{self as claims_json, CLAIMS};
 use crate::records::run::{write_folder, RunFolder, RunTables};
-use crate::runs::{RunData, Runs};
+use crate::runs::{with_steps, RunData, Runs};
 use crate::scenario::check;
 use agent_sim::CheckedScenario;
 use reports::claims::ClaimsTable;
@@ -53,12 +53,8 @@ pub fn plan(repeats: Option<u32>, quick: bool) -> Result<Vec<CheckedScenario>> {
         .map(|p| {
             let mut s = p.scenario;
             if quick {
-                let full = s.run.steps;
-                s.run.steps = QUICK_STEPS;
+                s = with_steps(s, QUICK_STEPS);
                 s.run.repeats = QUICK_REPEATS;
-                for e in &mut s.events {
-                    e.step = e.step * QUICK_STEPS / full;
-                }
             }
             if let Some(r) = repeats {
                 s.run.repeats = r;

@@ -49,4 +49,7 @@ fn the_library_table_of_a_folder_is_the_claims_json_of_report() {
     assert_eq!(claims::to_json(&computed).unwrap(), text);
     let baseline = computed.claims.iter().find(|c| c.id == "fig3a-storing-about-20").unwrap();
     assert!(baseline.measured.is_some(), "{baseline:?}");
+    // A preset run cut short (300 steps, 2 repeats) is still the preset: named, not flagged.
+    assert_eq!(baseline.scenarios, vec!["baseline".to_string()]);
+    assert_eq!(baseline.scenario_matches_preset, Some(true));
 }
