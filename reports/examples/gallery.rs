@@ -38,6 +38,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             id: name.trim_end_matches(".svg").into(),
             caption: caption.into(),
             embed: Embed::File(name.into()),
+            group: String::new(),
         });
         Ok(())
     };
@@ -177,7 +178,9 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         scenarios: vec![ScenarioText {
             name: "baseline".into(),
             text: "[swarm]\nrobots = 50\nobjects = 50\n".into(),
+            note: None,
         }],
+        warnings: vec![],
     };
     std::fs::write(dir.join("index.html"), page.to_html()?)?;
     Ok(())

@@ -1,5 +1,7 @@
-//! `index.html`: one self-contained page with the figures, the claims table
-//! and the scenario of each run.
+//! `index.html`: one self-contained page that opens with what a reader
+//! wants at a glance (how many claims hold, do not hold, were not
+//! measured), then the figures, the full claims table and the scenario of
+//! each run.
 //!
 //! The page uses no external resource: styles are inline, figures are
 //! either inline `<svg>` or relative `<img src="fig3.svg">` files written
@@ -27,10 +29,15 @@ pub enum Embed {
 pub struct PageFigure {
     /// Anchor id, e.g. "fig3".
     pub id: String,
-    /// Caption under the figure.
+    /// Caption under the figure, also its alt text.
     pub caption: String,
     /// The figure.
     pub embed: Embed,
+    /// The heading the figure is shown under, e.g. "The paper's figures"
+    /// or "Run baseline" (figures of one group follow each other; empty:
+    /// no heading).
+    #[serde(default)]
+    pub group: String,
 }
 
 /// The scenario text of one run, shown in a `<pre>` block.
@@ -40,16 +47,29 @@ pub struct ScenarioText {
     pub name: String,
     /// The resolved `scenario.toml`.
     pub text: String,
+    /// A remark shown above the text, e.g. how it differs from the preset
+    /// of its name.
+    #[serde(default)]
+    pub note: Option<String>,
 }
 
 /// The report page.
+///
+/// In page order: the title, the verdict counts of the claims, the
+/// warnings, the intro, a table of contents, the figures (by group), the
+/// full claims table and the scenarios.
 #[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
 pub struct ReportPage {
     /// Page title and first heading.
     pub title: String,
-    /// Paragraphs under the title (plain text, escaped).
+    /// Paragraphs under the counts (plain text, escaped).
     pub intro: Vec<String>,
-    /// The claims table, shown first.
+    /// What a reader must not miss, shown in a box under the counts (e.g.
+    /// runs that are not the preset of their name).
+    #[serde(default)]
+    pub warnings: Vec<String>,
+    /// The claims table: its counts open the page, the table follows the
+    /// figures.
     pub claims: Option<ClaimsTable>,
     /// The figures, in order.
     pub figures: Vec<PageFigure>,
@@ -59,8 +79,9 @@ pub struct ReportPage {
 
 const CSS: &str = "body{font-family:sans-serif;max-width:1200px;margin:2em auto;padding:0 1em;color:#111}\
 table{border-collapse:collapse;font-size:0.9em}th,td{border:1px solid #bbb;padding:4px 6px;vertical-align:top;text-align:left}\
-th{background:#eee}td.holds{background:#d8f0d8}td.does_not_hold{background:#f6d3d3}td.not_measured{background:#eee}\
-td.flagged{background:#ffe9a8}\
+th{background:#eee}.holds{background:#d8f0d8}.does_not_hold{background:#f6d3d3}.not_measured{background:#eee}\
+td.flagged{background:#ffe9a8}.tally{font-size:1.3em}.tally span{padding:0.2em 0.6em;margin-right:0.4em;border-radius:4px}\
+.warning{background:#fff4d0;border:1px solid #e0b000;padding:0 1em;margin:1em 0}\
 figure{margin:2em 0}figure svg,figure img{max-width:100%;height:auto}figcaption{font-size:0.95em;color:#333}\
 pre{background:#f6f6f6;padding:0.8em;overflow-x:auto;font-size:0.85em}";
 
@@ -86,12 +107,21 @@ fn verdict_class(v: Verdict) -> &'static str {
     }
 }
 
+/// "H hold, D do not hold, N not measured (of T claims)", each count in
+/// the colour of its verdict.
+pub fn tally_html(table: &ClaimsTable) -> String {
+    let (h, d, n) = table.counts();
+    format!(
+        "<p class=\"tally\"><span class=\"holds\">{h} hold</span><span class=\"does_not_hold\">{d} do not hold</span><span class=\"not_measured\">{n} not measured</span>(of {} claims)</p>\n",
+        table.claims.len()
+    )
+}
+
 /// The claims as an HTML `<table>`: the verdict cell in the colour of its
 /// verdict, the "measured on" cell marked when the run is not the preset
 /// of its name.
 pub fn claims_html(table: &ClaimsTable) -> String {
-    let (h, d, n) = table.counts();
-    let mut out = format!("<p>{h} hold, {d} do not hold, {n} not measured.</p>\n<table>\n<tr>");
+    let mut out = String::from("<table>\n<tr>");
     for c in COLUMNS {
         let _ = write!(out, "<th>{}</th>", escape(c));
     }
@@ -119,6 +149,19 @@ pub fn claims_html(table: &ClaimsTable) -> String {
     out
 }
 
+/// The figures' groups in order of first appearance, each with its
+/// anchor id ("group-1", ...) and its figures.
+fn groups(figures: &[PageFigure]) -> Vec<(String, &str, Vec<&PageFigure>)> {
+    let mut out: Vec<(String, &str, Vec<&PageFigure>)> = Vec::new();
+    for f in figures {
+        match out.iter_mut().find(|g| g.1 == f.group) {
+            Some(g) => g.2.push(f),
+            None => out.push((format!("group-{}", out.len() + 1), f.group.as_str(), vec![f])),
+        }
+    }
+    out
+}
+
 fn is_relative(path: &str) -> bool {
     !path.is_empty()
         && !path.contains(':')
@@ -137,55 +180,88 @@ impl ReportPage {
         let _ =
             writeln!(out, "<title>{}</title>\n<style>{CSS}</style>\n</head>\n<body>", escape(&self.title));
         let _ = writeln!(out, "<h1>{}</h1>", escape(&self.title));
+        if let Some(table) = &self.claims {
+            out.push_str(&tally_html(table));
+        }
+        if !self.warnings.is_empty() {
+            out.push_str("<div class=\"warning\">\n");
+            for w in &self.warnings {
+                let _ = writeln!(out, "<p>{}</p>", escape(w));
+            }
+            out.push_str("</div>\n");
+        }
         for p in &self.intro {
             let _ = writeln!(out, "<p>{}</p>", escape(p));
         }
+        let groups = groups(&self.figures);
         out.push_str("<ul>\n");
+        if !self.figures.is_empty() {
+            out.push_str("<li><a href=\"#figures\">Figures</a>");
+            let named: Vec<_> = groups.iter().filter(|g| !g.1.is_empty()).collect();
+            if !named.is_empty() {
+                out.push_str("<ul>\n");
+                for (id, name, figs) in named {
+                    let _ = writeln!(out, "<li><a href=\"#{id}\">{}</a> ({})</li>", escape(name), figs.len());
+                }
+                out.push_str("</ul>");
+            }
+            out.push_str("</li>\n");
+        }
         if self.claims.is_some() {
             out.push_str("<li><a href=\"#claims\">Claims</a></li>\n");
-        }
-        for f in &self.figures {
-            let _ = writeln!(out, "<li><a href=\"#{}\">{}</a></li>", escape(&f.id), escape(&f.caption));
         }
         if !self.scenarios.is_empty() {
             out.push_str("<li><a href=\"#scenarios\">Scenarios</a></li>\n");
         }
         out.push_str("</ul>\n");
+        if !self.figures.is_empty() {
+            out.push_str("<h2 id=\"figures\">Figures</h2>\n");
+        }
+        for (id, name, figs) in &groups {
+            if !name.is_empty() {
+                let _ = writeln!(out, "<h3 id=\"{id}\">{}</h3>", escape(name));
+            }
+            for f in figs {
+                figure_html(&mut out, f)?;
+            }
+        }
         if let Some(table) = &self.claims {
             out.push_str("<h2 id=\"claims\">Claims</h2>\n");
             out.push_str(&claims_html(table));
         }
-        if !self.figures.is_empty() {
-            out.push_str("<h2>Figures</h2>\n");
-        }
-        for f in &self.figures {
-            let _ = writeln!(out, "<figure id=\"{}\">", escape(&f.id));
-            match &f.embed {
-                Embed::Inline(svg) => {
-                    out.push_str(strip_prologue(svg));
-                    out.push('\n');
-                }
-                Embed::File(path) => {
-                    if !is_relative(path) {
-                        return Err(ReportError::Inconsistent {
-                            what: format!(
-                                "figure `{}`: `{path}` is not a relative path beside the page",
-                                f.id
-                            ),
-                        });
-                    }
-                    let _ = writeln!(out, "<img src=\"{}\" alt=\"{}\"/>", escape(path), escape(&f.caption));
-                }
-            }
-            let _ = writeln!(out, "<figcaption>{}</figcaption>\n</figure>", escape(&f.caption));
-        }
         if !self.scenarios.is_empty() {
             out.push_str("<h2 id=\"scenarios\">Scenarios</h2>\n");
             for s in &self.scenarios {
-                let _ = writeln!(out, "<h3>{}</h3>\n<pre>{}</pre>", escape(&s.name), escape(&s.text));
+                let _ = writeln!(out, "<h3>{}</h3>", escape(&s.name));
+                if let Some(note) = &s.note {
+                    let _ = writeln!(out, "<p>{}</p>", escape(note));
+                }
+                let _ = writeln!(out, "<pre>{}</pre>", escape(&s.text));
             }
         }
         out.push_str("</body>\n</html>\n");
         Ok(out)
     }
+}
+
+/// One `<figure>`: the SVG inlined or an `<img>` with the caption as alt
+/// text, then the caption.
+fn figure_html(out: &mut String, f: &PageFigure) -> Result<()> {
+    let _ = writeln!(out, "<figure id=\"{}\">", escape(&f.id));
+    match &f.embed {
+        Embed::Inline(svg) => {
+            out.push_str(strip_prologue(svg));
+            out.push('\n');
+        }
+        Embed::File(path) => {
+            if !is_relative(path) {
+                return Err(ReportError::Inconsistent {
+                    what: format!("figure `{}`: `{path}` is not a relative path beside the page", f.id),
+                });
+            }
+            let _ = writeln!(out, "<img src=\"{}\" alt=\"{}\"/>", escape(path), escape(&f.caption));
+        }
+    }
+    let _ = writeln!(out, "<figcaption>{}</figcaption>\n</figure>", escape(&f.caption));
+    Ok(())
 }

@@ -95,13 +95,21 @@ fn page_is_self_contained_xml_with_figures_table_and_scenarios() {
                 id: "fig7".into(),
                 caption: "Fig. 7".into(),
                 embed: Embed::Inline(format!("<?xml version=\"1.0\"?>\n{svg}")),
+                group: String::new(),
             },
-            PageFigure { id: "fig3".into(), caption: "Fig. 3".into(), embed: Embed::File("fig3.svg".into()) },
+            PageFigure {
+                id: "fig3".into(),
+                caption: "Fig. 3".into(),
+                embed: Embed::File("fig3.svg".into()),
+                group: String::new(),
+            },
         ],
         scenarios: vec![ScenarioText {
             name: "baseline".into(),
             text: "[swarm]\nrobots = 50 # <N>\n".into(),
+            note: None,
         }],
+        warnings: vec![],
     };
     let html = page.to_html().unwrap();
     let doc = parse(&html);
@@ -137,7 +145,12 @@ fn page_refuses_figures_outside_its_folder() {
     for bad in ["/tmp/fig.svg", "https://example.org/f.svg", "../other/f.svg", "C:\\f.svg"] {
         let page = ReportPage {
             title: "t".into(),
-            figures: vec![PageFigure { id: "f".into(), caption: "f".into(), embed: Embed::File(bad.into()) }],
+            figures: vec![PageFigure {
+                id: "f".into(),
+                caption: "f".into(),
+                embed: Embed::File(bad.into()),
+                group: String::new(),
+            }],
             ..ReportPage::default()
         };
         assert!(matches!(page.to_html(), Err(ReportError::Inconsistent { .. })), "{bad} accepted");
@@ -148,6 +161,57 @@ fn page_refuses_figures_outside_its_folder() {
 fn prologue_is_stripped() {
     assert_eq!(strip_prologue("<?xml version=\"1.0\"?>\n<!DOCTYPE svg>\n<svg/>"), "<svg/>");
     assert_eq!(strip_prologue("<svg/>"), "<svg/>");
+}
+
+/// The page opens with the verdict counts, then the warnings and the
+/// figures, then the full claims table, then the scenarios.
+#[test]
+fn page_order_is_counts_figures_claims_scenarios() {
+    let fig = |id: &str, group: &str| PageFigure {
+        id: id.into(),
+        caption: format!("caption of {id}"),
+        embed: Embed::File(format!("{id}.svg")),
+        group: group.into(),
+    };
+    let page = ReportPage {
+        title: "order".into(),
+        intro: vec!["what was run".into()],
+        warnings: vec!["run baseline is not the preset baseline".into()],
+        claims: Some(table()),
+        figures: vec![
+            fig("fig3", "The paper's figures"),
+            fig("run-x-tasks", "Run x"),
+            fig("fig4", "The paper's figures"),
+        ],
+        scenarios: vec![ScenarioText {
+            name: "x".into(),
+            text: "name = \"x\"\n".into(),
+            note: Some("no preset".into()),
+        }],
+    };
+    let html = page.to_html().unwrap();
+    let at = |needle: &str| html.find(needle).unwrap_or_else(|| panic!("{needle} missing:\n{html}"));
+    let order = [
+        at("<h1>"),
+        at("<p class=\"tally\"><span class=\"holds\">1 hold</span><span class=\"does_not_hold\">1 do not hold</span><span class=\"not_measured\">1 not measured</span>(of 3 claims)</p>"),
+        at("<div class=\"warning\">"),
+        at("<p>what was run</p>"),
+        at("<h2 id=\"figures\">"),
+        at("<figure id=\"fig3\">"),
+        at("<figure id=\"fig4\">"),
+        at("<figure id=\"run-x-tasks\">"),
+        at("<h2 id=\"claims\">"),
+        at("<table>"),
+        at("<h2 id=\"scenarios\">"),
+        at("<p>no preset</p>"),
+    ];
+    assert!(order.windows(2).all(|w| w[0] < w[1]), "{order:?}\n{html}");
+    // A group's figures stay together under one heading, in order of first appearance.
+    assert_eq!(html.matches("<h3 id=\"group-").count(), 2);
+    assert!(at("<h3 id=\"group-1\">The paper&#39;s figures</h3>") < at("<h3 id=\"group-2\">Run x</h3>"));
+    assert!(html.contains("<img src=\"run-x-tasks.svg\" alt=\"caption of run-x-tasks\"/>"));
+    let doc = parse(&html);
+    assert_eq!(doc.descendants().filter(|n| n.has_tag_name("img")).count(), 3);
 }
 
 /// The table is for people: four significant digits, the runs named and

@@ -18,6 +18,7 @@ use macro_model::lyapunov::{
 use macro_model::solve::{exact, PiecewiseConstant, StepMethod, Stepper, Trajectory};
 use macro_model::RateMatrix;
 use reports::macro_figs::{lyapunov, micro_vs_macro, MicroMacro, TaskFraction, VTrace};
+use reports::number::sig4;
 use reports::sweep::{rates_sweep, RateCurve, RateSweep};
 use reports::trace::MeanSd;
 use reports::Rgb;
@@ -200,17 +201,17 @@ fn lyapunov_part(
     Ok(FigureOut {
         id: "lyapunov".into(),
         caption: format!(
-            "forager: V(t) of Eq. (8) for the baseline run. Macro (black): largest rise {:.2e} of V(0) = {:.3}. \
-             Macro with the measured K(t) (grey): largest rise {:.2e} of V(0). \
+            "forager: V(t) of Eq. (8) for the baseline run. Macro (black): largest rise {} of V(0) = {}. \
+             Macro with the measured K(t) (grey): largest rise {} of V(0). \
              Micro (blue, red): V of each repeat's fractions, mean ± sd; the smoothed V of the mean fractions \
-             rose by {:.2e} at most against a noise tolerance of {:.2e}. x̄ fitted: x_s = {:.3}; Appendix A: x_s = {:.3}",
-            findings.m2_fitted_v_rise.unwrap_or(f64::NAN),
-            r.initial,
-            findings.kt_v_rise.unwrap_or(f64::NAN),
-            micro.report.max_increase,
-            tol,
-            x_bar[1],
-            x_s
+             rose by {} at most against a noise tolerance of {}. x̄ fitted: x_s = {}; Appendix A: x_s = {}",
+            sig4(findings.m2_fitted_v_rise.unwrap_or(f64::NAN)),
+            sig4(r.initial),
+            sig4(findings.kt_v_rise.unwrap_or(f64::NAN)),
+            sig4(micro.report.max_increase),
+            sig4(tol),
+            sig4(x_bar[1]),
+            sig4(x_s)
         ),
         svg: lyapunov("baseline", &traces)?,
     })
@@ -299,12 +300,12 @@ fn micro_macro_figure(
         id: "micro-vs-macro".into(),
         caption: format!(
             "forager: micro mean (± sd) of the baseline run against dx/dt = K x (Eq. 2) with K fitted \
-             to it (Euler steps, whole run): k_hs = {:.4}, k_sh = {:.4} per step, equilibrium x_s = {:.3}, \
-             RMS difference {:.4}. Grey: dx/dt = K(t) x with the run's own Eq. (5) rates over ±25 steps",
-            k.k[(1, 0)],
-            k.k[(0, 1)],
-            eq[1],
-            rms
+             to it (Euler steps, whole run): k_hs = {}, k_sh = {} per step, equilibrium x_s = {}, \
+             RMS difference {}. Grey: dx/dt = K(t) x with the run's own Eq. (5) rates over ±25 steps",
+            sig4(k.k[(1, 0)]),
+            sig4(k.k[(0, 1)]),
+            sig4(eq[1]),
+            sig4(rms)
         ),
         svg: micro_vs_macro(&data)?,
     })

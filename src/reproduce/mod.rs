@@ -162,33 +162,56 @@ pub fn write_report(dir: &Path, report: &Report, runs: &Runs, intro: Vec<String>
     }
     write(CLAIMS, &claims_json::to_json(&report.claims)?)?;
     write("claims.md", &report.claims.to_markdown())?;
+    let notes: Vec<(String, Option<String>)> =
+        runs.values().map(|r| (r.name.clone(), r.preset_match().warning(&r.name))).collect();
     let page = ReportPage {
         title: "forager: Lee, Vaughan & Kim, task allocation into a foraging task, reproduced".into(),
         intro,
+        warnings: notes
+            .iter()
+            .filter_map(|(name, note)| note.as_ref().map(|n| run_warning(name, n)))
+            .collect(),
         claims: Some(report.claims.clone()),
         figures: report.drawn.figures.iter().map(page_figure).collect(),
         scenarios: runs
             .values()
-            .map(|r| ScenarioText { name: r.name.clone(), text: r.scenario_toml.clone() })
+            .zip(notes)
+            .map(|(r, (_, note))| ScenarioText {
+                name: r.name.clone(),
+                text: r.scenario_toml.clone(),
+                note: note.map(|n| format!("This run {n}.")),
+            })
             .collect(),
     };
     write("index.html", &page.to_html()?)
 }
 
+/// The page's warning about run `name`, which `note`
+/// ([`crate::runs::PresetMatch::warning`]).
+fn run_warning(name: &str, note: &str) -> String {
+    format!(
+        "Run {name} {note}: the claims measured on it are marked \"not the preset\" in the table \
+         (scenario_matches_preset: false in claims.json) and are not the paper's experiment."
+    )
+}
+
 fn page_figure(f: &FigureOut) -> PageFigure {
-    PageFigure { id: f.id.clone(), caption: f.caption.clone(), embed: Embed::File(f.file()) }
+    let group = if PAPER_FIGURES.iter().any(|p| p.0 == f.id) {
+        "The paper's figures"
+    } else {
+        "forager's macro model and fits"
+    };
+    let group = group.to_string();
+    PageFigure { id: f.id.clone(), caption: f.caption.clone(), embed: Embed::File(f.file()), group }
 }
 
 /// The page's opening paragraphs: what was run (no wall time: the page is
 /// the same bytes for the same inputs).
 pub fn intro(runs: &Runs, quick: bool, skipped: &[String]) -> Vec<String> {
-    // The path below is part of the page's bytes (pinned by the before /
-    // after comparison of reproduce's outputs); the specs now live in
-    // src/claims/specs.rs.
     let mut p = vec!["Every figure of the paper regenerated from forager's agent-based simulation, the \
          macroscopic model dx/dt = K x with rates fitted to the micro runs, and a table of the \
          paper's claims with forager's measured values. Tests and tolerances are fixed in code \
-         before the data is read (src/cmd/reproduce/claims.rs); a claim that does not hold is a result."
+         before the data is read (src/claims/specs.rs); a claim that does not hold is a result."
         .to_string()];
     let runs_text: Vec<String> = runs
         .values()
