@@ -1,5 +1,7 @@
 //! The paper's figures (Fig. 2 to Fig. 10) from the runs at hand, by preset
-//! name; a figure whose runs are missing is skipped and said so.
+//! name; a figure whose runs are missing is skipped and said so. And the
+//! figures of any one run ([`run_counts`], [`run_arena`]), preset or not,
+//! that `forager report` draws for every run folder.
 //!
 //! Shared by `reproduce` (runs just simulated) and `report` (runs read from
 //! folders): the same runs give the same bytes.
@@ -7,9 +9,12 @@
 use crate::error::{failed, Context, Result};
 use crate::frames::frames;
 use crate::runs::{RunData, Runs};
+use agent_sim::EventAction;
 use reports::arena::{snapshot_svg, ArenaStyle};
+use reports::number::sig4;
 use reports::page::strip_prologue;
-use reports::paper_figs;
+use reports::{paper_figs, run_figs, VLine};
+use std::collections::{BTreeMap, BTreeSet};
 
 /// A drawn figure.
 #[derive(Debug, Clone, PartialEq)]
@@ -20,6 +25,9 @@ pub struct FigureOut {
     pub caption: String,
     /// The SVG document.
     pub svg: String,
+    /// The run a figure of one run is about (`None`: a figure of the paper
+    /// or of the macro part).
+    pub run: Option<String>,
 }
 
 impl FigureOut {
@@ -74,7 +82,9 @@ pub fn paper_figures(runs: &Runs) -> Result<Drawn> {
         }
         let svg = draw(id, runs).with_context(|| format!("drawing {id}"))?;
         match svg {
-            Some(svg) => drawn.figures.push(FigureOut { id: id.into(), caption: caption.into(), svg }),
+            Some(svg) => {
+                drawn.figures.push(FigureOut { id: id.into(), caption: caption.into(), svg, run: None })
+            }
             None => drawn.skipped.push(format!("{id}: the run has no kidnapping event")),
         }
     }
@@ -125,6 +135,16 @@ fn draw(id: &str, runs: &Runs) -> Result<Option<String>> {
 /// stream depends on (seed, repeat) only), at step 0 and at the last step,
 /// side by side.
 pub fn fig2(run: &RunData) -> Result<String> {
+    start_and_end(
+        run,
+        format!("Fig. 2(a) (forager): {}, initial state", run.name),
+        format!("Fig. 2(b) (forager): {}, last step", run.name),
+    )
+}
+
+/// Repeat 0 of `run` at step 0 and at its last step, side by side, titled
+/// `start` and `end`.
+fn start_and_end(run: &RunData, start: String, end: String) -> Result<String> {
     let params = run.scenario.clone().check()?;
     let last = run.steps();
     let fr = frames(&params, 0, vec![0, last]);
@@ -134,16 +154,111 @@ pub fn fig2(run: &RunData) -> Result<String> {
         ..ArenaStyle::default()
     };
     // With last = 0 the recorder keeps one frame for both steps.
-    let (Some(start), Some(end)) = (fr.first(), fr.last().filter(|_| fr.len() == 2 || last == 0)) else {
+    let (Some(first), Some(final_frame)) = (fr.first(), fr.last().filter(|_| fr.len() == 2 || last == 0))
+    else {
         return Err(failed(format!(
             "re-simulating {} gave {} frames for steps 0 and {last}",
             run.name,
             fr.len()
         )));
     };
-    let a = snapshot_svg(start, &style(format!("Fig. 2(a) (forager): {}, initial state", run.name)))?;
-    let b = snapshot_svg(end, &style(format!("Fig. 2(b) (forager): {}, last step", run.name)))?;
+    let a = snapshot_svg(first, &style(start))?;
+    let b = snapshot_svg(final_frame, &style(end))?;
     side_by_side(&[a, b])
+}
+
+/// The file-name stem of each run's own figures, by run name: `run-` and
+/// the name with every character but ASCII letters, digits, `-` and `_`
+/// turned into `-` (`my run` gives `run-my-run`); a name whose stem another
+/// name already has gets `-2`, `-3`, ... in name order.
+pub fn run_stems(runs: &Runs) -> BTreeMap<String, String> {
+    let mut taken = BTreeSet::new();
+    let mut out = BTreeMap::new();
+    for name in runs.keys() {
+        let safe: String = name
+            .chars()
+            .map(|c| if c.is_ascii_alphanumeric() || c == '_' || c == '-' { c } else { '-' })
+            .collect();
+        let base = format!("run-{safe}");
+        let mut stem = base.clone();
+        let mut k = 2;
+        while !taken.insert(stem.clone()) {
+            stem = format!("{base}-{k}");
+            k += 1;
+        }
+        out.insert(name.clone(), stem);
+    }
+    out
+}
+
+/// The events of `run` as dotted lines of its figures.
+fn event_lines(run: &RunData) -> Vec<VLine> {
+    let lines = run.scenario.events.iter().map(|e| match e.action {
+        EventAction::Kidnap => {
+            VLine { label: format!("{} robots removed (step {})", e.task, e.step), t: e.step as f64 }
+        }
+    });
+    lines.collect()
+}
+
+/// "over R repeats of S steps".
+fn repeats_text(run: &RunData) -> String {
+    format!("{} repeats of {} steps", run.repeats().len(), run.steps())
+}
+
+/// The counts of one run, whatever its scenario: `<stem>-tasks` (n_h,
+/// n_s, x_h, x_s with Appendix A dashed) and `<stem>-activity` (cache
+/// objects, cumulative task changes and deliveries).
+pub fn run_counts(run: &RunData, stem: &str) -> Result<Vec<FigureOut>> {
+    let tr = run.trace(&run.name)?;
+    let events = event_lines(run);
+    let n_s = tr.appendix_a.first().map(|a| sig4(a.n_storing)).unwrap_or_else(|| "-".into());
+    let tasks = FigureOut {
+        id: format!("{stem}-tasks"),
+        caption: format!(
+            "{}: robots on each task (n_h, n_s) and the fractions x_h, x_s, mean ± sd over {}; dashed: \
+             Appendix A, Eq. (24), n_s = r_s / (r_s + r_h) N = {n_s} robots",
+            run.name,
+            repeats_text(run)
+        ),
+        svg: run_figs::tasks(&tr, &events).with_context(|| format!("drawing the tasks of {}", run.name))?,
+        run: Some(run.name.clone()),
+    };
+    let activity = FigureOut {
+        id: format!("{stem}-activity"),
+        caption: format!(
+            "{}: objects in the cache (transfer) area, cumulative task changes and objects stored in the \
+             nest, mean ± sd over {}",
+            run.name,
+            repeats_text(run)
+        ),
+        svg: run_figs::activity(&tr, &events)
+            .with_context(|| format!("drawing the activity of {}", run.name))?,
+        run: Some(run.name.clone()),
+    };
+    Ok(vec![tasks, activity])
+}
+
+/// `<stem>-arena`: repeat 0 of `run` at the start and at the last step
+/// (re-simulated, as Fig. 2).
+pub fn run_arena(run: &RunData, stem: &str) -> Result<FigureOut> {
+    let svg = start_and_end(
+        run,
+        format!("forager: {}, repeat 0, start", run.name),
+        format!("forager: {}, repeat 0, last step", run.name),
+    )
+    .with_context(|| format!("drawing the arena of {}", run.name))?;
+    Ok(FigureOut {
+        id: format!("{stem}-arena"),
+        caption: format!(
+            "{}: the arena of repeat 0 at the start and at its last step, step {} (harvesters red, storers \
+             blue, filled when laden; food objects black stars)",
+            run.name,
+            run.steps()
+        ),
+        svg,
+        run: Some(run.name.clone()),
+    })
 }
 
 /// Nests standalone SVG documents left to right in one SVG.
@@ -191,6 +306,20 @@ mod tests {
         assert!(s.contains("<svg x=\"100\" y=\"0\" xmlns"), "{s}");
         assert!(!s.contains("<?xml"));
         assert!(side_by_side(&["<svg height=\"1\"></svg>".into()]).is_err());
+    }
+
+    #[test]
+    fn run_stems_are_file_names_and_unique() {
+        let run = |name: &str| {
+            let s = agent_sim::Scenario { name: name.into(), ..agent_sim::Scenario::default() };
+            (name.to_string(), RunData::from_traces(name, s, vec![]))
+        };
+        let runs: Runs = ["baseline", "my run", "my/run", "é"].into_iter().map(run).collect();
+        let stems = run_stems(&runs);
+        assert_eq!(stems["baseline"], "run-baseline");
+        assert_eq!(stems["my run"], "run-my-run");
+        assert_eq!(stems["my/run"], "run-my-run-2");
+        assert_eq!(stems["é"], "run--");
     }
 
     #[test]

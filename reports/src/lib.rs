@@ -18,7 +18,7 @@
 //! - one module per figure family: [`paper_figs`] (Figs. 3-10),
 //!   [`arena`] (Fig. 2 snapshot and animated SVG), [`macro_figs`] (micro
 //!   vs macro, V(t) on a log axis), [`sweep`] (fitted rates vs a swept
-//!   parameter).
+//!   parameter), [`run_figs`] (the counts of any one run, preset or not).
 //! - [`claims`]: [`claims::Claim`], [`claims::Verdict`], [`claims::Test`];
 //!   `claims.md` and `claims.json`. [`page`]: the self-contained
 //!   `index.html`. [`number`]: numbers for people (four significant digits).
@@ -49,6 +49,7 @@ pub mod number;
 pub mod page;
 pub mod panels;
 pub mod paper_figs;
+pub mod run_figs;
 pub mod sweep;
 pub mod synthetic;
 pub mod trace;

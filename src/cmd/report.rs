@@ -1,11 +1,14 @@
-//! `forager report`: the figures, the claims table and `index.html` of
-//! `forager reproduce`, drawn from existing `forager simulate` folders
+//! `forager report`: the figures, the claims table and `index.html` drawn
+//! from existing `forager simulate` folders, preset or not
 //! ([`forager::reproduce::report`]).
 //!
-//! Each folder is named by the `scenario` of its `summary.json`; a figure
-//! is drawn when the scenarios it needs are present (the preset names:
-//! baseline, double-both, ...) and skipped, with a line on stderr,
-//! otherwise. Claims whose runs are missing are "not measured".
+//! Every folder gets the figures of one run (`run-<name>-*.svg`: tasks,
+//! activity, micro vs macro, V(t), the arena). Each folder is named by the
+//! `scenario` of its `summary.json`; a figure of the paper is drawn when
+//! the scenarios it needs are present (the preset names: baseline,
+//! double-both, ...) and skipped, with a line on stderr, otherwise. Claims
+//! whose runs are missing are "not measured"; claims measured on a run
+//! that is not the preset of its name are flagged.
 
 use forager::Result;
 use std::path::PathBuf;

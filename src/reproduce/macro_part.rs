@@ -100,6 +100,64 @@ fn baseline_part(base: &RunData, out: &mut MacroOut) {
     }
 }
 
+/// The macro figures of one run, whatever its scenario: `<stem>-micro-vs-macro`
+/// (the run's mean fractions against dx/dt = K x with K fitted to it, and
+/// K(t) from its own Eq. (5) rates) and `<stem>-lyapunov` (V(t) of the
+/// macro solutions and of each repeat against the fitted K's equilibrium
+/// and against Appendix A). Figures that cannot be drawn (a run whose
+/// rates cannot be fitted, e.g. one without task changes) are listed in
+/// `skipped` with the reason.
+pub fn run_figures(run: &RunData, stem: &str, figures: &mut Vec<FigureOut>, skipped: &mut Vec<String>) {
+    let (obs, k) = match fit(run) {
+        Ok(x) => x,
+        Err(e) => {
+            skipped
+                .push(format!("{stem}-micro-vs-macro, {stem}-lyapunov: fitting {} failed: {e:#}", run.name));
+            return;
+        }
+    };
+    // Without K(t) the figures still show the fitted K (its grey curve is left out).
+    let measured = measured_k(&obs).ok();
+    let mut each = |id: String, drawn: Result<(String, String)>| match drawn {
+        Ok((caption, svg)) => figures.push(FigureOut { id, caption, svg, run: Some(run.name.clone()) }),
+        Err(e) => skipped.push(format!("{id}: {e:#}")),
+    };
+    let mm = micro_macro(run, &obs, &k, measured.as_ref()).map(|m| {
+        let caption = format!(
+            "{}: micro mean (± sd) of each task's fraction against dx/dt = K x (Eq. 2) with K fitted to the \
+             run (Euler steps, whole run): k_hs = {}, k_sh = {} per step, equilibrium x_s = {} (dotted), \
+             RMS difference {}; dashed: Appendix A; grey: dx/dt = K(t) x with the run's own Eq. (5) rates \
+             over ±25 steps",
+            run.name,
+            sig4(k.k[(1, 0)]),
+            sig4(k.k[(0, 1)]),
+            sig4(m.x_bar[1]),
+            sig4(m.rms)
+        );
+        (caption, m.svg)
+    });
+    each(format!("{stem}-micro-vs-macro"), mm);
+    let ly = lyapunov_of(run, &k, measured.as_ref()).map(|l| {
+        let caption = format!(
+            "{}: V(t) of Eq. (8), log axis. Macro, fitted K (black), towards its own equilibrium x_s = {}: \
+             largest rise {} of V(0) = {}. Macro with the run's K(t) (grey). Micro: V of each repeat's \
+             fractions (mean ± sd) towards the fitted equilibrium (blue) and towards Appendix A, x_s = {} (red)",
+            run.name,
+            sig4(l.x_bar[1]),
+            sig4(l.macro_rise),
+            sig4(l.macro_v0),
+            sig4(l.appendix_x_s)
+        );
+        (caption, l.svg)
+    });
+    each(format!("{stem}-lyapunov"), ly);
+}
+/// Appendix A's storing fraction x_s = r_s / (r_s + r_h): Eq. (24) for N = 1.
+fn appendix_x_s(run: &RunData) -> Result<f64> {
+    let a = &run.scenario.arena;
+    Ok(macro_model::appendix_a::eq24_n_storing(a.cache_outer_radius, a.harvest_outer_radius, 1.0)?)
+}
+
 /// Per-repeat task fractions [x_h, x_s] at every step.
 fn fractions(run: &RunData) -> Vec<Vec<[f64; 2]>> {
     run.repeats()
@@ -121,20 +179,37 @@ fn micro_v(per_repeat: &[Vec<[f64; 2]>], target: &Target) -> MeanSd {
     MeanSd::across(&vs.iter().map(Vec::as_slice).collect::<Vec<_>>())
 }
 
+/// V(t) of one run ([`lyapunov_of`]) and the numbers its captions and
+/// the claims read.
+struct Lyapunov {
+    /// The figure.
+    svg: String,
+    /// The fitted K's equilibrium x̄.
+    x_bar: Vec<f64>,
+    /// Largest rise of V along the macro solution, relative to V(0) (or
+    /// absolute when V(0) = 0).
+    macro_rise: f64,
+    /// V(0) of the macro solution.
+    macro_v0: f64,
+    /// The same along dx/dt = K(t) x, when K(t) was computed.
+    kt_rise: Option<f64>,
+    /// The micro monitor on the mean fractions: largest rise of the
+    /// smoothed V, and its noise tolerance.
+    micro_max_increase: f64,
+    micro_tolerance: f64,
+    /// Appendix A's x_s = r_s / (r_s + r_h).
+    appendix_x_s: f64,
+}
+
 /// The macro monitor on the fitted K (Eq. 13 for M = 2), the micro monitor
-/// on the baseline's mean fractions, and V(t) of both on a log axis.
-fn lyapunov_part(
-    base: &RunData,
-    fit: &ConstantFit,
-    measured: Option<&Trajectory>,
-    findings: &mut MacroFindings,
-) -> Result<FigureOut> {
+/// on the run's mean fractions, and V(t) of both on a log axis.
+fn lyapunov_of(run: &RunData, fit: &ConstantFit, measured: Option<&Trajectory>) -> Result<Lyapunov> {
     let k =
         RateMatrix::from_k_rows(&[vec![fit.k[(0, 0)], fit.k[(0, 1)]], vec![fit.k[(1, 0)], fit.k[(1, 1)]]])?;
     let x_bar = macro_model::spectrum::equilibrium(&k)?.x_bar;
     let target = Target::new(x_bar.clone())?;
-    let per_repeat = fractions(base);
-    let t = base.t();
+    let per_repeat = fractions(run);
+    let t = run.t();
     let n = t.len();
     let mean: Vec<Vec<f64>> = (0..n)
         .map(|s| {
@@ -147,15 +222,12 @@ fn lyapunov_part(
     let solution = exact(&k, &mean[0], &t)?;
     let series = monitor_macro(&k, &solution.trajectory, &target, MonitorOptions::new(0.0, 1e-6)?)?;
     let r = &series.report;
-    findings.m2_fitted_v_rise =
-        Some(if r.initial > 0.0 { r.max_increase / r.initial } else { r.max_increase });
+    let macro_rise = if r.initial > 0.0 { r.max_increase / r.initial } else { r.max_increase };
     let micro = monitor_micro(
         &Trajectory::new(t.clone(), mean)?,
         &target,
         MicroOptions { window: 50, tolerance: None, epsilon: 1e-3 },
     )?;
-    let tol = micro.report.tolerance;
-    findings.micro_v_rise = Some(if tol > 0.0 { micro.report.max_increase / tol } else { f64::INFINITY });
     let (kt_t, kt_v) = match measured {
         Some(m) => (m.t.clone(), v_along(m, &target)?),
         None => (Vec::new(), Vec::new()),
@@ -166,11 +238,8 @@ fn lyapunov_part(
         Some(v - *low)
     });
     let kt_rise = kt_rise.fold(0.0, f64::max);
-    if measured.is_some() {
-        findings.kt_v_rise = Some(if kt_initial > 0.0 { kt_rise / kt_initial } else { kt_rise });
-    }
-    let a = &base.scenario.arena;
-    let x_s = a.cache_outer_radius / (a.cache_outer_radius + a.harvest_outer_radius);
+    let kt_rise = measured.map(|_| if kt_initial > 0.0 { kt_rise / kt_initial } else { kt_rise });
+    let x_s = appendix_x_s(run)?;
     let appendix = Target::new(vec![1.0 - x_s, x_s])?;
     let traces = [
         VTrace {
@@ -198,6 +267,33 @@ fn lyapunov_part(
             colour: Some(Rgb::HARVESTING),
         },
     ];
+    Ok(Lyapunov {
+        svg: lyapunov(&run.name, &traces)?,
+        x_bar,
+        macro_rise,
+        macro_v0: r.initial,
+        kt_rise,
+        micro_max_increase: micro.report.max_increase,
+        micro_tolerance: micro.report.tolerance,
+        appendix_x_s: x_s,
+    })
+}
+
+/// [`lyapunov_of`] the baseline, with the findings the claims read: Sec.
+/// III's V along the fitted K, along K(t) and of the micro mean.
+fn lyapunov_part(
+    base: &RunData,
+    fit: &ConstantFit,
+    measured: Option<&Trajectory>,
+    findings: &mut MacroFindings,
+) -> Result<FigureOut> {
+    let l = lyapunov_of(base, fit, measured)?;
+    findings.m2_fitted_v_rise = Some(l.macro_rise);
+    let tol = l.micro_tolerance;
+    findings.micro_v_rise = Some(if tol > 0.0 { l.micro_max_increase / tol } else { f64::INFINITY });
+    if l.kt_rise.is_some() {
+        findings.kt_v_rise = l.kt_rise;
+    }
     Ok(FigureOut {
         id: "lyapunov".into(),
         caption: format!(
@@ -206,14 +302,15 @@ fn lyapunov_part(
              Micro (blue, red): V of each repeat's fractions, mean ± sd; the smoothed V of the mean fractions \
              rose by {} at most against a noise tolerance of {}. x̄ fitted: x_s = {}; Appendix A: x_s = {}",
             sig4(findings.m2_fitted_v_rise.unwrap_or(f64::NAN)),
-            sig4(r.initial),
+            sig4(l.macro_v0),
             sig4(findings.kt_v_rise.unwrap_or(f64::NAN)),
-            sig4(micro.report.max_increase),
+            sig4(l.micro_max_increase),
             sig4(tol),
-            sig4(x_bar[1]),
-            sig4(x_s)
+            sig4(l.x_bar[1]),
+            sig4(l.appendix_x_s)
         ),
-        svg: lyapunov("baseline", &traces)?,
+        svg: l.svg,
+        run: None,
     })
 }
 
@@ -272,17 +369,28 @@ pub fn surveys(findings: &mut MacroFindings) -> Result<()> {
     Ok(())
 }
 
-fn micro_macro_figure(
-    base: &RunData,
+/// The micro-vs-macro figure of one run and the numbers its captions read.
+struct MicroVsMacro {
+    /// The figure.
+    svg: String,
+    /// The fitted K's equilibrium.
+    x_bar: Vec<f64>,
+    /// RMS difference of the macro trajectory from the micro mean.
+    rms: f64,
+}
+
+/// The run's mean fractions (± sd) against dx/dt = K x with the fitted
+/// K, Appendix A dashed, the fitted equilibrium dotted and K(t) grey.
+fn micro_macro(
+    run: &RunData,
     obs: &Observations,
     k: &ConstantFit,
     measured: Option<&Trajectory>,
-) -> Result<FigureOut> {
+) -> Result<MicroVsMacro> {
     let (traj, rms) = macro_agreement(obs, k, TimeModel::Euler);
     let eq = calibration::equilibrium(&k.k)?;
-    let tr = base.trace("baseline")?;
-    let a = &base.scenario.arena;
-    let x_s = a.cache_outer_radius / (a.cache_outer_radius + a.harvest_outer_radius);
+    let tr = run.trace(&run.name)?;
+    let x_s = appendix_x_s(run)?;
     let appendix = [1.0 - x_s, x_s];
     let micro = [&tr.fraction_harvesting, &tr.fraction_storing];
     let tasks = (0..2)
@@ -295,7 +403,17 @@ fn micro_macro_figure(
             fitted_equilibrium: Some(eq[i]),
         })
         .collect();
-    let data = MicroMacro { scenario: "baseline".into(), t: tr.t.clone(), macro_t: tr.t.clone(), tasks };
+    let data = MicroMacro { scenario: run.name.clone(), t: tr.t.clone(), macro_t: tr.t.clone(), tasks };
+    Ok(MicroVsMacro { svg: micro_vs_macro(&data)?, x_bar: eq.iter().copied().collect(), rms })
+}
+
+fn micro_macro_figure(
+    base: &RunData,
+    obs: &Observations,
+    k: &ConstantFit,
+    measured: Option<&Trajectory>,
+) -> Result<FigureOut> {
+    let m = micro_macro(base, obs, k, measured)?;
     Ok(FigureOut {
         id: "micro-vs-macro".into(),
         caption: format!(
@@ -304,10 +422,11 @@ fn micro_macro_figure(
              RMS difference {}. Grey: dx/dt = K(t) x with the run's own Eq. (5) rates over ±25 steps",
             sig4(k.k[(1, 0)]),
             sig4(k.k[(0, 1)]),
-            sig4(eq[1]),
-            sig4(rms)
+            sig4(m.x_bar[1]),
+            sig4(m.rms)
         ),
-        svg: micro_vs_macro(&data)?,
+        svg: m.svg,
+        run: None,
     })
 }
 
@@ -394,6 +513,7 @@ fn sweep_part(runs: &Runs, out: &mut MacroOut) {
     }
     match rates_sweep(&ok) {
         Ok(svg) => out.figures.push(FigureOut {
+            run: None,
             id: "rates-sweep".into(),
             caption: "forager: constant k_hs and k_sh fitted to each preset (whole run, Euler steps) \
                       against the harvest radius (baseline, arena-15) and the storing speed \

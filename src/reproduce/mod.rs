@@ -17,11 +17,13 @@
 //! missing run is staged on its own, complete ones are read back through
 //! [`crate::records::run::RunFolder`], and the report files are renamed in
 //! one by one, so it ends with the same files as a fresh run. [`report`]
-//! draws the same report from existing simulate folders.
+//! draws the same report from existing simulate folders, preset or not,
+//! and the figures of each run besides ([`Figures::PaperAndEachRun`],
+//! `DIR/run-<name>-*.svg`).
 //!
 //! The steps: [`run_one`] per preset (a [`RunData`] in memory), then
-//! [`build_report`] ([`crate::figures`], [`macro_part`], [`crate::claims`])
-//! and [`write_report`].
+//! [`build_report`] ([`crate::figures`], [`macro_part`], [`run_figures`],
+//! [`crate::claims`]) and [`write_report`].
 
 pub mod macro_part;
 
@@ -139,16 +141,50 @@ fn fresh_run(params: &CheckedScenario, tables: RunTables) -> Result<RunData> {
     RunData::new(s.name.clone(), s.clone(), s.to_toml_string(), tables)
 }
 
+/// Which figures a report draws.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Figures {
+    /// The paper's layouts whose presets are present and the macro part's
+    /// figures (`forager reproduce`).
+    #[default]
+    Paper,
+    /// Those, then the figures of each run, preset or not ([`run_figures`];
+    /// `forager report`).
+    PaperAndEachRun,
+}
+
 /// Figures, macro part and claims from the runs at hand.
-pub fn build_report(runs: &Runs, progress: &dyn Progress) -> Result<Report> {
+pub fn build_report(runs: &Runs, which: Figures, progress: &dyn Progress) -> Result<Report> {
+    use rayon::prelude::*;
     progress.stage("figures");
     let mut drawn = figures::paper_figures(runs)?;
     progress.stage("macro model and fits");
     let macro_out = macro_part::run(runs)?;
     drawn.figures.extend(macro_out.figures);
     drawn.skipped.extend(macro_out.skipped);
+    if which == Figures::PaperAndEachRun {
+        progress.stage("figures of each run");
+        let stems = figures::run_stems(runs);
+        let each: Vec<Drawn> =
+            runs.par_iter().map(|(name, run)| run_figures(run, &stems[name])).collect::<Result<_>>()?;
+        for d in each {
+            drawn.figures.extend(d.figures);
+            drawn.skipped.extend(d.skipped);
+        }
+    }
     let claims = claims::table(runs, &macro_out.findings);
     Ok(Report { drawn, findings: macro_out.findings, claims })
+}
+
+/// The figures of one run, whatever its scenario, in page order: its
+/// tasks and activity over time ([`figures::run_counts`]), the macro model
+/// fitted to it and V(t) ([`macro_part::run_figures`]), the arena at the
+/// start and the end ([`figures::run_arena`]). Their files are `stem-*.svg`.
+pub fn run_figures(run: &RunData, stem: &str) -> Result<Drawn> {
+    let mut d = Drawn { figures: figures::run_counts(run, stem)?, skipped: Vec::new() };
+    macro_part::run_figures(run, stem, &mut d.figures, &mut d.skipped);
+    d.figures.push(figures::run_arena(run, stem)?);
+    Ok(d)
 }
 
 /// Writes the figures, `claims.json`, `claims.md` and `index.html` into
@@ -196,23 +232,34 @@ fn run_warning(name: &str, note: &str) -> String {
 }
 
 fn page_figure(f: &FigureOut) -> PageFigure {
-    let group = if PAPER_FIGURES.iter().any(|p| p.0 == f.id) {
-        "The paper's figures"
-    } else {
-        "forager's macro model and fits"
+    let group = match &f.run {
+        Some(run) => format!("Run {run}"),
+        None if PAPER_FIGURES.iter().any(|p| p.0 == f.id) => "The paper's figures".into(),
+        None => "forager's macro model and fits".into(),
     };
-    let group = group.to_string();
     PageFigure { id: f.id.clone(), caption: f.caption.clone(), embed: Embed::File(f.file()), group }
 }
 
 /// The page's opening paragraphs: what was run (no wall time: the page is
-/// the same bytes for the same inputs).
-pub fn intro(runs: &Runs, quick: bool, skipped: &[String]) -> Vec<String> {
-    let mut p = vec!["Every figure of the paper regenerated from forager's agent-based simulation, the \
-         macroscopic model dx/dt = K x with rates fitted to the micro runs, and a table of the \
-         paper's claims with forager's measured values. Tests and tolerances are fixed in code \
-         before the data is read (src/claims/specs.rs); a claim that does not hold is a result."
-        .to_string()];
+/// the same bytes for the same inputs) and, for `which`, what is drawn.
+pub fn intro(runs: &Runs, which: Figures, quick: bool, skipped: &[String]) -> Vec<String> {
+    let what = match which {
+        Figures::Paper => {
+            "Every figure of the paper regenerated from forager's agent-based simulation, the \
+             macroscopic model dx/dt = K x with rates fitted to the micro runs, and a table of the \
+             paper's claims with forager's measured values."
+        }
+        Figures::PaperAndEachRun => {
+            "forager report of the runs below: for each run its tasks, cache, task \
+             changes and deliveries over time, the macroscopic model dx/dt = K x with rates fitted to \
+             it, V(t) and the arena; the paper's figures whose presets are present; and a table of the \
+             paper's claims with forager's measured values, each naming the run it was measured on."
+        }
+    };
+    let mut p = vec![format!(
+        "{what} Tests and tolerances are fixed in code before the data is read \
+         (src/claims/specs.rs); a claim that does not hold is a result."
+    )];
     let runs_text: Vec<String> = runs
         .values()
         .map(|r| {
@@ -312,9 +359,9 @@ impl Job<'_> {
 
     /// The report of `runs`, written into `dir`.
     fn report(&self, runs: &Runs, dir: &Path) -> Result<Report> {
-        let report = self.pool.install(|| build_report(runs, self.progress))?;
+        let report = self.pool.install(|| build_report(runs, Figures::Paper, self.progress))?;
         self.progress.step();
-        write_report(dir, &report, runs, intro(runs, self.quick, &report.drawn.skipped))?;
+        write_report(dir, &report, runs, intro(runs, Figures::Paper, self.quick, &report.drawn.skipped))?;
         Ok(report)
     }
 
@@ -426,14 +473,18 @@ pub fn read_runs(dirs: &[PathBuf]) -> Result<Runs> {
 }
 
 /// `forager report`: the figures, claims and page of [`run`] drawn from the
-/// simulate folders `from` into `out` (replaced whole on success). A figure
-/// whose runs are missing is skipped (listed in the report's
-/// `drawn.skipped`), a claim whose runs are missing is "not measured".
+/// simulate folders `from` into `out` (replaced whole on success), and the
+/// figures of every run ([`run_figures`]), whatever its scenario. A paper
+/// figure whose runs are missing is skipped (listed in the report's
+/// `drawn.skipped`), a claim whose runs are missing is "not measured", a
+/// claim measured on a run that is not the preset of its name is flagged
+/// (`scenario_matches_preset: false`), and so is the run on the page.
 pub fn report(from: &[PathBuf], out: &Path) -> Result<Outcome> {
     let runs = read_runs(from)?;
     let staged = Staged::new(out)?;
-    let report = build_report(&runs, &())?;
-    write_report(staged.path(), &report, &runs, intro(&runs, false, &report.drawn.skipped))?;
+    let report = build_report(&runs, Figures::PaperAndEachRun, &())?;
+    let intro = intro(&runs, Figures::PaperAndEachRun, false, &report.drawn.skipped);
+    write_report(staged.path(), &report, &runs, intro)?;
     let out = staged.commit()?;
     Ok(Outcome { out, runs: runs.len(), reused: 0, report })
 }

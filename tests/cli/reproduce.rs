@@ -6,6 +6,8 @@ use std::collections::BTreeMap;
 use std::path::Path;
 
 const PAPER_FIGURES: [&str; 9] = ["fig2", "fig3", "fig4", "fig5", "fig6", "fig7", "fig8", "fig9", "fig10"];
+/// What `forager report` draws for every run folder: `run-<name>-<kind>.svg`.
+const RUN_FIGURES: [&str; 5] = ["tasks", "activity", "micro-vs-macro", "lyapunov", "arena"];
 
 fn quick(out: &str, jobs: &str) {
     let o = run(&["reproduce", "--quick", "--jobs", jobs, "--out", out]);
@@ -167,10 +169,28 @@ fn report_from_the_run_folders_draws_the_same_figures() {
     let o = run(&args.iter().map(String::as_str).collect::<Vec<_>>());
     assert!(o.status.success(), "{}", stderr(&o));
     let (a, b) = (Path::new(&out), Path::new(&rep));
-    assert_eq!(svgs(a), svgs(b));
+    // report draws reproduce's figures, byte for byte, and the figures of
+    // each run folder besides (run-<name>-*.svg; reproduce draws none).
+    let (paper, each_run): (Vec<String>, Vec<String>) =
+        svgs(b).into_iter().partition(|f| !f.starts_with("run-"));
+    assert_eq!(svgs(a), paper);
     for f in svgs(a) {
         assert!(std::fs::read(a.join(&f)).unwrap() == std::fs::read(b.join(&f)).unwrap(), "{f} differs");
     }
+    for p in PRESETS {
+        for kind in RUN_FIGURES {
+            assert!(
+                each_run.contains(&format!("run-{p}-{kind}.svg")),
+                "run-{p}-{kind}.svg missing: {each_run:?}"
+            );
+        }
+    }
+    assert_eq!(each_run.len(), PRESETS.len() * RUN_FIGURES.len());
+    // The baseline's own V(t) and micro-vs-macro are the macro part's figures of it.
+    assert_eq!(
+        std::fs::read(b.join("run-baseline-lyapunov.svg")).unwrap(),
+        std::fs::read(b.join("lyapunov.svg")).unwrap()
+    );
     assert_eq!(std::fs::read(a.join("claims.json")).unwrap(), std::fs::read(b.join("claims.json")).unwrap());
     assert!(b.join("index.html").is_file());
 }
@@ -201,6 +221,115 @@ fn report_skips_figures_whose_runs_are_missing() {
     assert_ne!(row("fig7b-arena-15-under-10")["verdict"], "not_measured");
     // The same scenario twice is refused.
     assert_bad_input(&run(&["report", "--from", &base, "--from", &base, "--out", &rep]), "baseline");
+}
+
+/// The claims rows of `claims.json` in `dir`.
+fn claim_rows(dir: &Path) -> Vec<serde_json::Value> {
+    let claims: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("claims.json")).unwrap()).unwrap();
+    claims["claims"].as_array().unwrap().clone()
+}
+
+/// Asserts that `page` shows `run-<stem>-*.svg` for every kind, and that each is an SVG.
+fn assert_run_figures(dir: &Path, stem: &str) {
+    let html = std::fs::read_to_string(dir.join("index.html")).unwrap();
+    for kind in RUN_FIGURES {
+        let f = format!("run-{stem}-{kind}.svg");
+        let svg = std::fs::read_to_string(dir.join(&f)).unwrap_or_else(|e| panic!("{f}: {e}"));
+        assert!(svg.contains("<svg") && svg.trim_end().ends_with("</svg>"), "{f}");
+        assert!(html.contains(&format!("<img src=\"{f}\" alt=\"")), "index.html does not show {f}");
+    }
+}
+
+/// The issue's case: a baseline with another drop rule was judged as the
+/// paper's baseline without a word, and drew 3 figures.
+#[test]
+fn report_of_a_run_that_is_not_its_preset_draws_its_figures_and_flags_its_claims() {
+    let tmp = TempDir::new("report-not-preset");
+    let (sim, rep) = (tmp.join("on-entry"), tmp.join("report"));
+    let o = run(&[
+        "simulate",
+        "--preset",
+        "baseline",
+        "--set",
+        "swarm.drop_rule=on-entry",
+        "--steps",
+        "300",
+        "--repeats",
+        "2",
+        "--out",
+        &sim,
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let o = run(&["report", "--from", &sim, "--out", &rep]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let dir = Path::new(&rep);
+    assert_run_figures(dir, "baseline");
+    // The paper's layouts of the baseline are still drawn.
+    for f in ["fig2.svg", "micro-vs-macro.svg", "lyapunov.svg"] {
+        assert!(dir.join(f).is_file(), "{f} missing");
+    }
+    let rows = claim_rows(dir);
+    let mut flagged = 0;
+    for r in &rows {
+        let names: Vec<&str> =
+            r["scenarios"].as_array().unwrap().iter().map(|n| n.as_str().unwrap()).collect();
+        if names == ["baseline"] && r["verdict"] != "not_measured" {
+            assert_eq!(r["scenario_matches_preset"], false, "{r}");
+            flagged += 1;
+        }
+        if names.is_empty() {
+            assert!(r["scenario_matches_preset"].is_null(), "{r}");
+        }
+    }
+    // The baseline's steady, time-course and macro rows (eq5, Sec. III).
+    assert!(flagged >= 10, "{flagged} rows flagged");
+    let row = |id: &str| rows.iter().find(|r| r["id"] == id).unwrap();
+    assert_eq!(row("eq5-rates-decrease")["scenarios"], serde_json::json!(["baseline"]));
+    assert_eq!(row("eq10-m3-v-can-rise")["scenarios"], serde_json::json!([]));
+    let html = std::fs::read_to_string(dir.join("index.html")).unwrap();
+    assert!(html.contains("<div class=\"warning\">"), "no warning on the page");
+    assert!(html.contains("differs from the preset baseline in swarm.drop_rule"), "the field is not named");
+    assert!(html.contains("<td class=\"flagged\">baseline (not the preset)</td>"));
+    // The page is for people, claims.json keeps every digit.
+    assert!(!html.contains("8.333333333333334"), "unrounded number on the page");
+    assert!(std::fs::read_to_string(dir.join("claims.json")).unwrap().contains("8.333333333333334"));
+    // Counts first, then the figures, then the table.
+    let at = |s: &str| html.find(s).unwrap_or_else(|| panic!("{s} missing"));
+    assert!(at("class=\"tally\"") < at("<figure") && at("<figure") < at("<h2 id=\"claims\">"));
+}
+
+/// A scenario of one's own (no preset has its name) gets every figure of a
+/// run, and no claim reads it.
+#[test]
+fn report_of_a_custom_scenario_draws_the_figures_of_the_run() {
+    let tmp = TempDir::new("report-custom");
+    let toml = tmp.join("mine.toml");
+    std::fs::write(
+        &toml,
+        "name = \"my own run\"\n[swarm]\nrobots = 30\nobjects = 40\n[run]\nsteps = 250\nrepeats = 2\n",
+    )
+    .unwrap();
+    let (sim, rep) = (tmp.join("sim"), tmp.join("report"));
+    let o = run(&["simulate", "--scenario", &toml, "--out", &sim]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let o = run(&["report", "--from", &sim, "--out", &rep]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let dir = Path::new(&rep);
+    assert_run_figures(dir, "my-own-run");
+    let drawn = svgs(dir);
+    assert_eq!(drawn.len(), RUN_FIGURES.len(), "{drawn:?}");
+    assert!(stderr(&o).contains("5 figures"), "{}", stderr(&o));
+    let html = std::fs::read_to_string(dir.join("index.html")).unwrap();
+    assert!(html.contains("no preset is named my own run"), "no warning for the custom run");
+    assert!(html.contains("<h3 id=\"group-1\">Run my own run</h3>"));
+    for r in claim_rows(dir) {
+        let names = r["scenarios"].as_array().unwrap();
+        assert!(!names.iter().any(|n| n == "my own run"), "{r}");
+        if !names.is_empty() {
+            assert_eq!(r["verdict"], "not_measured", "{r}");
+        }
+    }
 }
 
 #[test]
