@@ -8,6 +8,7 @@
 
 use crate::error::Result;
 use crate::markup::md_cell;
+use crate::number::{humanize_numbers, sig4};
 use serde::{Deserialize, Serialize};
 use std::fmt;
 
@@ -163,9 +164,9 @@ impl Test {
     pub fn tolerance(&self) -> String {
         match *self {
             Test::Relative { expected, tol } => {
-                format!("{}% relative (± {})", sig(100.0 * tol), sig(tol * expected.abs()))
+                format!("{}% relative (± {})", sig4(100.0 * tol), sig4(tol * expected.abs()))
             }
-            Test::Absolute { tol, .. } => format!("{tol} absolute"),
+            Test::Absolute { tol, .. } => format!("{} absolute", sig4(tol)),
             Test::AtMost { .. } | Test::AtLeast { .. } | Test::Between { .. } => "bound as stated".into(),
         }
     }
@@ -201,6 +202,17 @@ pub struct Claim {
     /// on it too (e.g. "baseline steady n_s").
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub depends_on: Option<String>,
+    /// The runs (scenario names) the value was measured on, e.g.
+    /// `["baseline", "no-threshold"]`; empty for a claim about the macro
+    /// model alone (the Section III surveys of random rate matrices).
+    #[serde(default)]
+    pub scenarios: Vec<String>,
+    /// Whether every run of `scenarios` has the scenario of the preset of
+    /// its name (`false`: at least one differs, e.g. a baseline run with
+    /// another drop rule, so the value is not the paper's experiment);
+    /// `None` when no run was measured.
+    #[serde(default)]
+    pub scenario_matches_preset: Option<bool>,
     /// Caveats (reading chosen, scenario used).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub note: Option<String>,
@@ -232,6 +244,8 @@ impl Claim {
             verdict: test.judge(measured),
             evidence: None,
             depends_on: None,
+            scenarios: Vec::new(),
+            scenario_matches_preset: None,
             note: None,
         }
     }
@@ -248,6 +262,34 @@ impl Claim {
         self
     }
 
+    /// Names the runs the value was measured on and whether they are the
+    /// presets of their names (see [`Claim::scenarios`]).
+    pub fn measured_on(mut self, scenarios: Vec<String>, matches_preset: Option<bool>) -> Claim {
+        self.scenarios = scenarios;
+        self.scenario_matches_preset = matches_preset;
+        self
+    }
+
+    /// Measured on a run that is not the preset of its name.
+    pub fn flagged(&self) -> bool {
+        self.scenario_matches_preset == Some(false)
+    }
+
+    /// "baseline, no-threshold", with "(not the preset)" when
+    /// [`Claim::flagged`]; "no run" for a claim on the macro model alone,
+    /// "-" for one not measured that names no run.
+    pub fn measured_on_text(&self) -> String {
+        if self.scenarios.is_empty() {
+            return if self.verdict == Verdict::NotMeasured { "-" } else { "no run" }.into();
+        }
+        let names = self.scenarios.join(", ");
+        if self.flagged() {
+            format!("{names} (not the preset)")
+        } else {
+            names
+        }
+    }
+
     /// Adds a note.
     pub fn note(mut self, note: impl Into<String>) -> Claim {
         self.note = Some(note.into());
@@ -258,23 +300,9 @@ impl Claim {
     pub fn measured_text(&self) -> String {
         match (self.measured, self.spread) {
             (None, _) => "-".into(),
-            (Some(m), None) => sig(m),
-            (Some(m), Some(s)) => format!("{} ± {}", sig(m), sig(s)),
+            (Some(m), None) => sig4(m),
+            (Some(m), Some(s)) => format!("{} ± {}", sig4(m), sig4(s)),
         }
-    }
-}
-
-/// `v` with 4 significant digits, trailing zeros trimmed.
-fn sig(v: f64) -> String {
-    if v == 0.0 || !v.is_finite() {
-        return format!("{v}");
-    }
-    let digits = (3 - v.abs().log10().floor() as i32).clamp(0, 12) as usize;
-    let s = format!("{v:.digits$}");
-    if s.contains('.') {
-        s.trim_end_matches('0').trim_end_matches('.').to_string()
-    } else {
-        s
     }
 }
 
@@ -286,8 +314,23 @@ pub struct ClaimsTable {
 }
 
 /// Column headers of `claims.md` and of the HTML table.
-pub const COLUMNS: [&str; 9] =
-    ["id", "claim", "source", "paper", "forager (measured)", "unit", "test", "tolerance", "verdict"];
+pub const COLUMNS: [&str; 10] = [
+    "id",
+    "claim",
+    "source",
+    "measured on",
+    "paper",
+    "forager (measured)",
+    "unit",
+    "test",
+    "tolerance",
+    "verdict",
+];
+
+/// The index of the "measured on" column in [`COLUMNS`].
+pub const MEASURED_ON_COLUMN: usize = 3;
+/// The index of the "verdict" column in [`COLUMNS`].
+pub const VERDICT_COLUMN: usize = 9;
 
 impl ClaimsTable {
     /// Number of claims with each verdict: (holds, does not hold, not measured).
@@ -296,9 +339,10 @@ impl ClaimsTable {
         (n(Verdict::Holds), n(Verdict::DoesNotHold), n(Verdict::NotMeasured))
     }
 
-    /// The cells of each row, in [`COLUMNS`] order (notes and what the
-    /// verdict depends on appended to the claim).
-    pub fn rows(&self) -> Vec<[String; 9]> {
+    /// The cells of each row, in [`COLUMNS`] order, for people: notes and
+    /// what the verdict depends on appended to the claim, numbers with four
+    /// significant digits ([`crate::number`]; `claims.json` keeps every digit).
+    pub fn rows(&self) -> Vec<[String; 10]> {
         self.claims
             .iter()
             .map(|c| {
@@ -317,11 +361,12 @@ impl ClaimsTable {
                     c.id.clone(),
                     claim,
                     c.source.clone(),
+                    c.measured_on_text(),
                     c.paper_value.clone(),
                     c.measured_text(),
                     c.unit.clone(),
-                    c.test.clone(),
-                    c.tolerance.clone(),
+                    humanize_numbers(&c.test),
+                    humanize_numbers(&c.tolerance),
                     c.verdict.to_string(),
                 ]
             })
@@ -336,9 +381,9 @@ impl ClaimsTable {
         let mut out = String::from("# Claims: the paper against forager\n\n");
         out.push_str(&format!("{h} hold, {d} do not hold, {n} not measured.\n\n"));
         let rows = self.rows();
-        let mut groups: Vec<(Option<Evidence>, Vec<&[String; 9]>)> = Vec::new();
+        let mut groups: Vec<(Option<Evidence>, Vec<&[String; 10]>)> = Vec::new();
         for kind in Evidence::ALL.map(Some).into_iter().chain([None]) {
-            let of_kind: Vec<&[String; 9]> =
+            let of_kind: Vec<&[String; 10]> =
                 self.claims.iter().zip(&rows).filter(|(c, _)| c.evidence == kind).map(|(_, r)| r).collect();
             if !of_kind.is_empty() {
                 groups.push((kind, of_kind));
@@ -431,14 +476,5 @@ mod tests {
         // Without evidence: one table, no headings, as before.
         let plain = ClaimsTable { claims: vec![row("x")] };
         assert!(!plain.to_markdown().contains("## ") && !plain.to_json().unwrap().contains("evidence"));
-    }
-
-    #[test]
-    fn significant_digits() {
-        assert_eq!(sig(18.75), "18.75");
-        assert_eq!(sig(18.7512), "18.75");
-        assert_eq!(sig(0.0123456), "0.01235");
-        assert_eq!(sig(1234.6), "1235");
-        assert_eq!(sig(2.0), "2");
     }
 }

@@ -3,7 +3,7 @@
 mod common;
 use common::*;
 
-use reports::claims::{Claim, ClaimsTable, Test, Verdict};
+use reports::claims::{Claim, ClaimsTable, Test, Verdict, COLUMNS};
 use reports::page::{strip_prologue, Embed, PageFigure, ReportPage, ScenarioText};
 use reports::paper_figs::fig7;
 use reports::synthetic::scenario;
@@ -54,14 +54,16 @@ fn claims_verdicts_and_markdown() {
     assert_eq!(v, vec![Verdict::Holds, Verdict::DoesNotHold, Verdict::NotMeasured]);
     assert_eq!(t.counts(), (1, 1, 1));
     assert_eq!(t.claims[0].test, "|m - 18.75| <= 0.15 * |18.75|");
-    assert_eq!(t.claims[0].tolerance, "15% relative (± 2.812)");
+    // 0.15 x 18.75 = 2.8125 exactly: the tie goes away from zero (reports::number).
+    assert_eq!(t.claims[0].tolerance, "15% relative (± 2.813)");
     assert_eq!(t.claims[0].measured_text(), "19.4 ± 1.3");
     let md = t.to_markdown();
     let rows: Vec<&str> = md.lines().filter(|l| l.starts_with('|')).collect();
     assert_eq!(rows.len(), 2 + 3, "header, rule, three claims:\n{md}");
     // every row has the same number of unescaped cell separators
     let seps = |l: &str| l.replace("\\|", "").matches('|').count();
-    assert!(rows.iter().all(|r| seps(r) == 10), "{md}");
+    // (one more column since the table names the runs: 10 columns, 11 separators)
+    assert!(rows.iter().all(|r| seps(r) == 11), "{md}");
     assert!(md.contains("1 hold, 1 do not hold, 1 not measured."));
     assert!(rows[2].contains("50 robots \\| 50 objects"));
     assert!(rows[4].ends_with("| not measured |"));
@@ -93,13 +95,21 @@ fn page_is_self_contained_xml_with_figures_table_and_scenarios() {
                 id: "fig7".into(),
                 caption: "Fig. 7".into(),
                 embed: Embed::Inline(format!("<?xml version=\"1.0\"?>\n{svg}")),
+                group: String::new(),
             },
-            PageFigure { id: "fig3".into(), caption: "Fig. 3".into(), embed: Embed::File("fig3.svg".into()) },
+            PageFigure {
+                id: "fig3".into(),
+                caption: "Fig. 3".into(),
+                embed: Embed::File("fig3.svg".into()),
+                group: String::new(),
+            },
         ],
         scenarios: vec![ScenarioText {
             name: "baseline".into(),
             text: "[swarm]\nrobots = 50 # <N>\n".into(),
+            note: None,
         }],
+        warnings: vec![],
     };
     let html = page.to_html().unwrap();
     let doc = parse(&html);
@@ -135,7 +145,12 @@ fn page_refuses_figures_outside_its_folder() {
     for bad in ["/tmp/fig.svg", "https://example.org/f.svg", "../other/f.svg", "C:\\f.svg"] {
         let page = ReportPage {
             title: "t".into(),
-            figures: vec![PageFigure { id: "f".into(), caption: "f".into(), embed: Embed::File(bad.into()) }],
+            figures: vec![PageFigure {
+                id: "f".into(),
+                caption: "f".into(),
+                embed: Embed::File(bad.into()),
+                group: String::new(),
+            }],
             ..ReportPage::default()
         };
         assert!(matches!(page.to_html(), Err(ReportError::Inconsistent { .. })), "{bad} accepted");
@@ -146,4 +161,94 @@ fn page_refuses_figures_outside_its_folder() {
 fn prologue_is_stripped() {
     assert_eq!(strip_prologue("<?xml version=\"1.0\"?>\n<!DOCTYPE svg>\n<svg/>"), "<svg/>");
     assert_eq!(strip_prologue("<svg/>"), "<svg/>");
+}
+
+/// The page opens with the verdict counts, then the warnings and the
+/// figures, then the full claims table, then the scenarios.
+#[test]
+fn page_order_is_counts_figures_claims_scenarios() {
+    let fig = |id: &str, group: &str| PageFigure {
+        id: id.into(),
+        caption: format!("caption of {id}"),
+        embed: Embed::File(format!("{id}.svg")),
+        group: group.into(),
+    };
+    let page = ReportPage {
+        title: "order".into(),
+        intro: vec!["what was run".into()],
+        warnings: vec!["run baseline is not the preset baseline".into()],
+        claims: Some(table()),
+        figures: vec![
+            fig("fig3", "The paper's figures"),
+            fig("run-x-tasks", "Run x"),
+            fig("fig4", "The paper's figures"),
+        ],
+        scenarios: vec![ScenarioText {
+            name: "x".into(),
+            text: "name = \"x\"\n".into(),
+            note: Some("no preset".into()),
+        }],
+    };
+    let html = page.to_html().unwrap();
+    let at = |needle: &str| html.find(needle).unwrap_or_else(|| panic!("{needle} missing:\n{html}"));
+    let order = [
+        at("<h1>"),
+        at("<p class=\"tally\"><span class=\"holds\">1 hold</span><span class=\"does_not_hold\">1 do not hold</span><span class=\"not_measured\">1 not measured</span>(of 3 claims)</p>"),
+        at("<div class=\"warning\">"),
+        at("<p>what was run</p>"),
+        at("<h2 id=\"figures\">"),
+        at("<figure id=\"fig3\">"),
+        at("<figure id=\"fig4\">"),
+        at("<figure id=\"run-x-tasks\">"),
+        at("<h2 id=\"claims\">"),
+        at("<table>"),
+        at("<h2 id=\"scenarios\">"),
+        at("<p>no preset</p>"),
+    ];
+    assert!(order.windows(2).all(|w| w[0] < w[1]), "{order:?}\n{html}");
+    // A group's figures stay together under one heading, in order of first appearance.
+    assert_eq!(html.matches("<h3 id=\"group-").count(), 2);
+    assert!(at("<h3 id=\"group-1\">The paper&#39;s figures</h3>") < at("<h3 id=\"group-2\">Run x</h3>"));
+    assert!(html.contains("<img src=\"run-x-tasks.svg\" alt=\"caption of run-x-tasks\"/>"));
+    let doc = parse(&html);
+    assert_eq!(doc.descendants().filter(|n| n.has_tag_name("img")).count(), 3);
+}
+
+/// The table is for people: four significant digits, the runs named and
+/// flagged when they are not the preset of their name; claims.json keeps
+/// every digit.
+#[test]
+fn claims_table_cells_are_for_people_and_json_keeps_every_digit() {
+    let c = Claim::judged(
+        "eq20",
+        "n_s agrees with Eq. (20)",
+        "Eq. (20)",
+        "8.3",
+        "robots",
+        Test::Relative { expected: 25.0 / 3.0, tol: 0.25 },
+        Some(3.961_123_456),
+        Some(0.300_249_9),
+    )
+    .measured_on(vec!["arena-15".into()], Some(false));
+    let t = ClaimsTable { claims: vec![c] };
+    let row = &t.rows()[0];
+    let cell = |name: &str| &row[COLUMNS.iter().position(|c| *c == name).unwrap()];
+    assert_eq!(cell("test"), "|m - 8.333| <= 0.25 * |8.333|");
+    assert_eq!(cell("forager (measured)"), "3.961 ± 0.3002");
+    assert_eq!(cell("tolerance"), "25% relative (± 2.083)");
+    assert_eq!(cell("measured on"), "arena-15 (not the preset)");
+    let html = reports::page::claims_html(&t);
+    assert!(html.contains("<td class=\"flagged\">arena-15 (not the preset)</td>"), "{html}");
+    assert!(!html.contains("8.333333333333334"), "{html}");
+    let json = t.to_json().unwrap();
+    assert!(json.contains("8.333333333333334"), "{json}");
+    assert!(json.contains("\"measured\": 3.961123456"), "{json}");
+    assert!(json.contains("\"scenarios\": [\n        \"arena-15\"\n      ]"), "{json}");
+    assert!(json.contains("\"scenario_matches_preset\": false"), "{json}");
+    assert_eq!(ClaimsTable::from_json(&json).unwrap(), t);
+    // A claim on the macro model alone names no run.
+    let survey =
+        Claim::judged("s", "survey", "Sec. III", "-", "cases", Test::AtMost { bound: 0.0 }, Some(0.0), None);
+    assert_eq!(survey.measured_on_text(), "no run");
+    assert!(!survey.flagged());
 }
