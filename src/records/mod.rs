@@ -35,3 +35,24 @@ pub fn read_json<T: DeserializeOwned>(path: &Path, what: &str, hint: &str) -> Re
         .map_err(|e| bad_input(format!("{}: cannot read: {e}", path.display())))?;
     serde_json::from_str(&text).map_err(|e| bad_input(format!("{}: not {what} ({e}){hint}", path.display())))
 }
+
+/// The text of a CSV file forager wrote, whole: every line forager writes
+/// ends with a newline, so a file whose last line has none was cut short
+/// (a cut inside the last number would otherwise still parse).
+pub fn read_whole_csv(path: &Path) -> Result<String> {
+    let text = std::fs::read_to_string(path)
+        .map_err(|e| bad_input(format!("{}: cannot read: {e}", path.display())))?;
+    if !text.is_empty() && !text.ends_with('\n') {
+        return Err(bad_input(format!(
+            "{}: truncated (its last line has no newline); rerun the command that wrote it",
+            path.display()
+        )));
+    }
+    Ok(text)
+}
+
+/// A CSV reader over `text` that lets ragged rows through, so the row
+/// checks can say which line is short.
+pub fn csv_over(text: &str) -> csv::Reader<&[u8]> {
+    csv::ReaderBuilder::new().flexible(true).from_reader(text.as_bytes())
+}

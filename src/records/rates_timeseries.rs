@@ -209,8 +209,8 @@ impl RatesTimeseries {
     /// finite number or empty.
     pub fn read(path: &Path) -> Result<Self> {
         let at = path.display();
-        let file = std::fs::File::open(path).map_err(|e| bad_input(format!("{at}: cannot read: {e}")))?;
-        let mut rd = csv::ReaderBuilder::new().has_headers(true).from_reader(file);
+        let text = super::read_whole_csv(path)?;
+        let mut rd = csv::ReaderBuilder::new().has_headers(true).from_reader(text.as_bytes());
         let head: Vec<String> = rd
             .headers()
             .map_err(|e| bad_input(format!("{at}: not CSV: {e}")))?

@@ -181,7 +181,8 @@ impl RunTables {
         let (tasks, mut repeats) = read_runs(&dir.join(RUNS))?;
         let path = dir.join(TRANSITIONS);
         let index: BTreeMap<u32, usize> = repeats.iter().enumerate().map(|(i, r)| (r.repeat, i)).collect();
-        let mut rdr = csv_reader(&path)?;
+        let text = super::read_whole_csv(&path)?;
+        let mut rdr = super::csv_over(&text);
         let header: Vec<String> = rdr
             .headers()
             .map_err(|e| bad_input(format!("{}: {e}", path.display())))?
@@ -251,15 +252,6 @@ impl RunTables {
     }
 }
 
-/// A reader that lets ragged rows through, so the row check can say which
-/// line is short.
-fn csv_reader(path: &Path) -> Result<csv::Reader<std::fs::File>> {
-    csv::ReaderBuilder::new()
-        .flexible(true)
-        .from_path(path)
-        .map_err(|e| bad_input(format!("{}: cannot read: {e}", path.display())))
-}
-
 /// The line of `rec` in its file (the header is line 1).
 fn line_of(rec: &csv::StringRecord, row: usize) -> u64 {
     rec.position().map_or(row as u64 + 2, |p| p.line())
@@ -298,7 +290,8 @@ fn narrow<T: TryFrom<u64>>(path: &Path, line: u64, name: &str, v: u64) -> Result
 
 /// `runs.csv` into task names and per-repeat counts (repeats ascending).
 fn read_runs(path: &Path) -> Result<(Vec<String>, Vec<RepeatRun>)> {
-    let mut rdr = csv_reader(path)?;
+    let text = super::read_whole_csv(path)?;
+    let mut rdr = super::csv_over(&text);
     let header: Vec<String> = rdr
         .headers()
         .map_err(|e| bad_input(format!("{}: {e}", path.display())))?
@@ -466,7 +459,8 @@ impl Timeseries {
     /// for its `n_<task>_mean` columns, finite numbers in every cell, the
     /// steps 0, 1, 2, ... one row each.
     pub fn read(path: &Path) -> Result<Self> {
-        let mut rdr = csv_reader(path)?;
+        let text = super::read_whole_csv(path)?;
+        let mut rdr = super::csv_over(&text);
         let header: Vec<String> = rdr
             .headers()
             .map_err(|e| bad_input(format!("{}: {e}", path.display())))?
@@ -851,6 +845,8 @@ mod tests {
             (format!("{head}0,0,5,0,0,0\n"), "truncated or ragged"),
             ("repeat,step,n_harvesting\n0,0,5\n".to_string(), "header"),
             (head.to_string(), "no rows"),
+            // Cut inside the last number: it still parses, but the line has no newline.
+            (format!("{head}0,0,5,0,0,0,0\n0,1,4,1,0,1,1"), "truncated"),
         ] {
             std::fs::write(tmp.0.join(RUNS), runs).unwrap();
             let e = RunTables::read(&tmp.0).unwrap_err();

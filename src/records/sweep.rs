@@ -140,8 +140,8 @@ impl SweepTable {
     /// Reads `sweep.csv` at `path`: the header `point,dir,<section.key>...,`
     /// then [`TAIL`], a number in every numeric cell (k_hs, k_sh may be empty).
     pub fn read(path: &Path) -> Result<Self> {
-        let mut rd = csv::Reader::from_path(path)
-            .map_err(|e| bad_input(format!("{}: cannot read: {e}", path.display())))?;
+        let text = super::read_whole_csv(path)?;
+        let mut rd = csv::Reader::from_reader(text.as_bytes());
         let header: Vec<String> = rd
             .headers()
             .map_err(|e| bad_input(format!("{}: {e}", path.display())))?

@@ -411,7 +411,7 @@ fn rates_timeseries_bad_input_names_the_flag_and_writes_nothing() {
     let gap = write("gap.csv", &HAND_TIMESERIES.replace("\n2,", "\n3,"));
     let one_task = write("one-task.csv", "step,x_a_micro,k_aa\n0,1,\n1,1,0\n");
     let only_start =
-        write("only-start.csv", HAND_TIMESERIES.lines().take(2).collect::<Vec<_>>().join("\n").as_str());
+        write("only-start.csv", &(HAND_TIMESERIES.lines().take(2).collect::<Vec<_>>().join("\n") + "\n"));
     let cases: Vec<(Vec<&str>, &str)> = vec![
         (vec!["--rates-timeseries", "/nonexistent/r.csv"], "cannot read"),
         (vec!["--rates-timeseries", &no_step], "the first column must be \"step\""),
