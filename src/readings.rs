@@ -42,8 +42,8 @@ pub struct Ambiguity {
 pub const REGISTRY: &[Ambiguity] = &[
     Ambiguity {
         option: "swarm.drop_rule",
-        default: "uniform-path",
-        alternatives: &["on-entry"],
+        default: "on-entry",
+        alternatives: &["uniform-path"],
         sentences: "Sec. II-A \"A robot that arrives at the cache area ... drops its food object\"; \
                     Sec. IV-A \"They drop their object at random locations along the path to the light source\"; \
                     Sec. IV-B \"When robot i with a food object arrives in the transfer area, it drops the object\"",
@@ -321,7 +321,7 @@ mod tests {
         assert_eq!(all.len(), 1 + REGISTRY.iter().map(|a| a.alternatives.len()).sum::<usize>());
         let one = select("drop_rule").unwrap();
         assert_eq!(one.len(), 2);
-        assert_eq!(one[1], Reading::alternative("swarm.drop_rule", "on-entry"));
+        assert_eq!(one[1], Reading::alternative("swarm.drop_rule", "uniform-path"));
         assert_eq!(select("swarm.drop_rule,decision").unwrap().len(), 3);
         for bad in ["", "gravity", "all,x"] {
             assert!(select(bad).unwrap_err().is_bad_input(), "{bad}");
@@ -344,10 +344,11 @@ mod tests {
             assert_eq!(c.by_reading.len(), 2);
             assert_eq!(c.robust, c.by_reading[0].verdict == c.by_reading[1].verdict, "{}", c.id);
         }
-        // The drop rule moves the baseline's storers (MODEL.md: 14.4 vs 18.7).
+        // The drop rule moves the baseline's storers (MODEL.md: 18.7 on entry,
+        // 14.4 uniformly along the path).
         let row = t.claims.iter().find(|c| c.id == "fig3a-storing-about-20").unwrap();
         let (a, b) = (row.by_reading[0].measured.unwrap(), row.by_reading[1].measured.unwrap());
-        assert!(b > a + 1.0, "{a} vs {b}");
+        assert!(a > b + 1.0, "{a} vs {b}");
         let dir = std::env::temp_dir().join(format!("forager-readings-{}", std::process::id()));
         std::fs::create_dir_all(&dir).unwrap();
         let path = dir.join(READINGS_JSON);

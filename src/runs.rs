@@ -318,8 +318,8 @@ mod tests {
         // The event elsewhere is another experiment.
         quick.events[0].step = 200;
         assert_eq!(run(quick).preset_match(), PresetMatch::Differs(vec!["events".into()]));
-        let on_entry = preset("baseline").with_set("swarm.drop_rule=on-entry").unwrap();
-        let m = run(on_entry).preset_match();
+        let uniform_path = preset("baseline").with_set("swarm.drop_rule=uniform-path").unwrap();
+        let m = run(uniform_path).preset_match();
         assert_eq!(m, PresetMatch::Differs(vec!["swarm.drop_rule".into()]));
         assert_eq!(m.warning("baseline").unwrap(), "differs from the preset baseline in swarm.drop_rule");
         let two = preset("arena-15").with_set("swarm.robots=60").unwrap().with_set("policy.eta=2").unwrap();

@@ -138,7 +138,7 @@ impl Default for Swarm {
             camera_range: 3.0,
             ir_range: 0.2,
             noise: 0.1,
-            drop_rule: DropRule::UniformPath,
+            drop_rule: DropRule::OnEntry,
             wander_turn: 0.5,
         }
     }

@@ -12,6 +12,9 @@ fn quiet(edit: impl FnOnce(&mut Scenario)) -> CheckedScenario {
     let mut s = Scenario::default();
     s.swarm.noise = 0.0;
     s.swarm.wander_turn = 0.0;
+    // The hand tests set each harvester's drop radius: the uniform-path rule
+    // (on-entry tests say so).
+    s.swarm.drop_rule = agent_sim::DropRule::UniformPath;
     edit(&mut s);
     s.check().unwrap()
 }
@@ -408,6 +411,8 @@ impl agent_sim::Observer for Trips {
 fn laden_harvesters_drop_in_the_step_they_reach_their_drop_radius_with_noise_on() {
     let mut sc = agent_sim::presets::get("baseline").unwrap().scenario;
     sc.run.steps = 600;
+    // The stall was of the uniform-path rule (on entry the first step inside drops).
+    sc.swarm.drop_rule = agent_sim::DropRule::UniformPath;
     let p = sc.check().unwrap();
     let mut trips = Trips::default();
     for repeat in 0..4 {

@@ -399,7 +399,7 @@ mod tests {
         assert!(f.scenarios.contains(&"no-threshold".to_string()));
         assert_eq!(f.scenario_matches_preset, None);
         // The baseline with another drop rule: every row measured on it is flagged.
-        base.scenario.swarm.drop_rule = agent_sim::DropRule::OnEntry;
+        base.scenario.swarm.drop_rule = agent_sim::DropRule::UniformPath;
         runs.insert("baseline".into(), base);
         let t = table(&runs, &findings);
         assert_eq!(claim(&t, "fig3a-storing-about-20").scenario_matches_preset, Some(false));

@@ -14,10 +14,10 @@ fn reproduce_readings_writes_the_contract_of_readings_json() {
             .unwrap();
     let readings = v["readings"].as_array().unwrap();
     assert_eq!(readings[0]["name"], "default");
-    assert_eq!(readings[1]["name"], "swarm.drop_rule=on-entry");
+    assert_eq!(readings[1]["name"], "swarm.drop_rule=uniform-path");
     assert_eq!(
         (readings[1]["option"].as_str(), readings[1]["value"].as_str()),
-        (Some("swarm.drop_rule"), Some("on-entry"))
+        (Some("swarm.drop_rule"), Some("uniform-path"))
     );
     let claims = v["claims"].as_array().unwrap();
     assert_eq!(claims.len(), forager::claims::ids().len());

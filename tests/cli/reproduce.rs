@@ -250,13 +250,13 @@ fn assert_run_figures(dir: &Path, stem: &str) {
 #[test]
 fn report_of_a_run_that_is_not_its_preset_draws_its_figures_and_flags_its_claims() {
     let tmp = TempDir::new("report-not-preset");
-    let (sim, rep) = (tmp.join("on-entry"), tmp.join("report"));
+    let (sim, rep) = (tmp.join("uniform-path"), tmp.join("report"));
     let o = run(&[
         "simulate",
         "--preset",
         "baseline",
         "--set",
-        "swarm.drop_rule=on-entry",
+        "swarm.drop_rule=uniform-path",
         "--steps",
         "300",
         "--repeats",
