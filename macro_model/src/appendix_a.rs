@@ -1,8 +1,10 @@
 //! Appendix A: the predicted number of storing robots, and forager's own
-//! speed-aware extension.
+//! speed-aware extension; both chained to M tasks (forager's
+//! generalisation, not the paper's).
 //!
 //! Task 0 is harvesting and task 1 storing throughout forager (the index
-//! order of `transitions.csv`).
+//! order of `transitions.csv`); in a chain of M tasks the indices run 0..M
+//! outer to inner, harvesting first and storing last.
 
 use crate::error::{MacroError, Result};
 use crate::lyapunov::Target;
@@ -109,6 +111,95 @@ pub fn predictions(r_s: f64, r_h: f64, v_s: f64, v_h: f64, n: f64) -> Result<Pre
     })
 }
 
+/// **forager's generalisation to a chain of M tasks, not the paper's.** The
+/// radius $r_i$ of the region task $i$ works in, for ring radii
+/// `[r0, ..., rM]` (nest, cache rings inside out, wall): the outer radius
+/// of the ring task $i$ picks up in, i.e. $r_{M-i}$ for the task at index
+/// $i$ (0 = harvesting, outer to inner). Two tasks: $(r_h, r_s) = (r_2, r_1)$,
+/// the radii Eq 24 uses.
+pub fn chain_work_radii(ring_radii: &[f64]) -> Vec<f64> {
+    ring_radii.iter().skip(1).rev().copied().collect()
+}
+
+fn positive_all(name: &'static str, v: &[f64]) -> Result<()> {
+    v.iter().try_for_each(|&x| positive(name, x).map(|_| ()))
+}
+
+fn same_len(what: &'static str, v: &[f64], m: usize) -> Result<()> {
+    if v.len() == m {
+        Ok(())
+    } else {
+        Err(MacroError::DimensionMismatch { what, expected: m, found: v.len() })
+    }
+}
+
+/// **forager's generalisation of Eq 21-24 to a chain, not the paper's.**
+/// Eq 23 chained: $n_i / r_i$ equal across the M tasks, so
+/// $$n_i = N\,\frac{r_i}{\sum_j r_j},$$
+/// with $r_i$ the outer radius of the region task $i$ works in
+/// ([`chain_work_radii`]). It is the fixed point of the chained Eq 21
+/// ([`chain_eq21_n`]) with as many objects as robots in each task's area,
+/// $d_i = n_i$ (Eq 22's assumption per task). Two tasks: Eq 24. Counts in
+/// task order (outer to inner).
+pub fn chain_n(r: &[f64], n: f64) -> Result<Vec<f64>> {
+    if r.is_empty() {
+        return Err(MacroError::NoTasks);
+    }
+    positive_all("r_i", r)?;
+    let n = non_negative("N", n)?;
+    let sum: f64 = r.iter().sum();
+    Ok(r.iter().map(|r_i| r_i / sum * n).collect())
+}
+
+/// **forager's generalisation of Eq 21 to a chain, not the paper's.** Eq 21
+/// balances each task's robots against its objects over its area:
+/// $(d_i / r_i^2)\, n_i$ equal across the M tasks, with $\sum_i n_i = N$:
+/// $$n_i = N\,\frac{\prod_{j \ne i} w_j}{\sum_k \prod_{j \ne k} w_j},\qquad w_j = d_j / r_j^2,$$
+/// (the product form keeps a task with no objects, $w_i = 0$, well defined:
+/// it gets every robot if it is the only one). Two tasks: [`eq21_n_storing`]
+/// for the storing entry. With two or more empty areas every product is 0
+/// and the balance is undefined: refused.
+pub fn chain_eq21_n(d: &[f64], r: &[f64], n: f64) -> Result<Vec<f64>> {
+    if r.is_empty() {
+        return Err(MacroError::NoTasks);
+    }
+    same_len("d", d, r.len())?;
+    positive_all("r_i", r)?;
+    d.iter().try_for_each(|&x| non_negative("d_i", x).map(|_| ()))?;
+    let n = non_negative("N", n)?;
+    let w: Vec<f64> = d.iter().zip(r).map(|(d, r)| d / (r * r)).collect();
+    let others =
+        |i: usize| -> f64 { w.iter().enumerate().filter(|(j, _)| *j != i).map(|(_, w)| w).product() };
+    let p: Vec<f64> = (0..w.len()).map(others).collect();
+    let total: f64 = p.iter().sum();
+    if total == 0.0 {
+        return Err(MacroError::InvalidParameter {
+            name: "d_i",
+            value: 0.0,
+            allowed: "the chained Eq 21 needs objects in all areas but at most one",
+        });
+    }
+    Ok(p.iter().map(|p_i| n * p_i / total).collect())
+}
+
+/// **forager's extension, generalised to a chain; not in the paper.** The
+/// travel-time balance of [`travel_time_n_storing`] for M tasks: equal
+/// throughputs $n_i v_i / r_i$ across the chain, so
+/// $$n_i = N\,\frac{r_i / v_i}{\sum_j r_j / v_j}.$$
+/// Equals [`chain_n`] at equal speeds. `r` and `v` in task order.
+pub fn chain_travel_time_n(r: &[f64], v: &[f64], n: f64) -> Result<Vec<f64>> {
+    if r.is_empty() {
+        return Err(MacroError::NoTasks);
+    }
+    same_len("v", v, r.len())?;
+    positive_all("r_i", r)?;
+    positive_all("v_i", v)?;
+    let n = non_negative("N", n)?;
+    let t: Vec<f64> = r.iter().zip(v).map(|(r, v)| r / v).collect();
+    let sum: f64 = t.iter().sum();
+    Ok(t.iter().map(|t_i| t_i / sum * n).collect())
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -155,5 +246,82 @@ mod tests {
         assert_eq!(t.x_bar(), &[0.625, 0.375]);
         assert!(target_from_n_storing(0.0, 50.0).is_err());
         assert!(target_from_n_storing(50.0, 50.0).is_err());
+    }
+
+    #[test]
+    fn the_chained_balance_by_hand() {
+        // chain-3, ring radii [1, 3, 5, 7]: work radii (7, 5, 3), sum 15;
+        // N = 100: (700/15, 500/15, 300/15) = (46.67, 33.33, 20).
+        let r = chain_work_radii(&[1.0, 3.0, 5.0, 7.0]);
+        assert_eq!(r, [7.0, 5.0, 3.0]);
+        let n = chain_n(&r, 100.0).unwrap();
+        for (got, want) in n.iter().zip([700.0 / 15.0, 500.0 / 15.0, 20.0]) {
+            assert!((got - want).abs() < 1e-12, "{n:?}");
+        }
+        // chain-4, [1, 3, 5, 7, 9], N = 160: (9, 7, 5, 3) / 24 x 160 = (60, 46.67, 33.33, 20).
+        let n = chain_n(&chain_work_radii(&[1.0, 3.0, 5.0, 7.0, 9.0]), 160.0).unwrap();
+        for (got, want) in n.iter().zip([60.0, 140.0 / 3.0, 100.0 / 3.0, 20.0]) {
+            assert!((got - want).abs() < 1e-12, "{n:?}");
+        }
+        // n_i / r_i is the same for every task (Eq 23 chained).
+        let ratios: Vec<f64> = n.iter().zip([9.0, 7.0, 5.0, 3.0]).map(|(n, r)| n / r).collect();
+        assert!(ratios.iter().all(|q| (q - 20.0 / 3.0).abs() < 1e-12), "{ratios:?}");
+        assert!(chain_n(&[], 50.0).is_err());
+        assert!(chain_n(&[3.0, 0.0], 50.0).is_err());
+    }
+
+    #[test]
+    fn the_chain_reduces_to_eq24_and_eq21_for_two_tasks() {
+        let r = chain_work_radii(&[1.0, 3.0, 5.0]);
+        assert_eq!(r, [5.0, 3.0]);
+        assert_eq!(chain_n(&r, 50.0).unwrap(), [31.25, 18.75]);
+        let d = [30.0, 20.0];
+        let two = chain_eq21_n(&d, &r, 50.0).unwrap();
+        let eq21 = eq21_n_storing(20.0, 30.0, 3.0, 5.0, 50.0).unwrap();
+        assert!((two[1] - eq21).abs() < 1e-12 && (two[0] + two[1] - 50.0).abs() < 1e-12, "{two:?}");
+    }
+
+    #[test]
+    fn the_chained_eq24_is_the_fixed_point_of_the_chained_eq21() {
+        for radii in [&[1.0, 3.0, 5.0, 7.0][..], &[1.0, 3.0, 5.0, 7.0, 9.0], &[0.5, 1.0, 4.0, 4.5]] {
+            let r = chain_work_radii(radii);
+            let n = chain_n(&r, 120.0).unwrap();
+            let back = chain_eq21_n(&n, &r, 120.0).unwrap();
+            for (b, n) in back.iter().zip(&n) {
+                assert!((b - n).abs() < 1e-9, "{back:?} vs {n:?}");
+            }
+        }
+        // By hand, 3 tasks: d = (10, 20, 30), r = (7, 5, 3), N = 60.
+        // w = (10/49, 20/25, 30/9); products of the others: w1 w2, w0 w2, w0 w1.
+        let w = [10.0 / 49.0, 0.8, 30.0 / 9.0];
+        let p = [w[1] * w[2], w[0] * w[2], w[0] * w[1]];
+        let total: f64 = p.iter().sum();
+        let got = chain_eq21_n(&[10.0, 20.0, 30.0], &[7.0, 5.0, 3.0], 60.0).unwrap();
+        for (g, p) in got.iter().zip(p) {
+            assert!((g - 60.0 * p / total).abs() < 1e-12, "{got:?}");
+        }
+        // One empty area takes every robot; two make it undefined.
+        let one = chain_eq21_n(&[0.0, 20.0, 30.0], &[7.0, 5.0, 3.0], 60.0).unwrap();
+        assert!((one[0] - 60.0).abs() < 1e-12 && one[1] == 0.0 && one[2] == 0.0, "{one:?}");
+        assert!(chain_eq21_n(&[0.0, 0.0, 30.0], &[7.0, 5.0, 3.0], 60.0).is_err());
+        assert!(chain_eq21_n(&[1.0], &[7.0, 5.0], 60.0).is_err());
+    }
+
+    #[test]
+    fn the_chained_travel_time_balance_follows_speed() {
+        let r = [7.0, 5.0, 3.0];
+        let same = chain_travel_time_n(&r, &[0.1, 0.1, 0.1], 100.0).unwrap();
+        for (a, b) in same.iter().zip(chain_n(&r, 100.0).unwrap()) {
+            assert!((a - b).abs() < 1e-12);
+        }
+        // Relays at half speed: times (70, 100, 30), sum 200: (35, 50, 15).
+        let slow = chain_travel_time_n(&r, &[0.1, 0.05, 0.1], 100.0).unwrap();
+        for (got, want) in slow.iter().zip([35.0, 50.0, 15.0]) {
+            assert!((got - want).abs() < 1e-12, "{slow:?}");
+        }
+        // Two tasks: the storing entry is travel_time_n_storing.
+        let two = chain_travel_time_n(&[5.0, 3.0], &[0.1, 0.4], 50.0).unwrap();
+        assert!((two[1] - travel_time_n_storing(3.0, 5.0, 0.4, 0.1, 50.0).unwrap()).abs() < 1e-12);
+        assert!(chain_travel_time_n(&r, &[0.1, 0.1], 100.0).is_err());
     }
 }

@@ -12,7 +12,8 @@
 //!   and the detailed-balance test of Eq 7;
 //! - [`lyapunov`]: V (Eq 8), $\dot V$ (Eq 9), Eq 10's terms, and the
 //!   [`lyapunov::LyapunovMonitor`] observer for macro or measured series;
-//! - [`appendix_a`]: Eq 21 and Eq 24, and forager's speed-aware extension;
+//! - [`appendix_a`]: Eq 21 and Eq 24, forager's speed-aware extension, and
+//!   both chained to M tasks (forager's generalisation);
 //! - [`claims`]: random rate matrices and the survey of Section III's claims.
 //! - [`stats`]: mean and sd across repeats and the steady window, shared by
 //!   every layer that summarises runs.
