@@ -227,7 +227,7 @@ mod tests {
             let laden = f.robots.iter().filter(|r| r.laden).count();
             assert_eq!(f.items.len() + laden, 50, "step {}", f.step);
             let storing = f.robots.iter().filter(|r| r.task == RobotTask::Storing).count();
-            assert_eq!(storing as u32, rec.series[f.step as usize].n_storing, "step {}", f.step);
+            assert_eq!(storing as u32, rec.series[f.step as usize].n_storing(), "step {}", f.step);
         }
     }
 }

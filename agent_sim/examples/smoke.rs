@@ -17,8 +17,8 @@ fn main() {
     let mut nd = 0.0;
     for r in &recs {
         let tail = &r.record.series[half..];
-        ns += tail.iter().map(|s| s.n_storing as f64).sum::<f64>() / tail.len() as f64;
-        co += tail.iter().map(|s| s.cache_objects as f64).sum::<f64>() / tail.len() as f64;
+        ns += tail.iter().map(|s| s.n_storing() as f64).sum::<f64>() / tail.len() as f64;
+        co += tail.iter().map(|s| s.cache_objects() as f64).sum::<f64>() / tail.len() as f64;
         let last = r.record.series.last().unwrap();
         tc += last.task_changes as f64;
         nd += last.nest_deliveries as f64;

@@ -1,29 +1,17 @@
 //! Plane geometry of the circular arena, centred on the light at the origin.
 
-use crate::params::Arena;
 use std::f64::consts::PI;
 
-/// The area a point lies in, as the ground sensor reports it (Section IV-A).
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Zone {
-    /// The central nest, r < nest_radius.
-    Nest,
-    /// The cache (transfer) ring, nest_radius <= r < cache_outer_radius.
-    Cache,
-    /// The harvest ring, r >= cache_outer_radius.
-    Harvest,
-}
-
-/// The zone of a point at distance `r` from the centre.
+/// The ring a point at distance `r` from the centre lies in, as the ground
+/// sensor reports it (Section IV-A), for ring radii `radii` = [r0, ..., rM]:
+/// 0 for the nest (r < r0), j for r_{j-1} <= r < r_j, M for the harvest
+/// ring (r >= r_{M-1}, up to the wall). A point exactly on a boundary
+/// belongs to the outer ring. In the paper's arena: 0 nest, 1 cache, 2
+/// harvest; in a chain, cache_k (numbered from the outside in) is ring M - k.
 #[inline]
-pub fn zone_of(arena: &Arena, r: f64) -> Zone {
-    if r < arena.nest_radius {
-        Zone::Nest
-    } else if r < arena.cache_outer_radius {
-        Zone::Cache
-    } else {
-        Zone::Harvest
-    }
+pub fn ring_of(radii: &[f64], r: f64) -> usize {
+    let m = radii.len() - 1;
+    radii[..m].iter().position(|&b| r < b).unwrap_or(m)
 }
 
 /// Distance of (x, y) from the origin. Arena coordinates are far from
@@ -189,14 +177,16 @@ mod tests {
     use super::*;
 
     #[test]
-    fn zones_follow_the_paper_radii() {
-        let a = Arena::default();
-        assert_eq!(zone_of(&a, 0.0), Zone::Nest);
-        assert_eq!(zone_of(&a, 0.999), Zone::Nest);
-        assert_eq!(zone_of(&a, 1.0), Zone::Cache);
-        assert_eq!(zone_of(&a, 2.999), Zone::Cache);
-        assert_eq!(zone_of(&a, 3.0), Zone::Harvest);
-        assert_eq!(zone_of(&a, 4.9), Zone::Harvest);
+    fn rings_follow_the_papers_radii_and_chains() {
+        let a = [1.0, 3.0, 5.0];
+        for (r, ring) in [(0.0, 0), (0.999, 0), (1.0, 1), (2.999, 1), (3.0, 2), (4.9, 2), (5.0, 2)] {
+            assert_eq!(ring_of(&a, r), ring, "r = {r}");
+        }
+        // chain-3: nest, cache_2 (ring 1), cache_1 (ring 2), harvest (ring 3).
+        let c = [1.0, 3.0, 5.0, 7.0];
+        for (r, ring) in [(0.5, 0), (1.0, 1), (3.0, 2), (4.99, 2), (5.0, 3), (7.0, 3)] {
+            assert_eq!(ring_of(&c, r), ring, "r = {r}");
+        }
     }
 
     #[test]

@@ -27,7 +27,7 @@
 //! let state = run_repeat(&params, 0, &mut rec);
 //! assert_eq!(rec.series.len(), 51);
 //! let last = rec.series.last().unwrap();
-//! assert_eq!(last.n_harvesting + last.n_storing, 50);
+//! assert_eq!(last.n_harvesting() + last.n_storing(), 50);
 //! assert_eq!(state.step, 50);
 //! ```
 #![deny(missing_docs)]

@@ -7,7 +7,7 @@
 //! `section.key` and says what is allowed.
 
 use crate::error::ConfigError;
-use crate::task::Task;
+use crate::task::{task_names, Task, MAX_TASKS};
 use serde::{Deserialize, Serialize};
 
 /// Largest swarm or item count accepted. Ten million robots need about
@@ -19,8 +19,9 @@ pub const MAX_STEPS: u64 = 100_000_000;
 /// Largest number of repeats accepted in one run.
 pub const MAX_REPEATS: u32 = 100_000;
 /// Largest number of recorded steps, `run.repeats x (run.steps + 1)`. Every
-/// recorded step is a row in memory (48 bytes) and in `runs.csv` (about 30
-/// bytes), so the bound keeps a whole run's records near 1.5 GiB.
+/// recorded step is a row in memory (a `StepStats`, 104 bytes: counts for
+/// up to `MAX_TASKS` tasks) and in `runs.csv` (about 30 bytes), so the bound
+/// keeps a whole run's records near 2.5 GiB.
 pub const MAX_RECORDED_STEPS: u64 = 20_000_000;
 /// Largest amount of work accepted, `swarm.robots x run.steps x
 /// run.repeats` robot-steps: at the paper's size a robot-step takes tens of
@@ -28,9 +29,11 @@ pub const MAX_RECORDED_STEPS: u64 = 20_000_000;
 /// typo (an extra zero or three) into a message instead of a run that never
 /// ends.
 pub const MAX_ROBOT_STEPS: u64 = 1_000_000_000_000;
-/// Largest spatial grid accepted, in cells (the simulation keeps three grids
-/// over the arena's bounding square, 8 bytes per cell each; see
-/// [`CheckedScenario::grid_cells`]). 25 million cells is about 600 MiB.
+/// Largest spatial grid accepted, in cells (the simulation keeps a robot
+/// grid and one item grid per ring, M + 1 grids over the arena's bounding
+/// square, 8 bytes per cell each, the item grids no finer than the robot
+/// grid; see [`CheckedScenario::grid_cells`]). 25 million cells is about
+/// 600 MiB for the paper's three grids.
 pub const MAX_GRID_CELLS: u64 = 25_000_000;
 /// Longest scenario name accepted, in bytes.
 pub const MAX_NAME_LEN: usize = 128;
@@ -67,15 +70,37 @@ impl Default for Scenario {
     }
 }
 
-/// The circular arena: a nest disc, the cache (transfer) ring and the
-/// harvest ring, all centred on the light (Section IV-A).
+/// The circular arena: a nest disc and concentric rings, all centred on the
+/// light (Section IV-A).
+///
+/// The paper's arena has one cache (transfer) ring between the nest and the
+/// harvest ring. A chain of M tasks (forager's generalisation, issue 12) has
+/// M - 1 cache rings. In TOML an arena is written in one of two forms:
+/// - the paper's three keys `nest_radius`, `cache_outer_radius`,
+///   `harvest_outer_radius` (two tasks);
+/// - `ring_radii = [r0, r1, ..., rM]`: the nest radius, the outer radius of
+///   each cache ring from the inside out, and the outer radius of the
+///   harvest ring (the wall); M = len - 1 tasks. `[1, 3, 5]` is the paper's
+///   arena and is written back in the three-key form.
+///
+/// Giving both forms at once is an error naming both keys. Whichever form
+/// is read, `nest_radius` is r0, `cache_outer_radius` r1 (the innermost
+/// cache, where storing picks up: r_s of Appendix A) and
+/// `harvest_outer_radius` rM (the wall: r_h); `relay_radii` holds the radii
+/// in between.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields, default)]
+#[serde(try_from = "ArenaForm", into = "ArenaForm")]
 pub struct Arena {
     /// Radius of the central nest in m (paper: 1 m).
     pub nest_radius: f64,
-    /// Outer radius of the cache ring in m (paper: 3 m; r_s of Appendix A).
+    /// Outer radius of the innermost cache ring in m (paper: 3 m, the one
+    /// cache ring; r_s of Appendix A).
     pub cache_outer_radius: f64,
+    /// Chains only: the outer radii of the other cache rings, inside out
+    /// (r2..r_{M-1} of `ring_radii`); the ring inside radius `relay_radii[j]`
+    /// is where relay task `relay_{M-2-j}` picks up. Empty for the paper's
+    /// arena.
+    pub relay_radii: Vec<f64>,
     /// Outer radius of the harvest ring, where the wall stands, in m
     /// (paper: 5 m, and 15 m in Fig. 7; r_h of Appendix A).
     pub harvest_outer_radius: f64,
@@ -83,8 +108,148 @@ pub struct Arena {
 
 impl Default for Arena {
     fn default() -> Self {
-        Self { nest_radius: 1.0, cache_outer_radius: 3.0, harvest_outer_radius: 5.0 }
+        Self { nest_radius: 1.0, cache_outer_radius: 3.0, relay_radii: Vec::new(), harvest_outer_radius: 5.0 }
     }
+}
+
+impl Arena {
+    /// The arena with ring radii `[r0, ..., rM]` (at least three entries;
+    /// not otherwise checked: [`Scenario::check`] does that).
+    pub fn from_ring_radii(radii: &[f64]) -> Option<Arena> {
+        match radii {
+            [nest, cache, relays @ .., harvest] => Some(Arena {
+                nest_radius: *nest,
+                cache_outer_radius: *cache,
+                relay_radii: relays.to_vec(),
+                harvest_outer_radius: *harvest,
+            }),
+            _ => None,
+        }
+    }
+
+    /// `[r0, r1, ..., rM]`: the nest radius, each cache ring's outer radius
+    /// from the inside out, the wall.
+    pub fn ring_radii(&self) -> Vec<f64> {
+        let mut r = Vec::with_capacity(self.relay_radii.len() + 3);
+        r.push(self.nest_radius);
+        r.push(self.cache_outer_radius);
+        r.extend_from_slice(&self.relay_radii);
+        r.push(self.harvest_outer_radius);
+        r
+    }
+
+    /// The number of tasks M (= cache rings + 1): 2 for the paper's arena.
+    pub fn tasks(&self) -> usize {
+        self.relay_radii.len() + 2
+    }
+
+    /// True for a chain of three or more tasks (written as `ring_radii`).
+    pub fn is_chain(&self) -> bool {
+        !self.relay_radii.is_empty()
+    }
+
+    /// The key that holds the wall's radius in this arena's form (for
+    /// messages).
+    fn wall_key(&self) -> &'static str {
+        if self.is_chain() {
+            "arena.ring_radii"
+        } else {
+            "arena.harvest_outer_radius"
+        }
+    }
+}
+
+/// The arena as TOML has it: either form (see [`Arena`]).
+#[derive(Debug, Clone, Default, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+struct ArenaForm {
+    #[serde(skip_serializing_if = "Option::is_none")]
+    nest_radius: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    cache_outer_radius: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    harvest_outer_radius: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    ring_radii: Option<Vec<f64>>,
+}
+
+impl From<Arena> for ArenaForm {
+    fn from(a: Arena) -> Self {
+        if a.is_chain() {
+            ArenaForm { ring_radii: Some(a.ring_radii()), ..ArenaForm::default() }
+        } else {
+            ArenaForm {
+                nest_radius: Some(a.nest_radius),
+                cache_outer_radius: Some(a.cache_outer_radius),
+                harvest_outer_radius: Some(a.harvest_outer_radius),
+                ring_radii: None,
+            }
+        }
+    }
+}
+
+impl TryFrom<ArenaForm> for Arena {
+    type Error = String;
+
+    /// The three-key form takes the paper's value for a key left out; the
+    /// `ring_radii` form is checked here, so its errors name it: at least 3
+    /// and at most `MAX_TASKS + 1` entries, each finite and > 0, strictly
+    /// increasing.
+    fn try_from(f: ArenaForm) -> Result<Self, String> {
+        let Some(radii) = f.ring_radii else {
+            let d = Arena::default();
+            return Ok(Arena {
+                nest_radius: f.nest_radius.unwrap_or(d.nest_radius),
+                cache_outer_radius: f.cache_outer_radius.unwrap_or(d.cache_outer_radius),
+                relay_radii: Vec::new(),
+                harvest_outer_radius: f.harvest_outer_radius.unwrap_or(d.harvest_outer_radius),
+            });
+        };
+        let old: Vec<&str> = [
+            ("arena.nest_radius", f.nest_radius),
+            ("arena.cache_outer_radius", f.cache_outer_radius),
+            ("arena.harvest_outer_radius", f.harvest_outer_radius),
+        ]
+        .iter()
+        .filter(|(_, v)| v.is_some())
+        .map(|(k, _)| *k)
+        .collect();
+        if !old.is_empty() {
+            return Err(format!(
+                "arena.ring_radii and {} are two forms of the arena; give either ring_radii = [r0, ..., rM] \
+                 or nest_radius, cache_outer_radius and harvest_outer_radius",
+                old.join(", ")
+            ));
+        }
+        check_ring_radii(&radii).map_err(|m| format!("arena.ring_radii: {m}"))?;
+        Ok(Arena::from_ring_radii(&radii).expect("checked: at least three radii"))
+    }
+}
+
+/// The rules of `arena.ring_radii` (see [`Arena`]); the message leaves out
+/// the key.
+fn check_ring_radii(radii: &[f64]) -> Result<(), String> {
+    if radii.len() < 3 {
+        return Err(format!(
+            "needs at least 3 entries (the nest radius, one cache ring, the wall), got {}",
+            radii.len()
+        ));
+    }
+    if radii.len() > MAX_TASKS + 1 {
+        return Err(format!("at most {} entries ({MAX_TASKS} tasks), got {}", MAX_TASKS + 1, radii.len()));
+    }
+    if let Some((j, r)) = radii.iter().enumerate().find(|(_, r)| !(r.is_finite() && **r > 0.0)) {
+        return Err(format!("entry {j} must be a finite number > 0, got {r}"));
+    }
+    if let Some(j) = (1..radii.len()).find(|&j| radii[j] <= radii[j - 1]) {
+        return Err(format!(
+            "must be strictly increasing (the nest, each cache ring inside out, the wall), \
+             got {} after {}",
+            radii[j],
+            radii[j - 1]
+        ));
+    }
+    Ok(())
 }
 
 /// Where a laden harvester drops its item on the way to the light.
@@ -113,6 +278,11 @@ pub struct Swarm {
     pub speed: f64,
     /// Speed of storing robots relative to `speed` (paper Fig. 8: 0.5, 1, 4).
     pub storing_speed_factor: f64,
+    /// Speed of each task's robots relative to `speed`, outer to inner, one
+    /// per task (forager's, for chains; when absent every task moves at
+    /// `speed` but storing, which moves at `speed x storing_speed_factor`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub task_speed_factors: Option<Vec<f64>>,
     /// Range of the omnidirectional camera in m (paper: about 3 m).
     pub camera_range: f64,
     /// Range of the infrared obstacle sensors in m (paper: 20 cm).
@@ -135,6 +305,7 @@ impl Default for Swarm {
             robot_diameter: 0.12,
             speed: 0.1,
             storing_speed_factor: 1.0,
+            task_speed_factors: None,
             camera_range: 3.0,
             ir_range: 0.2,
             noise: 0.1,
@@ -269,13 +440,29 @@ impl CheckedScenario {
         &self.warnings
     }
 
+    /// The number of tasks M (2 for the paper's arena).
+    pub fn tasks(&self) -> usize {
+        self.scenario.arena.tasks()
+    }
+
+    /// Each task's speed relative to `swarm.speed`, outer to inner:
+    /// `swarm.task_speed_factors`, else 1 for every task but storing, which
+    /// moves at `swarm.storing_speed_factor` (the paper's Fig. 8 knob).
+    pub fn speed_factors(&self) -> Vec<f64> {
+        speed_factors(&self.scenario)
+    }
+
     /// Appendix A, Eq 24: n_s = r_s / (r_s + r_h) N with r_s the cache's and
-    /// r_h the harvest ring's outer radius.
+    /// r_h the harvest ring's outer radius. For a chain, the storing entry of
+    /// [`CheckedScenario::appendix_a_counts`].
     ///
     /// The one Eq 24 is macro_model's; a checked scenario's radii are
     /// positive and finite, so it cannot refuse them.
     pub fn appendix_a_n_storing(&self) -> f64 {
         let a = &self.scenario.arena;
+        if a.is_chain() {
+            return self.appendix_a_counts()[a.tasks() - 1];
+        }
         macro_model::appendix_a::eq24_n_storing(
             a.cache_outer_radius,
             a.harvest_outer_radius,
@@ -284,9 +471,30 @@ impl CheckedScenario {
         .expect("a checked scenario has positive finite radii")
     }
 
+    /// Appendix A chained (forager's generalisation, see
+    /// `macro_model::appendix_a::chain_n`): each task's predicted count,
+    /// outer to inner, n_i / r_i equal across tasks with r_i the outer radius
+    /// of the ring task i picks up in. Two tasks: (N - n_s, n_s) of Eq 24.
+    pub fn appendix_a_counts(&self) -> Vec<f64> {
+        let r = macro_model::appendix_a::chain_work_radii(&self.scenario.arena.ring_radii());
+        macro_model::appendix_a::chain_n(&r, self.scenario.swarm.robots as f64)
+            .expect("a checked scenario has positive finite radii")
+    }
+
     /// The target count of storers used by `known-target` (Eq 19).
     pub fn known_target(&self) -> f64 {
         self.scenario.policy.known_target.unwrap_or_else(|| self.appendix_a_n_storing())
+    }
+
+    /// The target count n_bar of Eq 19 for the robots of the task at stage
+    /// `stage` (1..M): [`CheckedScenario::known_target`] for two tasks, the
+    /// chained Appendix A count of that task for a chain.
+    pub fn known_target_of(&self, stage: usize) -> f64 {
+        if self.scenario.arena.is_chain() {
+            self.appendix_a_counts()[stage]
+        } else {
+            self.known_target()
+        }
     }
 
     /// The number of cells of each spatial grid the stepper builds: the
@@ -322,27 +530,58 @@ fn grid_cells(s: &Scenario) -> u64 {
 
 /// Kidnaps that are allowed but probably not meant: every robot starts as a
 /// harvester (Section V), so a kidnap of the harvesters at step 0 removes
-/// the whole swarm and one of the storers at step 0 removes nobody; kidnaps
-/// of both tasks at one step remove every robot then alive.
-fn kidnap_warnings(events: &[Event]) -> Vec<String> {
+/// the whole swarm and one of another task at step 0 removes nobody;
+/// kidnaps of every one of the `m` tasks at one step remove every robot
+/// then alive.
+fn kidnap_warnings(events: &[Event], m: usize) -> Vec<String> {
     let mut warnings = Vec::new();
     let kidnaps = || events.iter().enumerate().filter(|(_, e)| e.action == EventAction::Kidnap);
     for (i, e) in kidnaps() {
         if e.step == 0 && e.task == Task::HARVESTING {
             warnings
                 .push(format!("events[{i}]: kidnapping every harvester at step 0 removes the whole swarm"));
-        } else if e.step == 0 && e.task == Task::STORING {
+        } else if e.step == 0 {
+            let whom = if m == 2 { "the storers".to_string() } else { format!("the {} robots", e.task) };
             warnings.push(format!(
-                "events[{i}]: kidnapping the storers at step 0 removes nobody (every robot starts harvesting)"
+                "events[{i}]: kidnapping {whom} at step 0 removes nobody (every robot starts harvesting)"
             ));
-        } else if let Some((j, _)) = kidnaps().find(|(j, o)| *j > i && o.step == e.step && o.task != e.task) {
-            warnings.push(format!(
-                "events[{i}] and events[{j}]: kidnapping both tasks at step {} removes the whole swarm",
-                e.step
-            ));
+        } else if m == 2 {
+            if let Some((j, _)) = kidnaps().find(|(j, o)| *j > i && o.step == e.step && o.task != e.task) {
+                warnings.push(format!(
+                    "events[{i}] and events[{j}]: kidnapping both tasks at step {} removes the whole swarm",
+                    e.step
+                ));
+            }
+        } else if kidnaps().all(|(j, o)| j >= i || o.step != e.step) {
+            // The first kidnap of its step speaks for the step.
+            let same: Vec<(usize, Task)> =
+                kidnaps().filter(|(_, o)| o.step == e.step).map(|(j, o)| (j, o.task)).collect();
+            let mut tasks: Vec<Task> = same.iter().map(|(_, t)| *t).collect();
+            tasks.sort_unstable();
+            tasks.dedup();
+            if tasks.len() == m {
+                let which: Vec<String> = same.iter().map(|(j, _)| format!("events[{j}]")).collect();
+                warnings.push(format!(
+                    "{}: kidnapping every task at step {} removes the whole swarm",
+                    which.join(", "),
+                    e.step
+                ));
+            }
         }
     }
     warnings
+}
+
+/// See [`CheckedScenario::speed_factors`].
+fn speed_factors(s: &Scenario) -> Vec<f64> {
+    match &s.swarm.task_speed_factors {
+        Some(f) => f.clone(),
+        None => {
+            let mut f = vec![1.0; s.arena.tasks()];
+            *f.last_mut().expect("at least two tasks") = s.swarm.storing_speed_factor;
+            f
+        }
+    }
 }
 
 fn finite(field: &str, v: f64) -> Result<f64, ConfigError> {
@@ -390,6 +629,7 @@ impl Scenario {
         self.swarm.objects = robots;
         self.arena.nest_radius *= k;
         self.arena.cache_outer_radius *= k;
+        self.arena.relay_radii.iter_mut().for_each(|r| *r *= k);
         self.arena.harvest_outer_radius *= k;
         self
     }
@@ -412,59 +652,108 @@ impl Scenario {
             ));
         }
         let a = &self.arena;
-        positive("arena.nest_radius", a.nest_radius)?;
-        positive("arena.cache_outer_radius", a.cache_outer_radius)?;
-        positive("arena.harvest_outer_radius", a.harvest_outer_radius)?;
-        if a.cache_outer_radius <= a.nest_radius {
-            return Err(ConfigError::new(
-                "arena.cache_outer_radius",
-                format!(
-                    "must be greater than arena.nest_radius ({}), got {}",
-                    a.nest_radius, a.cache_outer_radius
-                ),
-            ));
-        }
-        if a.harvest_outer_radius <= a.cache_outer_radius {
-            return Err(ConfigError::new(
-                "arena.cache_outer_radius",
-                format!(
-                    "must be less than arena.harvest_outer_radius ({}), got {}",
-                    a.harvest_outer_radius, a.cache_outer_radius
-                ),
-            ));
+        if a.is_chain() {
+            check_ring_radii(&a.ring_radii()).map_err(|m| ConfigError::new("arena.ring_radii", m))?;
+        } else {
+            positive("arena.nest_radius", a.nest_radius)?;
+            positive("arena.cache_outer_radius", a.cache_outer_radius)?;
+            positive("arena.harvest_outer_radius", a.harvest_outer_radius)?;
+            if a.cache_outer_radius <= a.nest_radius {
+                return Err(ConfigError::new(
+                    "arena.cache_outer_radius",
+                    format!(
+                        "must be greater than arena.nest_radius ({}), got {}",
+                        a.nest_radius, a.cache_outer_radius
+                    ),
+                ));
+            }
+            if a.harvest_outer_radius <= a.cache_outer_radius {
+                return Err(ConfigError::new(
+                    "arena.cache_outer_radius",
+                    format!(
+                        "must be less than arena.harvest_outer_radius ({}), got {}",
+                        a.harvest_outer_radius, a.cache_outer_radius
+                    ),
+                ));
+            }
         }
         if a.harvest_outer_radius > 1.0e5 {
+            let what = if a.is_chain() { "the wall (last entry) must" } else { "must" };
             return Err(ConfigError::new(
-                "arena.harvest_outer_radius",
-                format!("must be at most 1e5 m, got {}", a.harvest_outer_radius),
+                a.wall_key(),
+                format!("{what} be at most 1e5 m, got {}", a.harvest_outer_radius),
             ));
         }
+        let radii = a.ring_radii();
+        let m = a.tasks();
+        let harvest_inner = radii[m - 1];
         let s = &self.swarm;
         count("swarm.robots", s.robots, 1, MAX_ENTITIES)?;
         count("swarm.objects", s.objects, 1, MAX_ENTITIES)?;
         positive("swarm.robot_diameter", s.robot_diameter)?;
-        if s.robot_diameter >= a.harvest_outer_radius - a.cache_outer_radius {
+        if s.robot_diameter >= a.harvest_outer_radius - harvest_inner {
             return Err(ConfigError::new(
                 "swarm.robot_diameter",
                 format!(
                     "must be smaller than the harvest ring's width ({} m), got {}",
-                    a.harvest_outer_radius - a.cache_outer_radius,
+                    a.harvest_outer_radius - harvest_inner,
                     s.robot_diameter
                 ),
             ));
         }
         positive("swarm.speed", s.speed)?;
         positive("swarm.storing_speed_factor", s.storing_speed_factor)?;
-        if s.speed * s.storing_speed_factor.max(1.0) * 1.5 > a.cache_outer_radius - a.nest_radius {
-            return Err(ConfigError::new(
-                "swarm.speed",
-                format!(
-                    "a step must be well inside the cache ring's width ({} m); \
-                     speed x storing_speed_factor is {}",
-                    a.cache_outer_radius - a.nest_radius,
-                    s.speed * s.storing_speed_factor.max(1.0)
-                ),
-            ));
+        if let Some(f) = &s.task_speed_factors {
+            let key = "swarm.task_speed_factors";
+            if f.len() != m {
+                return Err(ConfigError::new(
+                    key,
+                    format!(
+                        "needs one factor per task, outer to inner ({m}: {}), got {}",
+                        task_names(m).join(", "),
+                        f.len()
+                    ),
+                ));
+            }
+            if let Some((i, v)) = f.iter().enumerate().find(|(_, v)| !(v.is_finite() && **v > 0.0)) {
+                return Err(ConfigError::new(key, format!("entry {i} must be a finite number > 0, got {v}")));
+            }
+            if s.storing_speed_factor != 1.0 {
+                return Err(ConfigError::new(
+                    key,
+                    format!(
+                        "and swarm.storing_speed_factor ({}) both set the storing speed; give it as the last \
+                         entry of task_speed_factors and leave storing_speed_factor at 1",
+                        s.storing_speed_factor
+                    ),
+                ));
+            }
+        }
+        if m == 2 && s.task_speed_factors.is_none() {
+            if s.speed * s.storing_speed_factor.max(1.0) * 1.5 > a.cache_outer_radius - a.nest_radius {
+                return Err(ConfigError::new(
+                    "swarm.speed",
+                    format!(
+                        "a step must be well inside the cache ring's width ({} m); \
+                         speed x storing_speed_factor is {}",
+                        a.cache_outer_radius - a.nest_radius,
+                        s.speed * s.storing_speed_factor.max(1.0)
+                    ),
+                ));
+            }
+        } else {
+            let fastest = speed_factors(&self).into_iter().fold(1.0, f64::max);
+            let narrowest = (1..m).map(|j| radii[j] - radii[j - 1]).fold(f64::INFINITY, f64::min);
+            if s.speed * fastest * 1.5 > narrowest {
+                return Err(ConfigError::new(
+                    "swarm.speed",
+                    format!(
+                        "a step must be well inside the narrowest cache ring's width ({narrowest} m); \
+                         speed x the largest task speed factor is {}",
+                        s.speed * fastest
+                    ),
+                ));
+            }
         }
         positive("swarm.camera_range", s.camera_range)?;
         non_negative("swarm.ir_range", s.ir_range)?;
@@ -482,7 +771,7 @@ impl Scenario {
         let cells = grid_cells(&self);
         if cells > MAX_GRID_CELLS {
             return Err(ConfigError::new(
-                "arena.harvest_outer_radius",
+                a.wall_key(),
                 format!(
                     "the arena is too large for its sensor ranges: the spatial grid would need {cells} \
                      cells (at most {MAX_GRID_CELLS}); shrink the arena or raise swarm.camera_range"
@@ -504,6 +793,13 @@ impl Scenario {
         count("policy.task_change_delay", p.task_change_delay, 0, MAX_STEPS)?;
         if let Some(t) = p.known_target {
             non_negative("policy.known_target", t)?;
+            if a.is_chain() {
+                return Err(ConfigError::new(
+                    "policy.known_target",
+                    "is the two-task model's target number of storers; in a chain, known-target \
+                     aims each task at its chained Appendix A count (leave the key out)",
+                ));
+            }
         }
         let r = &self.run;
         count("run.steps", r.steps, 1, MAX_STEPS)?;
@@ -544,8 +840,18 @@ impl Scenario {
                     format!("must be inside the run, 0..={}, got {}", r.steps, e.step),
                 ));
             }
+            if !e.task.exists_in(m) {
+                return Err(ConfigError::new(
+                    &format!("events[{i}].task"),
+                    format!(
+                        "{} is not a task of this arena; its tasks are {}",
+                        e.task,
+                        task_names(m).join(", ")
+                    ),
+                ));
+            }
         }
-        warnings.extend(kidnap_warnings(&self.events));
+        warnings.extend(kidnap_warnings(&self.events, a.tasks()));
         Ok(CheckedScenario { scenario: self, warnings })
     }
 }
@@ -632,6 +938,113 @@ mod tests {
             w,
             vec!["events[0] and events[2]: kidnapping both tasks at step 500 removes the whole swarm"]
         );
+    }
+
+    fn chain3() -> Scenario {
+        Scenario { arena: Arena::from_ring_radii(&[1.0, 3.0, 5.0, 7.0]).unwrap(), ..Scenario::default() }
+    }
+
+    #[test]
+    fn a_chain_arena_is_checked_naming_ring_radii() {
+        let c = chain3().check().unwrap();
+        assert_eq!((c.tasks(), c.speed_factors()), (3, vec![1.0, 1.0, 1.0]));
+        // Built in code (not parsed), the same rules hold.
+        for radii in [&[1.0, 3.0, 3.0, 7.0][..], &[1.0, -3.0, 5.0, 7.0], &[1.0, 3.0, f64::NAN, 7.0]] {
+            let s = Scenario { arena: Arena::from_ring_radii(radii).unwrap(), ..Scenario::default() };
+            assert_eq!(field_of(s), "arena.ring_radii", "{radii:?}");
+        }
+        let too_many: Vec<f64> = (1..=MAX_TASKS + 2).map(|r| r as f64 * 2.0).collect();
+        let s = Scenario { arena: Arena::from_ring_radii(&too_many).unwrap(), ..Scenario::default() };
+        assert!(s.check().unwrap_err().message.contains("at most 9 entries"));
+        let mut s = chain3();
+        s.arena.harvest_outer_radius = 2.0e5;
+        assert_eq!(field_of(s), "arena.ring_radii");
+        // The harvest ring of a chain is its outermost ring.
+        let mut s = chain3();
+        s.swarm.robot_diameter = 2.5;
+        assert!(s.check().unwrap_err().message.contains("harvest ring's width (2 m)"));
+        assert_eq!(Arena::from_ring_radii(&[1.0, 3.0]), None);
+    }
+
+    #[test]
+    fn task_speed_factors_need_one_per_task_and_no_second_storing_factor() {
+        let mut s = chain3();
+        s.swarm.task_speed_factors = Some(vec![1.0, 0.5]);
+        assert_eq!(field_of(s.clone()), "swarm.task_speed_factors");
+        s.swarm.task_speed_factors = Some(vec![1.0, 0.0, 2.0]);
+        assert_eq!(field_of(s.clone()), "swarm.task_speed_factors");
+        s.swarm.task_speed_factors = Some(vec![1.0, 0.5, 2.0]);
+        assert_eq!(s.clone().check().unwrap().speed_factors(), [1.0, 0.5, 2.0]);
+        s.swarm.storing_speed_factor = 2.0;
+        let e = s.check().unwrap_err();
+        assert!(
+            e.field == "swarm.task_speed_factors" && e.message.contains("swarm.storing_speed_factor"),
+            "{e}"
+        );
+        // Without the list, storing_speed_factor is the innermost task's.
+        let mut s = chain3();
+        s.swarm.storing_speed_factor = 0.5;
+        assert_eq!(s.clone().check().unwrap().speed_factors(), [1.0, 1.0, 0.5]);
+        // A step must stay well inside the narrowest cache ring (2 m here).
+        s.swarm.task_speed_factors = Some(vec![1.0, 14.0, 1.0]);
+        s.swarm.storing_speed_factor = 1.0;
+        assert_eq!(field_of(s), "swarm.speed");
+        // Two tasks may give the list too.
+        let mut s = Scenario::default();
+        s.swarm.task_speed_factors = Some(vec![1.0, 4.0]);
+        assert_eq!(s.check().unwrap().speed_factors(), [1.0, 4.0]);
+    }
+
+    #[test]
+    fn chains_refuse_a_single_known_target_and_tasks_they_lack() {
+        let mut s = chain3();
+        s.policy.known_target = Some(10.0);
+        assert_eq!(field_of(s), "policy.known_target");
+        let kidnap = |task| Event { step: 5, action: EventAction::Kidnap, task };
+        let s = Scenario { events: vec![kidnap(Task::relay(1))], ..Scenario::default() };
+        assert_eq!(field_of(s), "events[0].task");
+        let s = Scenario { events: vec![kidnap(Task::relay(2))], ..chain3() };
+        assert_eq!(field_of(s), "events[0].task");
+        let s = Scenario { events: vec![kidnap(Task::relay(1))], ..chain3() };
+        assert!(s.check().unwrap().warnings().is_empty());
+    }
+
+    #[test]
+    fn chain_kidnaps_that_empty_the_swarm_are_reported() {
+        let kidnap = |step, task| Event { step, action: EventAction::Kidnap, task };
+        let warned =
+            |events: Vec<Event>| Scenario { events, ..chain3() }.check().unwrap().warnings().to_vec();
+        let w = warned(vec![kidnap(0, Task::relay(1))]);
+        assert_eq!(w, ["events[0]: kidnapping the relay_1 robots at step 0 removes nobody (every robot starts harvesting)"]);
+        // Two of the three tasks at one step leave the third.
+        assert!(warned(vec![kidnap(9, Task::STORING), kidnap(9, Task::HARVESTING)]).is_empty());
+        let w =
+            warned(vec![kidnap(9, Task::STORING), kidnap(9, Task::relay(1)), kidnap(9, Task::HARVESTING)]);
+        assert_eq!(
+            w,
+            ["events[0], events[1], events[2]: kidnapping every task at step 9 removes the whole swarm"]
+        );
+    }
+
+    #[test]
+    fn the_chained_appendix_a_gives_each_task_its_count() {
+        let c = chain3().check().unwrap();
+        let n = c.appendix_a_counts();
+        // 50 robots, work radii (7, 5, 3): 50 x (7, 5, 3) / 15.
+        for (got, want) in n.iter().zip([70.0 / 3.0, 50.0 / 3.0, 10.0]) {
+            assert!((got - want).abs() < 1e-12, "{n:?}");
+        }
+        assert_eq!(c.appendix_a_n_storing(), n[2]);
+        assert_eq!(c.known_target_of(1), n[1]);
+        let two = Scenario::default().check().unwrap();
+        assert_eq!(two.appendix_a_counts(), [31.25, 18.75]);
+        assert_eq!((two.appendix_a_n_storing(), two.known_target_of(1)), (18.75, 18.75));
+    }
+
+    #[test]
+    fn density_preserving_grows_every_ring() {
+        let s = chain3().density_preserving(200);
+        assert_eq!(s.arena.ring_radii(), [2.0, 6.0, 10.0, 14.0]);
     }
 
     #[test]

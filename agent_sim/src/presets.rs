@@ -1,6 +1,7 @@
-//! Built-in presets: one per experiment of the paper (Section V).
+//! Built-in presets: one per experiment of the paper (Section V), and the
+//! chains of M >= 3 tasks that forager adds (issue 12).
 
-use crate::params::{Event, EventAction, PolicyKind, Scenario};
+use crate::params::{Arena, Event, EventAction, PolicyKind, Scenario};
 use crate::task::Task;
 
 /// A built-in scenario with a one-line description.
@@ -20,7 +21,8 @@ fn named(name: &str, edit: impl FnOnce(&mut Scenario)) -> Scenario {
     s
 }
 
-/// Every built-in preset, in the paper's order.
+/// The presets of the paper's experiments, in the paper's order (what
+/// `forager reproduce` and `forager bench --paper` run).
 pub fn all() -> Vec<Preset> {
     vec![
         Preset {
@@ -81,14 +83,45 @@ pub fn all() -> Vec<Preset> {
     ]
 }
 
-/// The preset called `name`.
+/// A chain preset: the paper's robots and rules on the arena `ring_radii`
+/// with `robots` robots and as many items, run `steps` steps.
+fn chain(name: &str, ring_radii: &[f64], robots: u64, steps: u64) -> Scenario {
+    named(name, |s| {
+        s.arena = Arena::from_ring_radii(ring_radii).expect("a chain preset has ring radii");
+        s.swarm.robots = robots;
+        s.swarm.objects = robots;
+        s.run.steps = steps;
+    })
+}
+
+/// forager's chains of M >= 3 subtasks (issue 12; not experiments of the
+/// paper): cache rings 2 m wide like the paper's, and the paper's density
+/// of robots and items per m^2 of arena (50 on 25 pi m^2, 100 on 49 pi,
+/// 160 on 81 pi). The run length lets the slowest repeat settle well before
+/// the averaging window (the second half); see MODEL.md.
+pub fn chains() -> Vec<Preset> {
+    vec![
+        Preset {
+            name: "chain-3",
+            description: "forager's chain of 3 tasks: ring radii 1, 3, 5, 7 m, 100 robots, 100 items",
+            scenario: chain("chain-3", &[1.0, 3.0, 5.0, 7.0], 100, 2000),
+        },
+        Preset {
+            name: "chain-4",
+            description: "forager's chain of 4 tasks: ring radii 1, 3, 5, 7, 9 m, 160 robots, 160 items",
+            scenario: chain("chain-4", &[1.0, 3.0, 5.0, 7.0, 9.0], 160, 2000),
+        },
+    ]
+}
+
+/// The preset called `name`: a paper experiment or a chain.
 pub fn get(name: &str) -> Option<Preset> {
-    all().into_iter().find(|p| p.name == name)
+    all().into_iter().chain(chains()).find(|p| p.name == name)
 }
 
 /// The preset names, comma separated (for error messages).
 pub fn names() -> String {
-    all().iter().map(|p| p.name).collect::<Vec<_>>().join(", ")
+    all().iter().chain(&chains()).map(|p| p.name).collect::<Vec<_>>().join(", ")
 }
 
 #[cfg(test)]
@@ -97,7 +130,7 @@ mod tests {
 
     #[test]
     fn every_preset_is_valid_and_named_after_itself() {
-        for p in all() {
+        for p in all().into_iter().chain(chains()) {
             assert_eq!(p.scenario.name, p.name);
             p.scenario.clone().check().unwrap();
             let text = p.scenario.to_toml_string();
@@ -105,5 +138,8 @@ mod tests {
         }
         assert!(get("baseline").is_some());
         assert!(get("nope").is_none());
+        let c = get("chain-4").unwrap().scenario.check().unwrap();
+        assert_eq!((c.tasks(), c.scenario().run.repeats), (4, 20));
+        assert_eq!(c.scenario().arena.ring_radii(), [1.0, 3.0, 5.0, 7.0, 9.0]);
     }
 }

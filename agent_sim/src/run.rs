@@ -70,10 +70,15 @@ impl Observer for InvariantChecker {
     fn on_start(&mut self, params: &CheckedScenario, state: &SwarmState) {
         self.check(params, state);
     }
+    /// Also checks each task change of the step: the robot now does the
+    /// task taken, and the two tasks are neighbours in the chain (a robot
+    /// changes only between the two tasks of a cache ring).
     fn on_step(&mut self, params: &CheckedScenario, state: &SwarmState, changes: &[TaskChange]) {
         self.check(params, state);
+        let m = params.tasks();
         for c in changes {
-            if c.from == c.to || state.robots.task[c.robot as usize] != c.to {
+            let neighbours = c.from.stage(m).abs_diff(c.to.stage(m)) == 1;
+            if !neighbours || state.robots.task[c.robot as usize] != c.to {
                 self.failure.get_or_insert((state.step, format!("bad task change {c:?}")));
             }
         }

@@ -3,11 +3,18 @@
 use crate::error::{ConfigError, Error};
 use crate::params::Scenario;
 
+/// The chain form of the arena, which replaces its three paper keys.
+const RING_RADII: &str = "arena.ring_radii";
+
+/// The arena's three keys of the paper's form.
+const PAPER_ARENA_KEYS: [&str; 3] = ["nest_radius", "cache_outer_radius", "harvest_outer_radius"];
+
 /// The known `section.key` paths, for error messages and suggestions.
 pub fn known_keys() -> Vec<String> {
     let mut keys = Vec::new();
     let mut s = Scenario::default();
     s.policy.known_target = Some(0.0);
+    s.swarm.task_speed_factors = Some(vec![1.0, 1.0]);
     let table: toml::Table = toml::Table::try_from(&s).expect("the default scenario serialises");
     for (section, v) in &table {
         match v {
@@ -15,6 +22,8 @@ pub fn known_keys() -> Vec<String> {
             _ => keys.push(section.clone()),
         }
     }
+    // The chain form of the arena (written only for three or more tasks).
+    keys.push(RING_RADII.into());
     keys.push("events".into());
     keys.sort();
     keys
@@ -242,6 +251,13 @@ fn describe(text: &str, err: &toml::de::Error) -> String {
             .unwrap_or_default();
         return format!("{field}: unknown key (line {line}: {msg}){hint}");
     }
+    // A message that names its own key in the table (the arena's checks of
+    // `ring_radii`) is shown under that key.
+    if let Some((key, rest)) = msg.split_once(": ") {
+        if !loc.table.is_empty() && key.starts_with(&format!("{}.", loc.table)) && !key.contains(' ') {
+            return format!("{key}: line {line}: {rest}");
+        }
+    }
     match echo(&loc.field()) {
         field if field.is_empty() => format!("line {line}: {msg}"),
         field => format!("{field}: line {line}: {msg}"),
@@ -282,6 +298,10 @@ impl Scenario {
         let sec = table.entry(section.to_string()).or_insert_with(|| toml::Value::Table(toml::Table::new()));
         match sec {
             toml::Value::Table(t) => {
+                if path == RING_RADII {
+                    // Setting the chain form replaces the paper's form.
+                    PAPER_ARENA_KEYS.iter().for_each(|k| drop(t.remove(*k)));
+                }
                 t.insert(key.to_string(), value);
             }
             _ => return Err(ConfigError::new(path, "not a section").into()),
@@ -363,5 +383,31 @@ mod tests {
         let err = Scenario::default().with_set("swarm.robots=-3").unwrap_err().to_string();
         assert!(err.starts_with("swarm.robots"), "{err}");
         assert!(Scenario::default().with_set("swarm.robots").is_err());
+    }
+
+    #[test]
+    fn the_chain_arena_is_set_and_read_in_its_own_form() {
+        let s = Scenario::default().with_set("arena.ring_radii=[1, 3, 5, 7]").unwrap();
+        assert_eq!(s.arena.ring_radii(), [1.0, 3.0, 5.0, 7.0]);
+        let text = s.to_toml_string();
+        assert!(
+            text.contains("ring_radii = [1.0, 3.0, 5.0, 7.0]") && !text.contains("nest_radius"),
+            "{text}"
+        );
+        assert_eq!(Scenario::from_toml_str(&text).unwrap(), s);
+        // A paper key set on a chain is the second form: refused, naming both.
+        let err = s.with_set("arena.nest_radius=0.5").unwrap_err().to_string();
+        assert!(err.contains("arena.ring_radii and arena.nest_radius"), "{err}");
+        // [r0, r1, r2] is the paper's arena, written back in its form.
+        let s = Scenario::default().with_set("arena.ring_radii=[1, 3, 5]").unwrap();
+        assert_eq!(s, Scenario::default());
+        let err = |text: &str| Scenario::from_toml_str(text).unwrap_err().to_string();
+        let e = err("[arena]\nring_radii = [1.0, 5.0, 3.0]\n");
+        assert!(e.starts_with("arena.ring_radii: line 1: must be strictly increasing"), "{e}");
+        let e = err("[arena]\nharvest_outer_radius = 9.0\nring_radii = [1.0, 3.0, 5.0, 7.0]\n");
+        assert!(e.contains("arena.ring_radii and arena.harvest_outer_radius are two forms"), "{e}");
+        assert!(known_keys().iter().any(|k| k == "arena.ring_radii"));
+        assert_eq!(closest_key("arena.ring_radius").as_deref(), Some("arena.ring_radii"));
+        assert_eq!(closest_key("swarm.task_speed_factor").as_deref(), Some("swarm.task_speed_factors"));
     }
 }

@@ -133,7 +133,6 @@ impl Snapshot {
             ("dir_y", r.dir_y.len()),
             ("task", r.task.len()),
             ("carrying", r.carrying.len()),
-            ("theta", r.theta.len()),
             ("drop_radius", r.drop_radius.len()),
             ("pause", r.pause.len()),
             ("timer", r.timer.len()),
@@ -143,6 +142,14 @@ impl Snapshot {
             if len != n {
                 return Err(format!("robots.{name} has {len} entries for {n} robots"));
             }
+        }
+        // One threshold per robot and cache ring.
+        let rings = s.arena.tasks() - 1;
+        if r.theta.len() != n * rings {
+            return Err(format!(
+                "robots.theta has {} entries for {n} robots and {rings} cache ring(s)",
+                r.theta.len()
+            ));
         }
         let m = s.swarm.objects as usize;
         for (name, len) in [("x", it.x.len()), ("y", it.y.len()), ("carrier", it.carrier.len())] {
@@ -158,6 +165,14 @@ impl Snapshot {
                     "the record has {} steps ending at {last:?}, not steps 0..={}",
                     rec.series.len(),
                     st.step
+                ));
+            }
+            if let Some(x) = rec.series.iter().find(|x| x.tasks() != s.arena.tasks()) {
+                return Err(format!(
+                    "the record counts {} tasks at step {}, the arena has {}",
+                    x.tasks(),
+                    x.step,
+                    s.arena.tasks()
                 ));
             }
             if rec.transitions.len() as u64 != st.task_changes {

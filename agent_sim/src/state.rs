@@ -1,8 +1,8 @@
 //! The state that evolves: robots and food items, as structs of arrays.
 
-use crate::geometry::{norm, uniform_in_ring, zone_of, Zone};
+use crate::geometry::{norm, ring_of, uniform_in_ring};
 use crate::params::CheckedScenario;
-use crate::task::Task;
+use crate::task::{Task, MAX_TASKS};
 use rand::{Rng, RngExt};
 use serde::{Deserialize, Serialize};
 
@@ -26,13 +26,18 @@ pub struct Robots {
     pub task: Vec<Task>,
     /// The item carried, or [`NONE`].
     pub carrying: Vec<u32>,
-    /// The robot's response threshold for the storing task (Eq 6).
+    /// The robots' response thresholds (Eq 6), one per cache ring and robot,
+    /// robot-major: robot i's threshold for the task that picks up in
+    /// cache k (k = 1..M-1, numbered from the outside in) is
+    /// `theta[i * (M - 1) + k - 1]`. With two tasks, one per robot: the
+    /// threshold for the storing task.
     pub theta: Vec<f64>,
-    /// Radius at which a laden harvester drops its item.
+    /// Radius at which a laden harvester (or relay) drops its item.
     pub drop_radius: Vec<f64>,
     /// Steps left to pause after a task change.
     pub pause: Vec<u32>,
-    /// Active steps since the robot became a storer (for the update period).
+    /// Active steps since the robot took up a task other than harvesting
+    /// (for the update period).
     pub timer: Vec<u32>,
     /// False once an event removed the robot.
     pub alive: Vec<bool>,
@@ -87,17 +92,18 @@ pub struct SwarmState {
 }
 
 /// Swarm-level counts at one step.
+///
+/// Per-task and per-cache counts are kept in arrays of the largest chain
+/// ([`MAX_TASKS`]), so a record never allocates; [`StepStats::n`] and
+/// [`StepStats::caches`] give the `tasks` entries that hold counts.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[serde(try_from = "StepStatsForm", into = "StepStatsForm")]
 pub struct StepStats {
     /// The step.
     pub step: u64,
-    /// Robots harvesting.
-    pub n_harvesting: u32,
-    /// Robots storing.
-    pub n_storing: u32,
-    /// Items lying in the cache ring.
-    pub cache_objects: u32,
+    tasks: u8,
+    n: [u32; MAX_TASKS],
+    caches: [u32; MAX_TASKS - 1],
     /// Items lying in the harvest ring.
     pub harvest_objects: u32,
     /// Items lying in the nest (always 0: delivered items are recycled).
@@ -110,13 +116,129 @@ pub struct StepStats {
     pub nest_deliveries: u64,
 }
 
+impl StepStats {
+    /// Empty counts for a chain of `tasks` tasks (2..=[`MAX_TASKS`]).
+    pub fn new(step: u64, tasks: usize) -> Self {
+        assert!((2..=MAX_TASKS).contains(&tasks), "{tasks} tasks");
+        Self { step, tasks: tasks as u8, ..Self::default() }
+    }
+
+    /// The number of tasks M.
+    pub fn tasks(&self) -> usize {
+        usize::from(self.tasks)
+    }
+
+    /// Robots per task, by stage (outer to inner: harvesting first).
+    pub fn n(&self) -> &[u32] {
+        &self.n[..self.tasks()]
+    }
+
+    /// Items lying in each cache ring, `cache_1` (the outermost) first.
+    pub fn caches(&self) -> &[u32] {
+        &self.caches[..self.tasks() - 1]
+    }
+
+    /// Robots harvesting.
+    pub fn n_harvesting(&self) -> u32 {
+        self.n[0]
+    }
+
+    /// Robots storing (the innermost task).
+    pub fn n_storing(&self) -> u32 {
+        self.n[self.tasks() - 1]
+    }
+
+    /// Items lying in the innermost cache ring, where storing picks up (the
+    /// paper's one cache ring).
+    pub fn cache_objects(&self) -> u32 {
+        self.caches[self.tasks() - 2]
+    }
+
+    /// Robots alive, all tasks.
+    pub fn robots(&self) -> u32 {
+        self.n().iter().sum()
+    }
+}
+
+/// [`StepStats`] as serialised (in snapshots): the two-task fields as
+/// before chains existed, or the per-task and per-cache lists of a chain.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct StepStatsForm {
+    step: u64,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    n_harvesting: Option<u32>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    n_storing: Option<u32>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    cache_objects: Option<u32>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    n: Option<Vec<u32>>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    caches: Option<Vec<u32>>,
+    harvest_objects: u32,
+    nest_objects: u32,
+    carried: u32,
+    task_changes: u64,
+    nest_deliveries: u64,
+}
+
+impl From<StepStats> for StepStatsForm {
+    fn from(s: StepStats) -> Self {
+        let two = s.tasks() == 2;
+        StepStatsForm {
+            step: s.step,
+            n_harvesting: two.then(|| s.n_harvesting()),
+            n_storing: two.then(|| s.n_storing()),
+            cache_objects: two.then(|| s.cache_objects()),
+            n: (!two).then(|| s.n().to_vec()),
+            caches: (!two).then(|| s.caches().to_vec()),
+            harvest_objects: s.harvest_objects,
+            nest_objects: s.nest_objects,
+            carried: s.carried,
+            task_changes: s.task_changes,
+            nest_deliveries: s.nest_deliveries,
+        }
+    }
+}
+
+impl TryFrom<StepStatsForm> for StepStats {
+    type Error = String;
+
+    fn try_from(f: StepStatsForm) -> Result<Self, String> {
+        let (n, caches) = match (f.n_harvesting, f.n_storing, f.cache_objects, f.n, f.caches) {
+            (Some(h), Some(s), Some(c), None, None) => (vec![h, s], vec![c]),
+            (None, None, None, Some(n), Some(c))
+                if (3..=MAX_TASKS).contains(&n.len()) && c.len() + 1 == n.len() =>
+            {
+                (n, c)
+            }
+            _ => {
+                return Err("step counts need n_harvesting, n_storing and cache_objects (two tasks) or \
+                            n and caches with one cache fewer than tasks (a chain of 3 to 8 tasks)"
+                    .into())
+            }
+        };
+        let mut s = StepStats::new(f.step, n.len());
+        s.n[..n.len()].copy_from_slice(&n);
+        s.caches[..caches.len()].copy_from_slice(&caches);
+        s.harvest_objects = f.harvest_objects;
+        s.nest_objects = f.nest_objects;
+        s.carried = f.carried;
+        s.task_changes = f.task_changes;
+        s.nest_deliveries = f.nest_deliveries;
+        Ok(s)
+    }
+}
+
 impl SwarmState {
     /// The initial state (Section IV-B): every robot a harvester at a random
-    /// position in the harvest ring with theta = theta_min; every item at a
-    /// random position in the harvest ring.
+    /// position in the harvest ring with every theta = theta_min; every item
+    /// at a random position in the harvest ring.
     pub fn new<R: Rng + ?Sized>(params: &CheckedScenario, rng: &mut R) -> Self {
         let s = params.scenario();
         let a = &s.arena;
+        let harvest_inner = a.ring_radii()[a.tasks() - 1];
         let n = s.swarm.robots as usize;
         let m = s.swarm.objects as usize;
         let radius = 0.5 * s.swarm.robot_diameter;
@@ -127,7 +249,7 @@ impl SwarmState {
             dir_y: Vec::with_capacity(n),
             task: vec![Task::HARVESTING; n],
             carrying: vec![NONE; n],
-            theta: vec![s.policy.theta_min; n],
+            theta: vec![s.policy.theta_min; n * (a.tasks() - 1)],
             drop_radius: vec![a.cache_outer_radius; n],
             pause: vec![0; n],
             timer: vec![0; n],
@@ -135,7 +257,7 @@ impl SwarmState {
         };
         for _ in 0..n {
             let (x, y) = uniform_in_ring(
-                a.cache_outer_radius + radius,
+                harvest_inner + radius,
                 a.harvest_outer_radius - radius,
                 rng.random(),
                 rng.random(),
@@ -148,8 +270,7 @@ impl SwarmState {
         }
         let mut items = Items { x: Vec::with_capacity(m), y: Vec::with_capacity(m), carrier: vec![NONE; m] };
         for _ in 0..m {
-            let (x, y) =
-                uniform_in_ring(a.cache_outer_radius, a.harvest_outer_radius, rng.random(), rng.random());
+            let (x, y) = uniform_in_ring(harvest_inner, a.harvest_outer_radius, rng.random(), rng.random());
             items.x.push(x);
             items.y.push(y);
         }
@@ -158,19 +279,14 @@ impl SwarmState {
 
     /// Counts at this step.
     pub fn stats(&self, params: &CheckedScenario) -> StepStats {
-        let arena = &params.scenario().arena;
-        let mut st = StepStats {
-            step: self.step,
-            task_changes: self.task_changes,
-            nest_deliveries: self.nest_deliveries,
-            ..StepStats::default()
-        };
+        let radii = params.scenario().arena.ring_radii();
+        let m = radii.len() - 1;
+        let mut st = StepStats::new(self.step, m);
+        st.task_changes = self.task_changes;
+        st.nest_deliveries = self.nest_deliveries;
         for i in 0..self.robots.len() {
             if self.robots.alive[i] {
-                match self.robots.task[i] {
-                    Task::HARVESTING => st.n_harvesting += 1,
-                    _ => st.n_storing += 1,
-                }
+                st.n[self.robots.task[i].stage(m).min(m - 1)] += 1;
             }
         }
         for k in 0..self.items.x.len() {
@@ -178,10 +294,11 @@ impl SwarmState {
                 st.carried += 1;
                 continue;
             }
-            match zone_of(arena, norm(self.items.x[k], self.items.y[k])) {
-                Zone::Nest => st.nest_objects += 1,
-                Zone::Cache => st.cache_objects += 1,
-                Zone::Harvest => st.harvest_objects += 1,
+            match ring_of(&radii, norm(self.items.x[k], self.items.y[k])) {
+                0 => st.nest_objects += 1,
+                ring if ring == m => st.harvest_objects += 1,
+                // Ring j holds cache_{M - j}.
+                ring => st.caches[m - ring - 1] += 1,
             }
         }
         st
@@ -189,23 +306,37 @@ impl SwarmState {
 
     /// Checks the model's invariants; the message says what broke.
     ///
-    /// - items: lying in the harvest ring + carried + lying in the cache ring
-    ///   = M, none lying in the nest, carrier and carried agree one to one;
-    /// - robots: alive + removed = N, each alive robot in exactly one known
-    ///   task, thresholds inside [theta_min, theta_max], positions inside the
-    ///   wall and finite, heading vectors of unit length.
+    /// - items: lying in the harvest ring + carried + lying in the cache
+    ///   rings = the number of items, none lying in the nest, carrier and
+    ///   carried agree one to one (so each item lies in exactly one ring or
+    ///   is carried by exactly one robot);
+    /// - robots: alive + removed = N, each alive robot in exactly one task of
+    ///   the chain, one threshold per cache ring and robot, each inside
+    ///   [theta_min, theta_max], positions inside the wall and finite,
+    ///   heading vectors of unit length.
     pub fn check_invariants(&self, params: &CheckedScenario) -> Result<(), String> {
         let s = params.scenario();
         let m = s.swarm.objects as usize;
+        let tasks = s.arena.tasks();
         let st = self.stats(params);
         if self.items.x.len() != m || self.items.carrier.len() != m {
             return Err(format!("{} item slots for {m} items", self.items.x.len()));
         }
-        let total = st.harvest_objects + st.carried + st.cache_objects;
+        let cached: u32 = st.caches().iter().sum();
+        let total = st.harvest_objects + st.carried + cached;
         if total as usize != m || st.nest_objects != 0 {
+            let cache = if tasks == 2 { "cache".to_string() } else { format!("in {} caches", tasks - 1) };
             return Err(format!(
-                "items: {} harvest + {} carried + {} cache + {} nest != {m}",
-                st.harvest_objects, st.carried, st.cache_objects, st.nest_objects
+                "items: {} harvest + {} carried + {cached} {cache} + {} nest != {m}",
+                st.harvest_objects, st.carried, st.nest_objects
+            ));
+        }
+        if self.robots.theta.len() != self.robots.len() * (tasks - 1) {
+            return Err(format!(
+                "{} thresholds for {} robots and {} cache rings",
+                self.robots.theta.len(),
+                self.robots.len(),
+                tasks - 1
             ));
         }
         for (k, &c) in self.items.carrier.iter().enumerate() {
@@ -228,16 +359,21 @@ impl SwarmState {
                 }
                 continue;
             }
-            if self.robots.task[i].index() >= Task::COUNT {
-                return Err(format!("robot {i} has unknown task {}", self.robots.task[i].0));
+            if !self.robots.task[i].exists_in(tasks) {
+                return Err(format!(
+                    "robot {i} has task {} outside the {tasks}-task chain",
+                    self.robots.task[i].0
+                ));
             }
             let c = self.robots.carrying[i];
             if c != NONE && self.items.carrier.get(c as usize) != Some(&(i as u32)) {
                 return Err(format!("robot {i} carries item {c} whose carrier is someone else"));
             }
-            let th = self.robots.theta[i];
-            if !(s.policy.theta_min..=s.policy.theta_max).contains(&th) {
-                return Err(format!("robot {i} threshold {th} outside [theta_min, theta_max]"));
+            let per = tasks - 1;
+            for &th in &self.robots.theta[i * per..(i + 1) * per] {
+                if !(s.policy.theta_min..=s.policy.theta_max).contains(&th) {
+                    return Err(format!("robot {i} threshold {th} outside [theta_min, theta_max]"));
+                }
             }
             let r = norm(self.robots.x[i], self.robots.y[i]);
             if !r.is_finite() || r > wall + 1e-9 {

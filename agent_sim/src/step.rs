@@ -11,15 +11,24 @@
 //! the run's stream in that fixed order.
 //!
 //! The stepper owns only scratch (spatial grids and plan buffers).
+//!
+//! Every task behaves the same way on its own pair of rings (Section IV-B
+//! for harvesting and storing, forager's generalisation for the relay tasks
+//! of a chain): unladen, it picks up only in its pick-up ring (the closest
+//! lying item it sees, else it wanders in the ring) and heads for that ring
+//! from elsewhere; laden, it heads for the light and drops in its drop ring
+//! under `swarm.drop_rule`, or, storing, delivers in the nest. A robot
+//! decides about a cache ring with Eq 4 and Eq 6 after dropping in it (to
+//! take up the task that picks up there) and, every
+//! `policy.storing_update_period` active steps, about its own pick-up ring
+//! (to go back to the task that drops there).
 
-use crate::geometry::{
-    bearing, dir_of, norm, rotate, rotate_by, sin_cos, uniform_in_ring, zone_of, Dir, Zone,
-};
+use crate::geometry::{bearing, dir_of, norm, ring_of, rotate, rotate_by, sin_cos, uniform_in_ring, Dir};
 use crate::grid::Grid;
 use crate::params::{CheckedScenario, DropRule, PolicyKind};
 use crate::policy::{respond, switches, Observation};
 use crate::state::{SwarmState, NONE};
-use crate::task::Task;
+use crate::task::{Task, MAX_TASKS};
 use rand::{Rng, RngExt};
 use rand_pcg::Pcg64Mcg;
 use rayon::prelude::*;
@@ -102,6 +111,17 @@ fn crossing(x: f64, y: f64, d: Dir, r: f64) -> Option<f64> {
     Some((-b - disc.sqrt()).max(0.0))
 }
 
+/// One decision about cache ring `ring` (k = 1..M-1, from the outside in).
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Choice {
+    /// The cache ring decided about.
+    ring: u8,
+    /// The robot's new threshold for it.
+    theta: f64,
+    /// The task taken, if the robot changes task.
+    to: Option<Task>,
+}
+
 #[derive(Debug, Clone, Copy, PartialEq)]
 struct Plan {
     x: f64,
@@ -109,28 +129,42 @@ struct Plan {
     /// The new heading, as a unit vector.
     dir: Dir,
     action: Action,
-    /// The new threshold and whether the robot changes task, when it decided.
-    decision: Option<(f64, bool)>,
+    /// The robot's decisions this step, in the order they are applied: the
+    /// periodic one about its pick-up ring, then one about the ring it
+    /// dropped in (only a relay robot can make both in one step).
+    decisions: [Option<Choice>; 2],
     /// Whether the robot was active (not pausing) this step.
     active: bool,
 }
 
 impl Default for Plan {
     fn default() -> Self {
-        Self { x: 0.0, y: 0.0, dir: (1.0, 0.0), action: Action::None, decision: None, active: false }
+        Self { x: 0.0, y: 0.0, dir: (1.0, 0.0), action: Action::None, decisions: [None; 2], active: false }
+    }
+}
+
+impl Plan {
+    fn decided(mut self, first: Option<Choice>, then: Option<Choice>) -> Self {
+        self.decisions = [first, then];
+        self
     }
 }
 
 /// Constants derived once from the scenario.
 #[derive(Debug, Clone)]
 struct Consts {
-    nest: f64,
+    /// The number of tasks M.
+    m: usize,
+    /// Ring radii r0..rM (`arena.ring_radii`); entries past M unused.
+    radii: [f64; MAX_TASKS + 1],
     cache: f64,
     wall: f64,
     radius: f64,
     diameter: f64,
-    speed: f64,
-    storing_speed: f64,
+    /// Each stage's speed, outer to inner.
+    speeds: [f64; MAX_TASKS],
+    /// Eq 19's target for the inner task of each cache ring k (index k).
+    known_targets: [f64; MAX_TASKS],
     camera: f64,
     ir_range: f64,
     ir_reach: f64,
@@ -142,15 +176,29 @@ struct Consts {
 impl Consts {
     fn new(p: &CheckedScenario) -> Self {
         let s = p.scenario();
+        let m = p.tasks();
         let radius = 0.5 * s.swarm.robot_diameter;
+        let mut radii = [0.0; MAX_TASKS + 1];
+        radii[..=m].copy_from_slice(&s.arena.ring_radii());
+        let mut speeds = [0.0; MAX_TASKS];
+        for (v, f) in speeds.iter_mut().zip(p.speed_factors()) {
+            *v = s.swarm.speed * f;
+        }
+        let mut known_targets = [0.0; MAX_TASKS];
+        if s.policy.kind == PolicyKind::KnownTarget {
+            for (k, t) in known_targets.iter_mut().enumerate().take(m).skip(1) {
+                *t = p.known_target_of(k);
+            }
+        }
         Self {
-            nest: s.arena.nest_radius,
+            m,
+            radii,
             cache: s.arena.cache_outer_radius,
             wall: s.arena.harvest_outer_radius - radius,
             radius,
             diameter: s.swarm.robot_diameter,
-            speed: s.swarm.speed,
-            storing_speed: s.swarm.speed * s.swarm.storing_speed_factor,
+            speeds,
+            known_targets,
             camera: s.swarm.camera_range,
             ir_range: s.swarm.ir_range,
             ir_reach: s.swarm.ir_range + s.swarm.robot_diameter,
@@ -158,6 +206,19 @@ impl Consts {
             wander: s.swarm.wander_turn,
             drop_rule: s.swarm.drop_rule,
         }
+    }
+
+    /// The ring at distance `r` from the centre (0 nest .. M harvest).
+    #[inline]
+    fn ring(&self, r: f64) -> usize {
+        ring_of(&self.radii[..=self.m], r)
+    }
+
+    /// The ring where the task at `stage` picks up: M - stage (the harvest
+    /// ring for harvesting, cache `stage` for the others).
+    #[inline]
+    fn pick_ring(&self, stage: usize) -> usize {
+        self.m - stage
     }
 }
 
@@ -202,9 +263,10 @@ const PARALLEL_MIN_ROBOTS: usize = 4096;
 /// holds no stepper). Field by field:
 /// - `consts` and `parallel_min` are fixed at construction (from the
 ///   parameters; the threshold only picks the thread layout, not results);
-/// - the three grids are cleared and refilled from the state at the start
-///   of every step (`rebuild_grids`; `Grid::finish` rewrites every cell
-///   start and every slot it reads);
+/// - the grids (robots, and the items of each ring) and the counts
+///   `lying` and `in_ring` are cleared and refilled from the state at the
+///   start of every step (`rebuild_grids`; `Grid::finish` rewrites every
+///   cell start and every slot it reads);
 /// - `plans[i]` is rewritten for every alive robot before `apply` reads it,
 ///   and `apply` skips removed robots, whose stale plans are never read;
 ///   `plans_in_cell_order` is resized and rewritten whole on the parallel
@@ -217,8 +279,12 @@ const PARALLEL_MIN_ROBOTS: usize = 4096;
 pub struct Stepper {
     consts: Consts,
     robots_grid: Grid,
-    harvest_items: Grid,
-    cache_items: Grid,
+    /// The items lying in ring j (1..=M) are in `items[j - 1]`.
+    items: Vec<Grid>,
+    /// Items lying in each ring (index = ring), for known-target.
+    lying: [u32; MAX_TASKS + 1],
+    /// Robots of each stage inside their pick-up ring, for known-target.
+    in_ring: [u32; MAX_TASKS],
     plans: Vec<Plan>,
     /// Plans in the robot grid's cell order (the parallel path).
     plans_in_cell_order: Vec<Plan>,
@@ -233,11 +299,11 @@ struct View<'a> {
     c: &'a Consts,
     s: &'a SwarmState,
     robots: &'a Grid,
-    harvest_items: &'a Grid,
-    cache_items: &'a Grid,
-    /// Items lying in the cache ring and storers inside it (for known-target).
-    cache_total: u32,
-    storers_in_cache: u32,
+    items: &'a [Grid],
+    /// Items lying in each ring and each stage's robots inside their
+    /// pick-up ring (for known-target).
+    lying: &'a [u32; MAX_TASKS + 1],
+    in_ring: &'a [u32; MAX_TASKS],
     key: u64,
 }
 
@@ -275,11 +341,13 @@ impl Stepper {
         // 3x3 block of `Grid::nearest` catch more hits (bench --paper: -5 %).
         // Never finer than the robot grid, so validation's cell budget holds.
         let item_cell = cell.max(0.5 * s.swarm.camera_range);
+        let items = (0..c.m).map(|_| Grid::new(half, item_cell)).collect();
         Self {
             consts: c,
             robots_grid: Grid::new(half, cell),
-            harvest_items: Grid::new(half, item_cell),
-            cache_items: Grid::new(half, item_cell),
+            items,
+            lying: [0; MAX_TASKS + 1],
+            in_ring: [0; MAX_TASKS],
             plans: vec![Plan::default(); s.swarm.robots as usize],
             plans_in_cell_order: Vec::new(),
             // At most one change per robot per step: never grows.
@@ -296,42 +364,37 @@ impl Stepper {
         self
     }
 
-    fn rebuild_grids(&mut self, state: &SwarmState) -> (u32, u32) {
+    fn rebuild_grids(&mut self, state: &SwarmState) {
         let c = &self.consts;
         self.robots_grid.clear();
-        let mut storers_in_cache = 0;
+        self.in_ring = [0; MAX_TASKS];
         let r = &state.robots;
         for i in 0..r.len() {
             if r.alive[i] {
                 self.robots_grid.push(i as u32, r.x[i], r.y[i]);
-                if r.task[i] == Task::STORING {
-                    let rad = norm(r.x[i], r.y[i]);
-                    if rad >= c.nest && rad < c.cache {
-                        storers_in_cache += 1;
+                if r.task[i] != Task::HARVESTING {
+                    let stage = r.task[i].stage(c.m);
+                    if c.ring(norm(r.x[i], r.y[i])) == c.pick_ring(stage) {
+                        self.in_ring[stage] += 1;
                     }
                 }
             }
         }
         self.robots_grid.finish();
-        self.harvest_items.clear();
-        self.cache_items.clear();
-        let mut cache_total = 0;
+        self.items.iter_mut().for_each(Grid::clear);
+        self.lying = [0; MAX_TASKS + 1];
         let it = &state.items;
         for k in 0..it.x.len() {
             if it.carrier[k] != NONE {
                 continue;
             }
-            let rad = norm(it.x[k], it.y[k]);
-            if rad >= c.cache {
-                self.harvest_items.push(k as u32, it.x[k], it.y[k]);
-            } else if rad >= c.nest {
-                self.cache_items.push(k as u32, it.x[k], it.y[k]);
-                cache_total += 1;
+            let ring = c.ring(norm(it.x[k], it.y[k]));
+            if ring > 0 {
+                self.items[ring - 1].push(k as u32, it.x[k], it.y[k]);
+                self.lying[ring] += 1;
             }
         }
-        self.harvest_items.finish();
-        self.cache_items.finish();
-        (cache_total, storers_in_cache)
+        self.items.iter_mut().for_each(Grid::finish);
     }
 
     /// Advances `state` by one step and reports it to `observer`. Events of
@@ -343,7 +406,7 @@ impl Stepper {
         rng: &mut R,
         observer: &mut O,
     ) {
-        let (cache_total, storers_in_cache) = self.rebuild_grids(state);
+        self.rebuild_grids(state);
         let key: u64 = rng.random();
         {
             let view = View {
@@ -351,10 +414,9 @@ impl Stepper {
                 c: &self.consts,
                 s: state,
                 robots: &self.robots_grid,
-                harvest_items: &self.harvest_items,
-                cache_items: &self.cache_items,
-                cache_total,
-                storers_in_cache,
+                items: &self.items,
+                lying: &self.lying,
+                in_ring: &self.in_ring,
                 key,
             };
             let plans = &mut self.plans;
@@ -413,21 +475,25 @@ impl Stepper {
                     let k = r.carrying[i] as usize;
                     r.carrying[i] = NONE;
                     items.carrier[k] = NONE;
-                    let (x, y) = uniform_in_ring(c.cache, c.wall + c.radius, rng.random(), rng.random());
+                    let harvest_inner = c.radii[c.m - 1];
+                    let (x, y) =
+                        uniform_in_ring(harvest_inner, c.wall + c.radius, rng.random(), rng.random());
                     items.x[k] = x;
                     items.y[k] = y;
                     *nest_deliveries += 1;
                 }
             }
-            if r.task[i] == Task::STORING {
+            if r.task[i] != Task::HARVESTING {
                 r.timer[i] += 1;
             }
-            if let Some((theta, switch)) = plan.decision {
-                r.theta[i] = theta;
-                if switch {
+            for choice in plan.decisions.iter().flatten() {
+                r.theta[i * (c.m - 1) + usize::from(choice.ring) - 1] = choice.theta;
+                if let Some(to) = choice.to {
                     let from = r.task[i];
-                    let to = from.other();
-                    if from == Task::STORING && r.carrying[i] != NONE {
+                    // Only a robot leaving an inner task can still be laden
+                    // (one that dropped has just done so): it drops its item
+                    // where it stands.
+                    if r.carrying[i] != NONE {
                         drop_item(r, items, i);
                     }
                     r.task[i] = to;
@@ -485,114 +551,99 @@ pub fn apply_events(params: &CheckedScenario, state: &mut SwarmState) {
 
 impl View<'_> {
     /// What robot `i` does this step, from the state at the start of the step.
+    ///
+    /// Draws from the robot's stream in the order of the two-task model:
+    /// an inner-task robot's periodic decision first, then its move; a
+    /// dropping robot's decision after its move.
     fn plan(&self, i: usize) -> Plan {
         let r = &self.s.robots;
         if !r.alive[i] || r.pause[i] > 0 {
             return Plan::default();
         }
         let c = self.c;
+        let m = c.m;
         let mut rng = robot_rng(self.key, i);
         let (x, y, h) = (r.x[i], r.y[i], (r.dir_x[i], r.dir_y[i]));
         let rad = norm(x, y);
-        let zone = zone_of(&self.p.scenario().arena, rad);
-        let task = r.task[i];
+        let ring = c.ring(rad);
+        let stage = r.task[i].stage(m);
+        let pick = c.pick_ring(stage);
         let laden = r.carrying[i] != NONE;
-        let stay = |action| Plan { x, y, dir: h, action, decision: None, active: true };
-        let speed = if task == Task::STORING { c.storing_speed } else { c.speed };
+        let stay = |action| Plan { x, y, dir: h, action, decisions: [None; 2], active: true };
+        let speed = c.speeds[stage];
         let outward = || dir_of(x, y);
         let inward = || {
             let (ux, uy) = dir_of(x, y);
             (-ux, -uy)
         };
-
-        let goal = match (task, laden) {
-            (Task::HARVESTING, true) => {
-                if zone != Zone::Harvest && rad <= r.drop_radius[i] + 1e-12 {
-                    let mut plan = stay(Action::Drop);
-                    plan.decision = Some(self.decide(i, &mut rng));
-                    return plan;
-                }
-                // The item is dropped in the step in which the robot reaches
-                // its drop radius: under the uniform-path rule the step ends
-                // where the path crosses that circle (a point on the path to
-                // the light), on entry where the first step inside the ring
-                // lands. Capping the step length at the radial gap instead
-                // let a noisy heading creep towards the circle for several
-                // near-stationary steps (issue 13).
-                let arrive = match c.drop_rule {
-                    DropRule::UniformPath => Arrive::OnCircle(r.drop_radius[i]),
-                    DropRule::OnEntry => Arrive::Inside(r.drop_radius[i]),
-                };
-                let heading = self.sense_bearing(inward(), &mut rng);
-                let mut plan =
-                    self.drive_to(i, (heading, f64::INFINITY, false), arrive, speed, task, &mut rng);
-                if plan.action == Action::Drop {
-                    plan.decision = Some(self.decide(i, &mut rng));
-                }
-                return plan;
+        // Every task but harvesting decides about its pick-up ring every
+        // `storing_update_period` active steps: stay, or go back out.
+        let periodic = if stage > 0 {
+            let period = self.p.scenario().policy.storing_update_period;
+            let due = (u64::from(r.timer[i]) + 1) % period == 0;
+            due.then(|| self.decide(i, stage, true, &mut rng))
+        } else {
+            None
+        };
+        if laden && stage == m - 1 && ring == 0 {
+            return stay(Action::Deliver).decided(periodic, None);
+        }
+        if let Some(Choice { to: Some(_), .. }) = periodic {
+            // A robot that goes back stops where it stands and, if laden,
+            // drops its item there (outside the nest).
+            return stay(Action::None).decided(periodic, None);
+        }
+        if laden && stage + 1 < m {
+            // Carrying to the drop ring (cache stage + 1, ring pick - 1).
+            if ring < pick && rad <= r.drop_radius[i] + 1e-12 {
+                let dropped = self.decide(i, stage + 1, false, &mut rng);
+                return stay(Action::Drop).decided(periodic, Some(dropped));
             }
-            (Task::HARVESTING, false) => {
-                if zone == Zone::Harvest {
-                    match self.harvest_items.nearest(x, y, c.camera) {
-                        Some((item, dx, dy, d)) => {
-                            if d <= c.radius {
-                                let drop_radius = match c.drop_rule {
-                                    DropRule::UniformPath => {
-                                        c.nest + (c.cache - c.nest) * rng.random::<f64>()
-                                    }
-                                    DropRule::OnEntry => c.cache,
-                                };
-                                return stay(Action::Grip { item, drop_radius });
+            // The item is dropped in the step in which the robot reaches
+            // its drop radius: under the uniform-path rule the step ends
+            // where the path crosses that circle (a point on the path to
+            // the light), on entry where the first step inside the ring
+            // lands. Capping the step length at the radial gap instead
+            // let a noisy heading creep towards the circle for several
+            // near-stationary steps (issue 13).
+            let arrive = match c.drop_rule {
+                DropRule::UniformPath => Arrive::OnCircle(r.drop_radius[i]),
+                DropRule::OnEntry => Arrive::Inside(r.drop_radius[i]),
+            };
+            let heading = self.sense_bearing(inward(), &mut rng);
+            let plan = self.drive_to(i, (heading, f64::INFINITY, false), arrive, speed, stage, &mut rng);
+            let dropped = (plan.action == Action::Drop).then(|| self.decide(i, stage + 1, false, &mut rng));
+            return plan.decided(periodic, dropped);
+        }
+        let goal = if laden {
+            (self.sense_bearing(inward(), &mut rng), f64::INFINITY, false)
+        } else if ring < pick {
+            (self.sense_bearing(outward(), &mut rng), f64::INFINITY, false)
+        } else if ring > pick {
+            (self.sense_bearing(inward(), &mut rng), f64::INFINITY, false)
+        } else {
+            match self.items[pick - 1].nearest(x, y, c.camera) {
+                Some((item, dx, dy, d)) => {
+                    if d <= c.radius {
+                        let drop_radius = if stage + 1 == m {
+                            // Storing delivers in the nest; the radius is unused.
+                            c.cache
+                        } else {
+                            // The drop ring is ring pick - 1, between these radii.
+                            let (lo, hi) = (c.radii[pick - 2], c.radii[pick - 1]);
+                            match c.drop_rule {
+                                DropRule::UniformPath => lo + (hi - lo) * rng.random::<f64>(),
+                                DropRule::OnEntry => hi,
                             }
-                            (self.sense_bearing((dx / d, dy / d), &mut rng), d, false)
-                        }
-                        None => (h, f64::INFINITY, true),
+                        };
+                        return stay(Action::Grip { item, drop_radius }).decided(periodic, None);
                     }
-                } else {
-                    (self.sense_bearing(outward(), &mut rng), f64::INFINITY, false)
+                    (self.sense_bearing((dx / d, dy / d), &mut rng), d, false)
                 }
-            }
-            (_, laden) => {
-                let period = self.p.scenario().policy.storing_update_period;
-                let decide = (u64::from(r.timer[i]) + 1) % period == 0;
-                let decision = decide.then(|| self.decide(i, &mut rng));
-                if laden && zone == Zone::Nest {
-                    let mut plan = stay(Action::Deliver);
-                    plan.decision = decision;
-                    return plan;
-                }
-                if let Some((_, true)) = decision {
-                    // A storer that leaves the task stops where it stands and,
-                    // if laden, drops its item there (outside the nest).
-                    let mut plan = stay(Action::None);
-                    plan.decision = decision;
-                    return plan;
-                }
-                let target = if laden {
-                    (self.sense_bearing(inward(), &mut rng), f64::INFINITY, false)
-                } else if zone == Zone::Nest {
-                    (self.sense_bearing(outward(), &mut rng), f64::INFINITY, false)
-                } else if zone == Zone::Harvest {
-                    (self.sense_bearing(inward(), &mut rng), f64::INFINITY, false)
-                } else {
-                    match self.cache_items.nearest(x, y, c.camera) {
-                        Some((item, dx, dy, d)) => {
-                            if d <= c.radius {
-                                let mut plan = stay(Action::Grip { item, drop_radius: c.cache });
-                                plan.decision = decision;
-                                return plan;
-                            }
-                            (self.sense_bearing((dx / d, dy / d), &mut rng), d, false)
-                        }
-                        None => (h, f64::INFINITY, true),
-                    }
-                };
-                let mut plan = self.drive(i, target, speed, task, &mut rng);
-                plan.decision = decision;
-                return plan;
+                None => (h, f64::INFINITY, true),
             }
         };
-        self.drive(i, goal, speed, task, &mut rng)
+        self.drive(i, goal, speed, stage, &mut rng).decided(periodic, None)
     }
 
     /// A bearing as the robot measures it: off by up to noise x 90 deg.
@@ -603,8 +654,8 @@ impl View<'_> {
 
     /// Turns the goal into a move: wander turn, ring keeping, obstacle
     /// avoidance, then noisy differential-drive motion and the wall.
-    fn drive(&self, i: usize, goal: (Dir, f64, bool), speed: f64, task: Task, rng: &mut Pcg64Mcg) -> Plan {
-        self.drive_to(i, goal, Arrive::Never, speed, task, rng)
+    fn drive(&self, i: usize, goal: (Dir, f64, bool), speed: f64, stage: usize, rng: &mut Pcg64Mcg) -> Plan {
+        self.drive_to(i, goal, Arrive::Never, speed, stage, rng)
     }
 
     /// [`View::drive`], ending the step with [`Action::Drop`] when the move
@@ -615,7 +666,7 @@ impl View<'_> {
         goal: (Dir, f64, bool),
         arrive: Arrive,
         speed: f64,
-        task: Task,
+        stage: usize,
         rng: &mut Pcg64Mcg,
     ) -> Plan {
         let c = self.c;
@@ -625,13 +676,15 @@ impl View<'_> {
         if wandering {
             heading = rotate(heading, c.wander * sym(rng));
             // A wandering robot keeps to its task's ring, seen by the ground
-            // sensor one step ahead: turn back when the next step leaves it.
+            // sensor one step ahead: turn back when the next step leaves it
+            // (harvesters are kept in by the wall).
             let (nx, ny) = (x + speed * heading.0, y + speed * heading.1);
             let nr = norm(nx, ny);
-            let leaving = if task == Task::STORING { nr >= c.cache || nr < c.nest } else { nr < c.cache };
-            if leaving {
+            let pick = c.pick_ring(stage);
+            let beyond = stage > 0 && nr >= c.radii[pick];
+            if beyond || nr < c.radii[pick - 1] {
                 let (ux, uy) = dir_of(x, y);
-                let back = if task == Task::STORING && nr >= c.cache { (-ux, -uy) } else { (ux, uy) };
+                let back = if beyond { (-ux, -uy) } else { (ux, uy) };
                 heading = rotate(back, FRAC_PI_2 * sym(rng));
             }
         }
@@ -675,7 +728,7 @@ impl View<'_> {
             nd = (-(c2 * nd.0 + s2 * nd.1), -(s2 * nd.0 - c2 * nd.1));
         }
         let action = if arrived { Action::Drop } else { Action::None };
-        Plan { x: nx, y: ny, dir: nd, action, decision: None, active: true }
+        Plan { x: nx, y: ny, dir: nd, action, decisions: [None; 2], active: true }
     }
 
     /// Eight IR sensors over the front 180 deg see robots and the wall within
@@ -746,34 +799,43 @@ impl View<'_> {
         rotate(heading, FRAC_PI_2 * push.clamp(-1.0, 1.0))
     }
 
-    /// The camera's view: d items lying in the cache ring, n storers (Section
-    /// IV-B); with `known-target` the whole cache ring is seen.
-    fn observe(&self, i: usize) -> Observation {
+    /// The camera's view of cache ring `k` (Section IV-B): d items lying in
+    /// it, n robots of its inner task (the task at stage k: storers for two
+    /// tasks); with `known-target` the whole ring is seen.
+    fn observe(&self, i: usize, k: usize) -> Observation {
+        let c = self.c;
         let r = &self.s.robots;
+        let ring = c.m - k;
+        let inner = Task::at_stage(k, c.m);
         if self.p.scenario().policy.kind == PolicyKind::KnownTarget {
-            let rad = norm(r.x[i], r.y[i]);
-            let me = r.task[i] == Task::STORING && rad >= self.c.nest && rad < self.c.cache;
-            return Observation { demand: self.cache_total, storers: self.storers_in_cache - u32::from(me) };
+            let me = r.task[i] == inner && c.ring(norm(r.x[i], r.y[i])) == ring;
+            return Observation { demand: self.lying[ring], workers: self.in_ring[k] - u32::from(me) };
         }
         let (x, y) = (r.x[i], r.y[i]);
         let mut demand = 0;
-        self.cache_items.for_each_within(x, y, self.c.camera, |_, _, _, _| demand += 1);
-        let mut storers = 0;
-        self.robots.for_each_within(x, y, self.c.camera, |j, _, _, _| {
-            if j as usize != i && r.task[j as usize] == Task::STORING {
-                storers += 1;
+        self.items[ring - 1].for_each_within(x, y, c.camera, |_, _, _, _| demand += 1);
+        let mut workers = 0;
+        self.robots.for_each_within(x, y, c.camera, |j, _, _, _| {
+            if j as usize != i && r.task[j as usize] == inner {
+                workers += 1;
             }
         });
-        Observation { demand, storers }
+        Observation { demand, workers }
     }
 
-    /// Threshold update (Eq 6 / Eq 19), P_s (Eq 4 / Eq 18) and the decision.
-    fn decide(&self, i: usize, rng: &mut Pcg64Mcg) -> (f64, bool) {
-        let p = self.p;
+    /// A decision about cache ring `k` by a robot of its inner task
+    /// (`inner`, the periodic decision) or of its outer task (after a
+    /// drop): the threshold update (Eq 6 / Eq 19), P of the inner task (Eq 4
+    /// / Eq 18) and whether the robot switches to the ring's other task.
+    fn decide(&self, i: usize, k: usize, inner: bool, rng: &mut Pcg64Mcg) -> Choice {
+        let (p, m) = (self.p, self.c.m);
         let policy = &p.scenario().policy;
-        let resp = respond(policy, self.s.robots.theta[i], self.observe(i), p.known_target());
+        let theta = self.s.robots.theta[i * (m - 1) + k - 1];
+        let resp = respond(policy, theta, self.observe(i, k), self.c.known_targets[k]);
         let u = rng.random::<f64>();
-        (resp.theta, switches(policy.decision, self.s.robots.task[i], resp.p_storing, u))
+        let to = switches(policy.decision, inner, resp.p_inner, u)
+            .then(|| Task::at_stage(if inner { k - 1 } else { k }, m));
+        Choice { ring: k as u8, theta: resp.theta, to }
     }
 }
 

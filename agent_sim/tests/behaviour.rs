@@ -42,7 +42,7 @@ fn state(p: &CheckedScenario, robots: &[R], items: &[(f64, f64, u32)]) -> SwarmS
         dir_y: robots.iter().map(|r| r.heading.sin()).collect(),
         task: robots.iter().map(|r| r.task).collect(),
         carrying: robots.iter().map(|r| r.carrying).collect(),
-        theta: vec![s.policy.theta_min; n],
+        theta: vec![s.policy.theta_min; n * (s.arena.tasks() - 1)],
         drop_radius: vec![s.arena.cache_outer_radius; n],
         pause: vec![0; n],
         timer: vec![0; n],
@@ -104,7 +104,7 @@ fn harvester_stops_at_its_drop_radius_and_drops_and_decides_in_that_step() {
     assert_eq!(s.robots.theta[0], 1.0);
     assert_eq!(s.robots.task[0], Task::HARVESTING);
     let st = s.stats(&p);
-    assert_eq!((st.cache_objects, st.harvest_objects, st.carried), (2, 0, 0));
+    assert_eq!((st.cache_objects(), st.harvest_objects, st.carried), (2, 0, 0));
 }
 
 #[test]
@@ -267,7 +267,7 @@ fn kidnap_removes_every_storer_and_keeps_their_items() {
     assert_eq!(s.removed, 2);
     assert_eq!(s.items.carrier[0], NONE);
     let st = s.stats(&p);
-    assert_eq!((st.n_storing, st.n_harvesting), (0, 1));
+    assert_eq!((st.n_storing(), st.n_harvesting()), (0, 1));
 }
 
 #[test]
@@ -424,4 +424,172 @@ fn laden_harvesters_drop_in_the_step_they_reach_their_drop_radius_with_noise_on(
     // cos 9 deg of bearing noise, 23 steps, plus detours around robots.
     assert!((8.0..13.0).contains(&mean), "mean {mean}");
     assert!(max <= 30, "max {max}");
+}
+
+// ---------------------------------------------------------------- chains
+
+/// `quiet` on the chain-3 arena: ring radii 1, 3, 5, 7 m, so cache_2 (where
+/// relay_1 drops and storing picks up) is 1..3 m, cache_1 (where harvesting
+/// drops and relay_1 picks up) 3..5 m, the harvest ring 5..7 m.
+fn quiet_chain(edit: impl FnOnce(&mut Scenario)) -> CheckedScenario {
+    quiet(|s| {
+        s.arena = agent_sim::Arena::from_ring_radii(&[1.0, 3.0, 5.0, 7.0]).unwrap();
+        edit(s);
+    })
+}
+
+const RELAY_1: Task = Task(2);
+
+#[test]
+fn a_relay_goes_for_the_closest_item_of_its_own_ring_only() {
+    let p = quiet_chain(|s| {
+        s.swarm.robots = 1;
+        s.swarm.objects = 4;
+    });
+    // From (3.2, 0): an item of cache_2 0.3 m away and one of the harvest
+    // ring 1.9 m away are ignored; of cache_1's two, the one 0.5 m away
+    // (item 1) is taken, not the one 0.8 m away.
+    let items = [(2.9, 0.0, NONE), (3.2, 0.5, NONE), (5.1, 0.0, NONE), (3.2, -0.8, NONE)];
+    let mut s = state(&p, &[robot(3.2, 0.0, 2.0, RELAY_1)], &items);
+    let mut rec = Recorder::default();
+    step(&p, &mut s, &mut rec);
+    assert!((s.robots.y[0] - 0.1).abs() < 1e-12 && (s.robots.x[0] - 3.2).abs() < 1e-12);
+    for _ in 0..5 {
+        step(&p, &mut s, &mut rec);
+    }
+    assert_eq!(s.robots.carrying[0], 1);
+    assert_eq!(s.items.carrier[1], 0);
+    // The drop radius is drawn in its drop ring, cache_2: [1, 3).
+    assert!((1.0..3.0).contains(&s.robots.drop_radius[0]), "{}", s.robots.drop_radius[0]);
+}
+
+#[test]
+fn a_laden_relay_heads_in_drops_in_the_next_ring_in_and_decides_about_it() {
+    let p = quiet_chain(|s| {
+        s.swarm.robots = 2;
+        s.swarm.objects = 1;
+        s.policy.decision = Decision::Argmax;
+    });
+    let mut relay = robot(4.0, 0.0, 0.0, RELAY_1);
+    relay.carrying = 0;
+    // A storer 2.5 m from the drop point, in view: n = 1.
+    let storer = robot(0.0, 2.0, 0.0, Task::STORING);
+    let mut s = state(&p, &[relay, storer], &[(0.0, 0.0, 0)]);
+    s.robots.drop_radius[0] = 2.5;
+    let mut rec = Recorder::default();
+    for t in 1..=15 {
+        step(&p, &mut s, &mut rec);
+        assert_eq!(s.robots.carrying[0] == NONE, t == 15, "step {t}");
+    }
+    // 15 steps of 0.1 m in, to the drop circle, and the item lies there, in cache_2.
+    assert!((s.robots.x[0] - 2.5).abs() < 1e-9, "x = {}", s.robots.x[0]);
+    assert!((s.items.x[0] - 2.5).abs() < 1e-9 && s.items.carrier[0] == NONE);
+    assert_eq!(s.stats(&p).caches(), [0, 1]);
+    // Its threshold for cache_2 (the second of its two): Eq 6 with d = 0
+    // (its own item is not yet counted) and n = 1 storer: 1 - (0 - 1) = 2;
+    // Eq 4: P_s = sigma(-2) < 0.5, so it stays a relay. Cache_1's is untouched.
+    assert_eq!((s.robots.theta[0], s.robots.theta[1]), (1.0, 2.0));
+    assert_eq!(s.robots.task[0], RELAY_1);
+    // Unladen inside its pick-up ring's inner edge, it heads back out.
+    step(&p, &mut s, &mut rec);
+    assert!(s.robots.x[0] > 2.5);
+}
+
+#[test]
+fn a_laden_relay_takes_up_storing_when_the_inner_cache_is_in_demand() {
+    let p = quiet_chain(|s| {
+        s.swarm.robots = 1;
+        s.swarm.objects = 4;
+        s.policy.decision = Decision::Argmax;
+    });
+    let mut relay = robot(2.0, 0.0, 0.0, RELAY_1);
+    relay.carrying = 0;
+    let items = [(0.0, 0.0, 0), (2.0, 0.5, NONE), (2.0, -0.5, NONE), (1.5, 0.0, NONE)];
+    let mut s = state(&p, &[relay], &items);
+    s.robots.drop_radius[0] = 2.0;
+    let mut rec = Recorder::default();
+    step(&p, &mut s, &mut rec);
+    // d = 3 in cache_2, n = 0: theta = 1, P_s = sigma(2) > 0.5.
+    assert_eq!(s.robots.task[0], Task::STORING);
+    assert_eq!((rec.transitions[0].from, rec.transitions[0].to), (RELAY_1, Task::STORING));
+}
+
+#[test]
+fn a_relay_decides_every_update_period_whether_to_go_back_to_harvesting() {
+    let p = quiet_chain(|s| {
+        s.swarm.robots = 2;
+        s.swarm.objects = 1;
+        s.policy.decision = Decision::Argmax;
+        s.policy.storing_update_period = 20;
+    });
+    // Two relays in cache_1 1 m apart, no item in view: d = 0, n = 1.
+    let mut s =
+        state(&p, &[robot(4.0, 0.0, 1.6, RELAY_1), robot(4.0, 1.0, 1.6, RELAY_1)], &[(-6.0, 0.0, NONE)]);
+    let mut rec = Recorder::default();
+    for _ in 0..19 {
+        step(&p, &mut s, &mut rec);
+        for i in 0..2 {
+            let r = s.robots.x[i].hypot(s.robots.y[i]);
+            assert!((3.0..5.0).contains(&r), "a wandering relay keeps to cache_1: {r}");
+        }
+    }
+    assert_eq!((s.task_changes, s.robots.theta[0]), (0, 1.0));
+    step(&p, &mut s, &mut rec);
+    // Eq 6 on cache_1's threshold (they wander side by side, 1 m apart, and
+    // see each other), theta = 1 - (0 - 1) = 2; Eq 4: P = sigma(-2) < 0.5,
+    // so with argmax both go back out.
+    assert_eq!(s.robots.theta[0], 2.0);
+    assert_eq!(s.robots.theta[1], 1.0, "cache_2's threshold is not touched");
+    assert_eq!(s.task_changes, 2);
+    assert_eq!(s.robots.task[0], Task::HARVESTING);
+    assert!(rec.transitions.iter().all(|t| (t.from, t.to, t.step) == (RELAY_1, Task::HARVESTING, 20)));
+}
+
+#[test]
+fn in_a_chain_harvesters_drop_in_the_outermost_cache_and_storers_work_the_innermost() {
+    let p = quiet_chain(|s| {
+        s.swarm.robots = 2;
+        s.swarm.objects = 3;
+        s.swarm.drop_rule = agent_sim::DropRule::OnEntry;
+    });
+    let mut h = robot(6.0, 0.0, 0.0, Task::HARVESTING);
+    h.carrying = 0;
+    // The storer at (-2.9, 0): an item of cache_1 0.3 m away is ignored,
+    // the cache_2 item 1 m away is taken.
+    let storer = robot(-2.9, 0.0, 0.0, Task::STORING);
+    let mut s = state(&p, &[h, storer], &[(0.0, 0.0, 0), (-3.2, 0.0, NONE), (-1.9, 0.0, NONE)]);
+    s.robots.drop_radius[0] = 5.0;
+    let mut rec = Recorder::default();
+    step(&p, &mut s, &mut rec);
+    assert!((s.robots.x[1] + 2.8).abs() < 1e-12, "storer x = {}", s.robots.x[1]);
+    for _ in 0..10 {
+        step(&p, &mut s, &mut rec);
+    }
+    // 6.0 -> 5.0 is still the harvest ring (a boundary belongs outside);
+    // the 11th step lands at 4.9, inside cache_1, and drops there.
+    assert_eq!(s.items.carrier[0], NONE);
+    assert!((s.items.x[0] - 4.9).abs() < 1e-9, "dropped at {}", s.items.x[0]);
+    let st = s.stats(&p);
+    assert_eq!((st.caches(), st.harvest_objects), (&[2, 0][..], 0));
+    assert_eq!(st.carried, 1, "the storer holds the cache_2 item");
+}
+
+#[test]
+fn a_kidnap_of_a_relay_task_removes_only_its_robots() {
+    let mut sc = Scenario {
+        arena: agent_sim::Arena::from_ring_radii(&[1.0, 3.0, 5.0, 7.0]).unwrap(),
+        ..Scenario::default()
+    };
+    sc.swarm.robots = 3;
+    sc.swarm.objects = 1;
+    sc.events.push(Event { step: 1, action: EventAction::Kidnap, task: RELAY_1 });
+    let p = sc.check().unwrap();
+    let mut relay = robot(4.0, 0.0, 0.0, RELAY_1);
+    relay.carrying = 0;
+    let robots = [relay, robot(2.0, 0.0, 0.0, Task::STORING), robot(6.0, 0.0, 0.0, Task::HARVESTING)];
+    let mut s = state(&p, &robots, &[(0.0, 0.0, 0)]);
+    step(&p, &mut s, &mut Recorder::default());
+    assert_eq!(s.robots.alive, vec![false, true, true]);
+    assert_eq!(s.items.carrier[0], NONE, "its item is left where it stood");
+    assert_eq!(s.stats(&p).n(), [1, 0, 1]);
 }

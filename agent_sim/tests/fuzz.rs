@@ -78,9 +78,10 @@ fn set_and_check(sets: &[String]) -> Result<(), TestCaseError> {
     }
 }
 
-/// Every preset as TOML: the seeds of the structured mutations.
+/// Every preset as TOML (the paper's and the chains): the seeds of the
+/// structured mutations.
 fn seeds() -> Vec<String> {
-    presets::all().into_iter().map(|p| p.scenario.to_toml_string()).collect()
+    presets::all().into_iter().chain(presets::chains()).map(|p| p.scenario.to_toml_string()).collect()
 }
 
 /// Values that have broken parsers and validators before.
@@ -239,7 +240,7 @@ proptest! {
 
     #[test]
     fn mutated_presets_never_panic(
-        seed in 0..presets::all().len(),
+        seed in 0..presets::all().len() + presets::chains().len(),
         edits in proptest::collection::vec(mutation(), 1..5),
     ) {
         let mut text = seeds()[seed].clone();

@@ -66,7 +66,9 @@ fn steps_allocate(p: &CheckedScenario, warm: u64, counted: u64) -> u64 {
 fn a_warm_step_allocates_nothing() {
     // The counter works: a Vec allocates.
     assert!(allocations(|| drop(std::hint::black_box(vec![1u8; 16]))) >= 1);
-    for (name, robots) in [("baseline", 50), ("kidnap-1000", 50), ("baseline", 1000)] {
+    for (name, robots) in
+        [("baseline", 50), ("kidnap-1000", 50), ("baseline", 1000), ("chain-3", 100), ("chain-4", 160)]
+    {
         let p = presets::get(name).unwrap().scenario.density_preserving(robots).check().unwrap();
         // The kidnap preset's event (step 1000) falls inside the counted steps.
         let n = steps_allocate(&p, 900, 300);

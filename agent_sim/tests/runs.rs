@@ -5,7 +5,7 @@ use agent_sim::{presets, run_repeat, InvariantChecker, Recorder, Stepper, SwarmS
 
 #[test]
 fn every_preset_keeps_its_invariants_on_every_step() {
-    for p in presets::all() {
+    for p in presets::all().into_iter().chain(presets::chains()) {
         let mut s = p.scenario.clone();
         s.run.steps = s.run.steps.min(1200);
         let params = s.check().unwrap();
@@ -17,7 +17,7 @@ fn every_preset_keeps_its_invariants_on_every_step() {
             let rec = &obs.1;
             assert_eq!(rec.series.len() as u64, params.scenario().run.steps + 1);
             // Robots leave only by an event.
-            let alive: Vec<u32> = rec.series.iter().map(|s| s.n_harvesting + s.n_storing).collect();
+            let alive: Vec<u32> = rec.series.iter().map(|s| s.robots()).collect();
             let events: Vec<u64> = params.scenario().events.iter().map(|e| e.step).collect();
             for (t, w) in alive.windows(2).enumerate() {
                 if w[1] != w[0] {
@@ -38,9 +38,9 @@ fn the_paper_dynamics_appear_in_the_baseline() {
     run_repeat(&params, 0, &mut rec);
     let last = rec.series.last().unwrap();
     // Storers appear, items reach the nest, and the harvest ring is worked.
-    assert!(last.n_storing > 0 && last.n_harvesting > 0, "{last:?}");
+    assert!(last.n_storing() > 0 && last.n_harvesting() > 0, "{last:?}");
     assert!(last.nest_deliveries > 100, "{last:?}");
-    assert!(rec.series[0].n_storing == 0 && rec.series[0].cache_objects == 0);
+    assert!(rec.series[0].n_storing() == 0 && rec.series[0].cache_objects() == 0);
 }
 
 #[test]
@@ -67,7 +67,7 @@ fn same_seed_same_run_different_seed_different_run() {
 /// after a kidnap leaves dead robots out of the grid.
 #[test]
 fn parallel_plan_phase_gives_the_same_run_as_sequential() {
-    for (name, steps) in [("double-both", 200), ("kidnap-1000", 1100)] {
+    for (name, steps) in [("double-both", 200), ("kidnap-1000", 1100), ("chain-4", 300)] {
         let mut s = presets::get(name).unwrap().scenario;
         s.run.steps = steps;
         let p = s.check().unwrap();
@@ -87,5 +87,28 @@ fn parallel_plan_phase_gives_the_same_run_as_sequential() {
             assert!(sequential.removed > 0, "the kidnap happened");
         }
         assert_eq!(parallel, sequential, "{name}");
+    }
+}
+
+/// A chain works all its rings: by the end every task has robots, every
+/// cache holds items, items reach the nest, and every task change is
+/// between neighbouring tasks (the invariant checker's rule).
+#[test]
+fn a_chain_works_every_ring() {
+    for name in ["chain-3", "chain-4"] {
+        let mut s = presets::get(name).unwrap().scenario;
+        s.run.steps = 800;
+        let params = s.check().unwrap();
+        let mut obs = (InvariantChecker::default(), Recorder::default());
+        run_repeat(&params, 0, &mut obs);
+        obs.0.result().unwrap();
+        let last = obs.1.series.last().unwrap();
+        assert_eq!(last.tasks(), params.tasks());
+        assert!(last.n().iter().all(|&n| n > 0), "{name}: {:?}", last.n());
+        assert!(last.caches().iter().all(|&c| c > 0), "{name}: {:?}", last.caches());
+        assert!(last.nest_deliveries > 100, "{name}: {last:?}");
+        let m = params.tasks();
+        let forward = obs.1.transitions.iter().filter(|c| c.to.stage(m) > c.from.stage(m)).count();
+        assert!(forward > 0 && forward < obs.1.transitions.len(), "{name}: changes both ways");
     }
 }

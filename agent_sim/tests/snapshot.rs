@@ -273,9 +273,18 @@ fn a_snapshot_past_the_end_or_out_of_shape_is_refused() {
         matches!(e, Error::SnapshotState { ref what, .. } if what.contains("robot 3 threshold")),
         "{e:?}"
     );
-    // A task outside the chain does not even load (Task reads only known names).
+    // A relay task loads (relay_6 is a task of the longest chain) but is
+    // not a task of the two-task arena; a task beyond every chain does not
+    // even load (Task reads only known names).
     let mut edited = snap.clone();
     edited.state.robots.task[0] = Task(7);
+    let loaded = Snapshot::from_json(&edited.to_json()).unwrap();
+    let e = refusal(&params, &loaded);
+    assert!(
+        matches!(e, Error::SnapshotState { ref what, .. } if what.contains("robot 0 has task 7 outside")),
+        "{e:?}"
+    );
+    edited.state.robots.task[0] = Task(9);
     assert!(matches!(Snapshot::from_json(&edited.to_json()), Err(Error::SnapshotFormat(_))));
 
     let mut short_record = snap.clone();
@@ -301,4 +310,32 @@ fn bytes_that_are_not_a_snapshot_are_refused() {
     assert!(matches!(e, Error::SnapshotVersion { found: 2, expected: 1 }), "{e:?}");
     let extra = text.replacen("{\"format\":1,", "{\"format\":1,\"stepper\":null,", 1);
     assert!(matches!(Snapshot::from_json(extra.as_bytes()), Err(Error::SnapshotFormat(_))));
+}
+
+#[test]
+fn a_resumed_chain_repeat_ends_in_the_bytes_of_an_uninterrupted_one() {
+    for preset in ["chain-3", "chain-4"] {
+        let mut s = scenario(preset, 400);
+        // A kidnap of the relays half way, so the split crosses an event.
+        s.events.push(agent_sim::Event { step: 200, action: agent_sim::EventAction::Kidnap, task: Task(2) });
+        let params = s.check().unwrap();
+        let end = assert_resumes_exactly(&params, 1, &[0, 150, 200, 201, 399]);
+        assert!(end.removed > 0 && end.nest_deliveries > 0, "{preset}: the run did something");
+        // The snapshot itself: bytes -> snapshot -> bytes is the identity,
+        // tasks by name, the record in the chain's form.
+        let mut rec = Recorder::default();
+        let mut repeat = Repeat::new(&params, 1, &mut rec);
+        repeat.run_until(250, &mut rec);
+        let snap = repeat.snapshot_with_record(&rec);
+        let first = snap.to_json();
+        let back = Snapshot::from_json(&first).unwrap();
+        assert_eq!(back, snap);
+        assert_eq!(back.to_json(), first);
+        let text = String::from_utf8(first).unwrap();
+        assert!(text.contains("\"relay_1\"") && text.contains("\"caches\":["), "{preset}");
+        // Another arena refuses it.
+        let two = scenario("baseline", 400).check().unwrap();
+        let e = Repeat::resume(&two, back).unwrap_err();
+        assert!(matches!(e, Error::SnapshotMismatch { .. }), "{e:?}");
+    }
 }

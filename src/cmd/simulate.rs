@@ -35,18 +35,30 @@ pub fn exec(args: Args) -> Result<()> {
     let summary = write_folder(staged.path(), &params, &RunTables::from_records(&records), wall)?;
     let out = staged.commit()?;
     let ss = &summary.steady_state;
-    eprintln!(
-        "{}: {} repeats x {} steps in {:.2} s; steady n_storing {:.2} +- {:.2}, cache objects {:.2} +- {:.2} (Appendix A {:.2}) -> {}",
-        summary.scenario,
-        summary.repeats,
-        summary.steps,
-        wall,
-        ss.n_storing.mean,
-        ss.n_storing.sd,
-        ss.cache_objects.mean,
-        ss.cache_objects.sd,
-        summary.appendix_a.n_storing,
-        out.display()
+    let head = format!(
+        "{}: {} repeats x {} steps in {:.2} s",
+        summary.scenario, summary.repeats, summary.steps, wall
     );
+    match (&ss.chain, &summary.appendix_a.chain) {
+        (Some(c), Some(a)) => {
+            let counts: Vec<String> = c
+                .tasks
+                .iter()
+                .zip(&c.n)
+                .zip(&a.n)
+                .map(|((t, n), a)| format!("{t} {:.2} +- {:.2} ({a:.2})", n.mean, n.sd))
+                .collect();
+            eprintln!("{head}; steady n (chained Appendix A): {} -> {}", counts.join(", "), out.display());
+        }
+        _ => eprintln!(
+            "{head}; steady n_storing {:.2} +- {:.2}, cache objects {:.2} +- {:.2} (Appendix A {:.2}) -> {}",
+            ss.n_storing.mean,
+            ss.n_storing.sd,
+            ss.cache_objects.mean,
+            ss.cache_objects.sd,
+            summary.appendix_a.n_storing,
+            out.display()
+        ),
+    }
     Ok(())
 }

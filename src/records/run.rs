@@ -97,8 +97,12 @@ pub struct RunTables {
 }
 
 impl RunTables {
-    /// From freshly simulated repeats.
+    /// From freshly simulated repeats: as many tasks as the recorder
+    /// counted (every step of every repeat of one scenario has the same),
+    /// two if there is nothing recorded. Task indices are stages, outer to
+    /// inner.
     pub fn from_records(records: &[RepeatRecord]) -> Self {
+        let m = records.iter().find_map(|r| r.record.series.first()).map_or(2, |s| s.tasks());
         let repeats = records
             .iter()
             .map(|r| RepeatRun {
@@ -109,8 +113,8 @@ impl RunTables {
                     .iter()
                     .map(|s| Counts {
                         step: s.step,
-                        n: vec![s.n_harvesting, s.n_storing],
-                        caches: vec![s.cache_objects],
+                        n: s.n().to_vec(),
+                        caches: s.caches().to_vec(),
                         task_changes: s.task_changes,
                         nest_deliveries: s.nest_deliveries,
                     })
@@ -119,11 +123,16 @@ impl RunTables {
                     .record
                     .transitions
                     .iter()
-                    .map(|c| Change { step: c.step, robot: c.robot, from: c.from.index(), to: c.to.index() })
+                    .map(|c| Change {
+                        step: c.step,
+                        robot: c.robot,
+                        from: c.from.stage(m),
+                        to: c.to.stage(m),
+                    })
                     .collect(),
             })
             .collect();
-        RunTables { tasks: agent_sim::Task::NAMES.iter().map(|t| t.to_string()).collect(), repeats }
+        RunTables { tasks: agent_sim::task::task_names(m), repeats }
     }
 
     /// The number of cache rings (tasks - 1).
@@ -554,44 +563,291 @@ pub struct Summary {
     pub robots: u64,
     /// Food items.
     pub objects: u64,
+    /// The task names, outer to inner (`harvesting`, `relay_1`, ...,
+    /// `storing`).
+    #[serde(default = "two_task_names", skip_serializing_if = "is_two_tasks")]
+    pub tasks: Vec<String>,
     /// Steady state (time average per repeat, then mean/sd across repeats).
     pub steady_state: SteadyState,
     /// Cumulative task changes at the end.
     pub task_changes_total: MeanSd,
     /// Cumulative nest deliveries at the end.
     pub nest_deliveries_total: MeanSd,
-    /// Appendix A (Eq 24).
+    /// Appendix A (Eq 24; chained for M >= 3).
     pub appendix_a: AppendixA,
     /// Wall time (the only part that differs between two runs).
     pub performance: Performance,
 }
 
+fn two_task_names() -> Vec<String> {
+    agent_sim::task::task_names(2)
+}
+
+fn is_two_tasks(tasks: &[String]) -> bool {
+    tasks.len() == 2
+}
+
 /// Steady-state block of `summary.json`.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
+///
+/// Two tasks: `from_step`, `to_step`, `n_storing`, `n_harvesting`,
+/// `storing_fraction`, `cache_objects`. A chain of M >= 3 tasks:
+/// `from_step`, `to_step`, then `n_<task>` for each task, `<task>_fraction`
+/// for each task, `cache_<k>_objects` for each cache ring (outer to inner);
+/// its every entry is in [`SteadyState::chain`], and the four two-task
+/// fields hold the outermost and innermost task and the innermost cache.
+#[derive(Debug, Clone, PartialEq)]
 pub struct SteadyState {
     /// First step of the averaging window.
     pub from_step: u64,
     /// Last step of the averaging window (inclusive).
     pub to_step: u64,
-    /// Storers.
+    /// Storers (the innermost task).
     pub n_storing: MeanSd,
     /// Harvesters.
     pub n_harvesting: MeanSd,
-    /// n_storing / (n_storing + n_harvesting).
+    /// n_storing over all robots.
     pub storing_fraction: MeanSd,
-    /// Items lying in the cache ring.
+    /// Items lying in the innermost cache ring (where storing picks up; the
+    /// paper's one cache ring).
     pub cache_objects: MeanSd,
+    /// A chain's every task and cache; `None` for two tasks.
+    pub chain: Option<ChainSteady>,
 }
 
-/// Appendix A block of `summary.json`.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
+/// The steady state of every task and cache of a chain.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ChainSteady {
+    /// Task names, outer to inner.
+    pub tasks: Vec<String>,
+    /// Robots per task (`n_<task>`).
+    pub n: Vec<MeanSd>,
+    /// Each task's robots over all robots (`<task>_fraction`).
+    pub fractions: Vec<MeanSd>,
+    /// Items lying in each cache ring, `cache_1` first (`cache_<k>_objects`).
+    pub caches: Vec<MeanSd>,
+}
+
+/// Appendix A block of `summary.json`: `n_storing` and `storing_fraction`
+/// for two tasks; for a chain `n_<task>` for each task then
+/// `<task>_fraction` for each task (forager's chained Appendix A), held in
+/// [`AppendixA::chain`], with the storing entries also in the two fields.
+#[derive(Debug, Clone, PartialEq)]
 pub struct AppendixA {
-    /// n_s = r_s/(r_s+r_h) N.
+    /// n_s = r_s/(r_s+r_h) N (a chain: the storing count).
     pub n_storing: f64,
     /// n_s / N.
     pub storing_fraction: f64,
+    /// A chain's every task; `None` for two tasks.
+    pub chain: Option<ChainAppendixA>,
+}
+
+/// The chained Appendix A of every task (forager's generalisation:
+/// n_i / r_i equal across tasks).
+#[derive(Debug, Clone, PartialEq)]
+pub struct ChainAppendixA {
+    /// Task names, outer to inner.
+    pub tasks: Vec<String>,
+    /// Predicted robots per task (`n_<task>`).
+    pub n: Vec<f64>,
+    /// n_i / N (`<task>_fraction`).
+    pub fractions: Vec<f64>,
+}
+
+/// The entries of a JSON object in the order the file has them (summary
+/// keys name tasks, so their order carries the chain's).
+struct Ordered(Vec<(String, serde_json::Value)>);
+
+impl<'de> Deserialize<'de> for Ordered {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> std::result::Result<Self, D::Error> {
+        struct V;
+        impl<'de> serde::de::Visitor<'de> for V {
+            type Value = Ordered;
+            fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+                f.write_str("an object")
+            }
+            fn visit_map<A: serde::de::MapAccess<'de>>(
+                self,
+                mut map: A,
+            ) -> std::result::Result<Ordered, A::Error> {
+                let mut out = Vec::new();
+                while let Some(entry) = map.next_entry()? {
+                    out.push(entry);
+                }
+                Ok(Ordered(out))
+            }
+        }
+        d.deserialize_map(V)
+    }
+}
+
+impl Ordered {
+    /// Takes the value of `key` (which must be there) as a `T`.
+    fn take<T: serde::de::DeserializeOwned, E: serde::de::Error>(
+        &mut self,
+        key: &str,
+    ) -> std::result::Result<T, E> {
+        let at = self
+            .0
+            .iter()
+            .position(|(k, _)| k == key)
+            .ok_or_else(|| E::custom(format!("missing field `{key}`")))?;
+        let (_, v) = self.0.remove(at);
+        serde_json::from_value(v).map_err(|e| E::custom(format!("{key}: {e}")))
+    }
+
+    /// The task names of the block's `n_<task>` keys, outer to inner
+    /// whatever the keys' order in the file, if they are a whole chain
+    /// (harvesting, relay_1, ..., storing); else every `n_` key, unsorted,
+    /// for the caller to refuse.
+    fn chain_tasks(&self) -> Vec<String> {
+        let names: Vec<String> =
+            self.0.iter().filter_map(|(k, _)| k.strip_prefix("n_")).map(str::to_string).collect();
+        let chain = agent_sim::task::task_names(names.len());
+        if chain.iter().all(|t| names.contains(t)) {
+            chain
+        } else {
+            names
+        }
+    }
+
+    /// Nothing left, or an error naming the first unknown key.
+    fn done<E: serde::de::Error>(self, block: &str) -> std::result::Result<(), E> {
+        match self.0.first() {
+            None => Ok(()),
+            Some((k, _)) => Err(E::custom(format!("{block}: unknown key `{k}`"))),
+        }
+    }
+}
+
+impl Serialize for SteadyState {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> std::result::Result<S::Ok, S::Error> {
+        use serde::ser::SerializeMap;
+        let mut map = s.serialize_map(None)?;
+        map.serialize_entry("from_step", &self.from_step)?;
+        map.serialize_entry("to_step", &self.to_step)?;
+        match &self.chain {
+            None => {
+                map.serialize_entry("n_storing", &self.n_storing)?;
+                map.serialize_entry("n_harvesting", &self.n_harvesting)?;
+                map.serialize_entry("storing_fraction", &self.storing_fraction)?;
+                map.serialize_entry("cache_objects", &self.cache_objects)?;
+            }
+            Some(c) => {
+                for (t, v) in c.tasks.iter().zip(&c.n) {
+                    map.serialize_entry(&format!("n_{t}"), v)?;
+                }
+                for (t, v) in c.tasks.iter().zip(&c.fractions) {
+                    map.serialize_entry(&format!("{t}_fraction"), v)?;
+                }
+                for (name, v) in cache_names(c.tasks.len()).iter().zip(&c.caches) {
+                    map.serialize_entry(name, v)?;
+                }
+            }
+        }
+        map.end()
+    }
+}
+
+impl<'de> Deserialize<'de> for SteadyState {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> std::result::Result<Self, D::Error> {
+        let mut o = Ordered::deserialize(d)?;
+        let from_step = o.take("from_step")?;
+        let to_step = o.take("to_step")?;
+        let tasks = o.chain_tasks();
+        if tasks == ["harvesting", "storing"] {
+            let ss = SteadyState {
+                from_step,
+                to_step,
+                n_storing: o.take("n_storing")?,
+                n_harvesting: o.take("n_harvesting")?,
+                storing_fraction: o.take("storing_fraction")?,
+                cache_objects: o.take("cache_objects")?,
+                chain: None,
+            };
+            o.done("steady_state")?;
+            return Ok(ss);
+        }
+        if tasks.len() < 3 {
+            return Err(serde::de::Error::custom(
+                "steady_state: expected n_storing, n_harvesting, storing_fraction, cache_objects (two tasks) \
+                 or n_<task>, <task>_fraction, cache_<k>_objects for three or more tasks",
+            ));
+        }
+        let take_all = |o: &mut Ordered, keys: Vec<String>| -> std::result::Result<Vec<MeanSd>, D::Error> {
+            keys.iter().map(|k| o.take(k)).collect()
+        };
+        let n = take_all(&mut o, tasks.iter().map(|t| format!("n_{t}")).collect())?;
+        let fractions = take_all(&mut o, tasks.iter().map(|t| format!("{t}_fraction")).collect())?;
+        let caches = take_all(&mut o, cache_names(tasks.len()))?;
+        o.done("steady_state")?;
+        let m = tasks.len();
+        Ok(SteadyState {
+            from_step,
+            to_step,
+            n_storing: n[m - 1],
+            n_harvesting: n[0],
+            storing_fraction: fractions[m - 1],
+            cache_objects: caches[m - 2],
+            chain: Some(ChainSteady { tasks, n, fractions, caches }),
+        })
+    }
+}
+
+impl Serialize for AppendixA {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> std::result::Result<S::Ok, S::Error> {
+        use serde::ser::SerializeMap;
+        let mut map = s.serialize_map(None)?;
+        match &self.chain {
+            None => {
+                map.serialize_entry("n_storing", &self.n_storing)?;
+                map.serialize_entry("storing_fraction", &self.storing_fraction)?;
+            }
+            Some(c) => {
+                for (t, v) in c.tasks.iter().zip(&c.n) {
+                    map.serialize_entry(&format!("n_{t}"), v)?;
+                }
+                for (t, v) in c.tasks.iter().zip(&c.fractions) {
+                    map.serialize_entry(&format!("{t}_fraction"), v)?;
+                }
+            }
+        }
+        map.end()
+    }
+}
+
+impl<'de> Deserialize<'de> for AppendixA {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> std::result::Result<Self, D::Error> {
+        let mut o = Ordered::deserialize(d)?;
+        let tasks = o.chain_tasks();
+        if tasks == ["storing"] {
+            let a = AppendixA {
+                n_storing: o.take("n_storing")?,
+                storing_fraction: o.take("storing_fraction")?,
+                chain: None,
+            };
+            o.done("appendix_a")?;
+            return Ok(a);
+        }
+        if tasks.len() < 3 {
+            return Err(serde::de::Error::custom(
+                "appendix_a: expected n_storing, storing_fraction (two tasks) or n_<task>, <task>_fraction \
+                 for three or more tasks",
+            ));
+        }
+        let n: Vec<f64> =
+            tasks.iter().map(|t| o.take(&format!("n_{t}"))).collect::<std::result::Result<_, D::Error>>()?;
+        let fractions: Vec<f64> = tasks
+            .iter()
+            .map(|t| o.take(&format!("{t}_fraction")))
+            .collect::<std::result::Result<_, D::Error>>()?;
+        o.done("appendix_a")?;
+        let m = tasks.len();
+        Ok(AppendixA {
+            n_storing: n[m - 1],
+            storing_fraction: fractions[m - 1],
+            chain: Some(ChainAppendixA { tasks, n, fractions }),
+        })
+    }
 }
 
 /// Performance block of `summary.json`.
@@ -625,18 +881,61 @@ impl Summary {
             let v: Vec<f64> = tables.repeats.iter().map(|r| r.counts.last().map(f).unwrap_or(0.0)).collect();
             Stat::of(&v).mean_sd()
         };
-        let storing_fraction = |c: &Counts| {
-            let n = f64::from(c.n[0] + c.n[1]);
-            if n > 0.0 {
-                f64::from(c.n[1]) / n
-            } else {
-                0.0
+        // Task i's robots over all robots (0 once none are left).
+        let fraction = |i: usize| {
+            move |c: &Counts| {
+                let n = f64::from(c.n.iter().sum::<u32>());
+                if n > 0.0 {
+                    f64::from(c.n[i]) / n
+                } else {
+                    0.0
+                }
             }
         };
         let a = &s.arena;
         let robots = s.swarm.robots as f64;
-        let n_storing =
-            macro_model::appendix_a::eq24_n_storing(a.cache_outer_radius, a.harvest_outer_radius, robots)?;
+        let m = tables.tasks.len();
+        let (steady_state, appendix_a) = if m == 2 {
+            let n_storing = macro_model::appendix_a::eq24_n_storing(
+                a.cache_outer_radius,
+                a.harvest_outer_radius,
+                robots,
+            )?;
+            (
+                SteadyState {
+                    from_step: from,
+                    to_step: to,
+                    n_storing: time_average(&|c| f64::from(c.n[1])),
+                    n_harvesting: time_average(&|c| f64::from(c.n[0])),
+                    storing_fraction: time_average(&fraction(1)),
+                    cache_objects: time_average(&|c| f64::from(c.caches[0])),
+                    chain: None,
+                },
+                AppendixA { n_storing, storing_fraction: n_storing / robots, chain: None },
+            )
+        } else {
+            let n: Vec<MeanSd> = (0..m).map(|i| time_average(&|c| f64::from(c.n[i]))).collect();
+            let fractions: Vec<MeanSd> = (0..m).map(|i| time_average(&fraction(i))).collect();
+            let caches: Vec<MeanSd> = (0..m - 1).map(|k| time_average(&|c| f64::from(c.caches[k]))).collect();
+            let counts = params.appendix_a_counts();
+            let shares: Vec<f64> = counts.iter().map(|c| c / robots).collect();
+            (
+                SteadyState {
+                    from_step: from,
+                    to_step: to,
+                    n_storing: n[m - 1],
+                    n_harvesting: n[0],
+                    storing_fraction: fractions[m - 1],
+                    cache_objects: caches[m - 2],
+                    chain: Some(ChainSteady { tasks: tables.tasks.clone(), n, fractions, caches }),
+                },
+                AppendixA {
+                    n_storing: counts[m - 1],
+                    storing_fraction: shares[m - 1],
+                    chain: Some(ChainAppendixA { tasks: tables.tasks.clone(), n: counts, fractions: shares }),
+                },
+            )
+        };
         let robot_steps = robots * s.run.steps as f64 * tables.repeats.len() as f64;
         Ok(Summary {
             scenario: s.name.clone(),
@@ -646,17 +945,11 @@ impl Summary {
             seed: s.run.seed,
             robots: s.swarm.robots,
             objects: s.swarm.objects,
-            steady_state: SteadyState {
-                from_step: from,
-                to_step: to,
-                n_storing: time_average(&|c| f64::from(c.n[1])),
-                n_harvesting: time_average(&|c| f64::from(c.n[0])),
-                storing_fraction: time_average(&storing_fraction),
-                cache_objects: time_average(&|c| f64::from(c.caches[0])),
-            },
+            tasks: tables.tasks.clone(),
+            steady_state,
             task_changes_total: last(&|c| c.task_changes as f64),
             nest_deliveries_total: last(&|c| c.nest_deliveries as f64),
-            appendix_a: AppendixA { n_storing, storing_fraction: n_storing / robots },
+            appendix_a,
             performance: Performance {
                 wall_seconds,
                 robot_steps_per_second: if wall_seconds > 0.0 { robot_steps / wall_seconds } else { 0.0 },
@@ -673,12 +966,24 @@ impl Summary {
     pub fn read(path: &Path) -> Result<Self> {
         let text = std::fs::read_to_string(path)
             .map_err(|e| bad_input(format!("{}: cannot read: {e}", path.display())))?;
-        serde_json::from_str(&text).map_err(|e| {
+        let not_ours = |e: String| {
             bad_input(format!(
                 "{}: not the summary.json of forager simulate ({e}); remove it or rerun simulate",
                 path.display()
             ))
-        })
+        };
+        let summary: Summary = serde_json::from_str(&text).map_err(|e| not_ours(e.to_string()))?;
+        let blocks = [
+            summary.steady_state.chain.as_ref().map(|c| &c.tasks),
+            summary.appendix_a.chain.as_ref().map(|c| &c.tasks),
+        ];
+        for names in blocks {
+            let agrees = names.map_or(summary.tasks.len() == 2, |n| *n == summary.tasks);
+            if !agrees {
+                return Err(not_ours(format!("its blocks do not name the tasks {:?}", summary.tasks)));
+            }
+        }
+        Ok(summary)
     }
 }
 
@@ -807,6 +1112,60 @@ mod tests {
         }
         assert_eq!(Timeseries::read(&tmp.0.join(TIMESERIES)).unwrap(), Timeseries::of(&tables));
         assert_eq!(folder.summary, Summary::of(&p, &tables, 0.5).unwrap());
+    }
+
+    #[test]
+    fn a_chain_folder_reads_back_to_its_bytes_and_names_every_task() {
+        let mut sc = agent_sim::presets::get("chain-3").unwrap().scenario;
+        sc.run.steps = 60;
+        sc.run.repeats = 2;
+        let p = sc.check().unwrap();
+        let tables = RunTables::from_records(&agent_sim::run_all(&p, false).unwrap());
+        assert_eq!(tables.tasks, ["harvesting", "relay_1", "storing"]);
+        assert!(tables.repeats.iter().flat_map(|r| &r.changes).all(|c| c.from.abs_diff(c.to) == 1));
+        let tmp = Tmp::new("chain-folder");
+        let summary = write_folder(&tmp.0, &p, &tables, 0.5).unwrap();
+        let folder = RunFolder::read(&tmp.0).unwrap();
+        assert_eq!((folder.tables.clone(), folder.summary.clone()), (tables, summary.clone()));
+        assert_eq!(folder.summary.to_json().unwrap(), std::fs::read_to_string(tmp.0.join(SUMMARY)).unwrap());
+        let v: serde_json::Value = serde_json::from_str(&summary.to_json().unwrap()).unwrap();
+        assert_eq!(v["tasks"], serde_json::json!(["harvesting", "relay_1", "storing"]));
+        let keys =
+            |o: &serde_json::Value| -> Vec<String> { o.as_object().unwrap().keys().cloned().collect() };
+        let mut want: Vec<String> = [
+            "from_step",
+            "to_step",
+            "n_harvesting",
+            "n_relay_1",
+            "n_storing",
+            "harvesting_fraction",
+            "relay_1_fraction",
+            "storing_fraction",
+            "cache_1_objects",
+            "cache_2_objects",
+        ]
+        .iter()
+        .map(|k| k.to_string())
+        .collect();
+        want.sort();
+        assert_eq!(keys(&v["steady_state"]), want);
+        let a = &v["appendix_a"];
+        assert_eq!(a["n_storing"], 20.0);
+        assert!((a["n_harvesting"].as_f64().unwrap() - 140.0 / 3.0).abs() < 1e-12);
+        let chain = summary.steady_state.chain.as_ref().unwrap();
+        assert_eq!(summary.steady_state.n_storing, chain.n[2]);
+        assert_eq!(summary.steady_state.cache_objects, chain.caches[1]);
+        // The blocks must agree with `tasks`.
+        let mut edited = v.clone();
+        edited["tasks"] = serde_json::json!(["harvesting", "relay_9", "storing"]);
+        std::fs::write(tmp.0.join(SUMMARY), edited.to_string()).unwrap();
+        let e = Summary::read(&tmp.0.join(SUMMARY)).unwrap_err();
+        assert!(e.is_bad_input() && e.to_string().contains("do not name the tasks"), "{e}");
+        let mut edited = v;
+        edited["steady_state"]["cache_3_objects"] = serde_json::json!({"mean": 1.0, "sd": 0.0});
+        std::fs::write(tmp.0.join(SUMMARY), edited.to_string()).unwrap();
+        let e = Summary::read(&tmp.0.join(SUMMARY)).unwrap_err();
+        assert!(e.to_string().contains("unknown key `cache_3_objects`"), "{e}");
     }
 
     #[test]
