@@ -48,9 +48,10 @@ impl Observer for FrameRecorder {
     }
 }
 
-/// What the picture shows of a state: the robots still in the swarm (red
-/// harvesting, blue storing, filled when laden) and the items lying on the
-/// ground (carried items are shown by their carrier's filled circle).
+/// What the picture shows of a state: its rings, the robots still in the
+/// swarm (red harvesting, blue storing, a colour per relay task of a chain,
+/// filled when laden) and the items lying on the ground (carried items are
+/// shown by their carrier's filled circle).
 pub fn arena_view(params: &CheckedScenario, state: &SwarmState) -> ArenaSnapshot {
     let a = &params.scenario().arena;
     let r = &state.robots;
@@ -59,7 +60,11 @@ pub fn arena_view(params: &CheckedScenario, state: &SwarmState) -> ArenaSnapshot
         .map(|i| RobotView {
             x: r.x[i],
             y: r.y[i],
-            task: if r.task[i] == Task::HARVESTING { RobotTask::Harvesting } else { RobotTask::Storing },
+            task: match r.task[i] {
+                Task::HARVESTING => RobotTask::Harvesting,
+                Task::STORING => RobotTask::Storing,
+                relay => RobotTask::Relay(relay.0 - 1),
+            },
             laden: r.carrying[i] != NONE,
         })
         .collect();
@@ -69,6 +74,7 @@ pub fn arena_view(params: &CheckedScenario, state: &SwarmState) -> ArenaSnapshot
         step: state.step,
         nest_radius: a.nest_radius,
         cache_outer_radius: a.cache_outer_radius,
+        relay_radii: a.relay_radii.clone(),
         harvest_outer_radius: a.harvest_outer_radius,
         robots,
         items,

@@ -6,7 +6,9 @@
 //! nest (inner circle) yellow, the cache (transfer) ring sky-blue, the
 //! harvesting ring white; harvesting robots red and storing robots blue,
 //! empty circles when unladen and filled when laden; food objects as black
-//! stars.
+//! stars. A chain of M >= 3 tasks (forager's, issue 12) draws its M - 1
+//! cache rings in two alternating blues and its relay robots in colours of
+//! their own.
 
 use crate::error::{ReportError, Result};
 use crate::markup::escape;
@@ -19,15 +21,24 @@ pub const NEST_FILL: &str = "#ffe74c";
 pub const CACHE_FILL: &str = "#87ceeb";
 /// Harvesting area ground colour (white).
 pub const HARVEST_FILL: &str = "#ffffff";
+/// Ground colour of every other cache ring of a chain, counted from the
+/// innermost (a lighter sky-blue), so neighbouring rings stay apart.
+pub const CACHE_FILL_ALT: &str = "#c4e6f5";
+/// Relay robots' colours, relay_1 first (then again from the start).
+pub const RELAY_COLOURS: [&str; 6] = ["#2ca02c", "#9467bd", "#ff7f0e", "#8c564b", "#e377c2", "#17becf"];
 
-/// A robot's task in a snapshot (task index 0 and 1 of `transitions.csv`).
+/// A robot's task in a snapshot: harvesting (index 0 of `transitions.csv`),
+/// storing (the last index) or, in a chain, relay task `relay_k` (index k).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum RobotTask {
-    /// Task 0, drawn red.
+    /// Harvesting, drawn red.
     Harvesting,
-    /// Task 1, drawn blue.
+    /// Storing, drawn blue.
     Storing,
+    /// Relay task `relay_k` of a chain (k >= 1), drawn in
+    /// [`RELAY_COLOURS`]`[k - 1]`.
+    Relay(u8),
 }
 
 impl RobotTask {
@@ -35,6 +46,15 @@ impl RobotTask {
         match self {
             RobotTask::Harvesting => "#d62728",
             RobotTask::Storing => "#1f5ac8",
+            RobotTask::Relay(k) => RELAY_COLOURS[usize::from(k.max(1) - 1) % RELAY_COLOURS.len()],
+        }
+    }
+
+    fn name(self) -> String {
+        match self {
+            RobotTask::Harvesting => "harvesting".into(),
+            RobotTask::Storing => "storing".into(),
+            RobotTask::Relay(k) => format!("relay_{k}"),
         }
     }
 }
@@ -59,8 +79,12 @@ pub struct ArenaSnapshot {
     pub step: u64,
     /// Nest radius \[m\] (1 m in the paper, Section IV.A).
     pub nest_radius: f64,
-    /// Outer radius of the cache ring \[m\] (3 m).
+    /// Outer radius of the (innermost) cache ring \[m\] (3 m).
     pub cache_outer_radius: f64,
+    /// A chain's other cache rings' outer radii, inside out \[m\]; empty for
+    /// the paper's arena.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub relay_radii: Vec<f64>,
     /// Outer radius of the harvesting ring \[m\] (5 m).
     pub harvest_outer_radius: f64,
     /// The robots.
@@ -81,6 +105,22 @@ pub struct ArenaStyle {
     pub robot_diameter: f64,
     /// Seconds each frame shows in an animation.
     pub frame_seconds: f64,
+}
+
+impl ArenaSnapshot {
+    /// The ring radii inside out: nest, each cache ring, the wall.
+    pub fn ring_radii(&self) -> Vec<f64> {
+        let mut r = vec![self.nest_radius, self.cache_outer_radius];
+        r.extend_from_slice(&self.relay_radii);
+        r.push(self.harvest_outer_radius);
+        r
+    }
+
+    /// The tasks shown, outer to inner: harvesting, relay_1, ..., storing.
+    fn tasks(&self) -> Vec<RobotTask> {
+        let relays = (1..=self.relay_radii.len()).map(|k| RobotTask::Relay(k as u8));
+        std::iter::once(RobotTask::Harvesting).chain(relays).chain([RobotTask::Storing]).collect()
+    }
 }
 
 impl Default for ArenaStyle {
@@ -122,14 +162,17 @@ impl Geometry {
 }
 
 fn validate(s: &ArenaSnapshot) -> Result<()> {
-    let radii = [s.nest_radius, s.cache_outer_radius, s.harvest_outer_radius];
-    if radii.iter().any(|r| !r.is_finite() || *r <= 0.0) || !(radii[0] < radii[1] && radii[1] < radii[2]) {
-        return Err(ReportError::Inconsistent {
-            what: format!(
+    let radii = s.ring_radii();
+    if radii.iter().any(|r| !r.is_finite() || *r <= 0.0) || radii.windows(2).any(|w| w[0] >= w[1]) {
+        let what = if s.relay_radii.is_empty() {
+            format!(
                 "arena radii must satisfy 0 < nest {} < cache {} < harvest {}",
                 s.nest_radius, s.cache_outer_radius, s.harvest_outer_radius
-            ),
-        });
+            )
+        } else {
+            format!("arena ring radii {radii:?} must be > 0 and strictly increasing")
+        };
+        return Err(ReportError::Inconsistent { what });
     }
     let bad_robot = s.robots.iter().position(|r| !r.x.is_finite() || !r.y.is_finite());
     let bad_item = s.items.iter().position(|(x, y)| !x.is_finite() || !y.is_finite());
@@ -163,7 +206,8 @@ fn open_svg(out: &mut String, g: &Geometry) {
         writeln!(out, r#"<rect x="0" y="0" width="{:.0}" height="{:.0}" fill="white"/>"#, g.size, g.height());
 }
 
-/// The ground: three discs, the outer wall, a 1 m scale bar and the legend.
+/// The ground: a disc per ring (the outer one is the wall), a 1 m scale bar
+/// and the legend.
 fn ground(out: &mut String, s: &ArenaSnapshot, g: &Geometry) {
     let disc = |out: &mut String, r: f64, fill: &str, stroke: &str| {
         let _ = writeln!(
@@ -175,7 +219,12 @@ fn ground(out: &mut String, s: &ArenaSnapshot, g: &Geometry) {
         );
     };
     disc(out, s.harvest_outer_radius, HARVEST_FILL, "#444444");
-    disc(out, s.cache_outer_radius, CACHE_FILL, "#5aa7c8");
+    // The cache rings from the outside in; the innermost is CACHE_FILL.
+    let caches: Vec<f64> = s.relay_radii.iter().rev().chain([&s.cache_outer_radius]).copied().collect();
+    for (j, r) in caches.iter().enumerate() {
+        let fill = if (caches.len() - 1 - j).is_multiple_of(2) { CACHE_FILL } else { CACHE_FILL_ALT };
+        disc(out, *r, fill, "#5aa7c8");
+    }
     disc(out, s.nest_radius, NEST_FILL, "#c9b226");
     // scale bar, bottom left of the square
     let (x0, y0) = (MARGIN_PX, HEADER_PX + g.size - 8.0);
@@ -185,19 +234,28 @@ fn ground(out: &mut String, s: &ArenaSnapshot, g: &Geometry) {
         x0 + g.scale,
         y0 - 6.0
     );
-    legend(out, g);
+    legend(out, s, g);
 }
 
-fn legend(out: &mut String, g: &Geometry) {
+fn legend(out: &mut String, s: &ArenaSnapshot, g: &Geometry) {
     let y1 = HEADER_PX + g.size + 22.0;
     let y2 = y1 + 26.0;
     let mut x = 14.0;
-    let robots = [
-        (RobotTask::Harvesting, false, "harvesting"),
-        (RobotTask::Harvesting, true, "harvesting, laden"),
-        (RobotTask::Storing, false, "storing"),
-        (RobotTask::Storing, true, "storing, laden"),
-    ];
+    // The paper's two tasks unladen and laden; a chain's tasks unladen
+    // only, and a note that filled means laden (they would not fit).
+    let robots: Vec<(RobotTask, bool, String)> = if s.relay_radii.is_empty() {
+        vec![
+            (RobotTask::Harvesting, false, "harvesting".into()),
+            (RobotTask::Harvesting, true, "harvesting, laden".into()),
+            (RobotTask::Storing, false, "storing".into()),
+            (RobotTask::Storing, true, "storing, laden".into()),
+        ]
+    } else {
+        let mut v: Vec<(RobotTask, bool, String)> =
+            s.tasks().into_iter().map(|t| (t, false, t.name())).collect();
+        v.push((RobotTask::Storing, true, "filled: laden".into()));
+        v
+    };
     for (task, laden, text) in robots {
         robot_mark(out, x + 6.0, y1, 6.0, task, laden);
         let _ = writeln!(
@@ -205,18 +263,18 @@ fn legend(out: &mut String, g: &Geometry) {
             r#"<text x="{:.1}" y="{:.1}" font-size="14">{}</text>"#,
             x + 16.0,
             y1 + 5.0,
-            escape(text)
+            escape(&text)
         );
         x += 24.0 + 8.0 * text.len() as f64;
     }
+    let cache_text =
+        if s.relay_radii.is_empty() { "cache (transfer) area" } else { "cache (transfer) areas" };
     let mut x = 14.0;
     star(out, x + 6.0, y2, 7.0);
     let _ =
         writeln!(out, r#"<text x="{:.1}" y="{:.1}" font-size="14">food object</text>"#, x + 16.0, y2 + 5.0);
     x += 130.0;
-    for (fill, text) in
-        [(NEST_FILL, "nest"), (CACHE_FILL, "cache (transfer) area"), (HARVEST_FILL, "harvesting area")]
-    {
+    for (fill, text) in [(NEST_FILL, "nest"), (CACHE_FILL, cache_text), (HARVEST_FILL, "harvesting area")] {
         let _ = writeln!(
             out,
             r##"<rect x="{x:.1}" y="{:.1}" width="14" height="14" fill="{fill}" stroke="#444444"/><text x="{:.1}" y="{:.1}" font-size="14">{text}</text>"##,
@@ -250,8 +308,11 @@ fn star(out: &mut String, x: f64, y: f64, r: f64) {
 
 /// Robots, items and the step caption of one frame.
 fn frame_body(out: &mut String, s: &ArenaSnapshot, g: &Geometry, style: &ArenaStyle) {
-    let n_storing = s.robots.iter().filter(|r| r.task == RobotTask::Storing).count();
-    let n_harvesting = s.robots.len() - n_storing;
+    let counts: Vec<String> = s
+        .tasks()
+        .into_iter()
+        .map(|t| format!("{} {}", t.name(), s.robots.iter().filter(|r| r.task == t).count()))
+        .collect();
     let _ = writeln!(
         out,
         r#"<text x="{:.1}" y="26" font-size="20" text-anchor="middle">{} at step {}</text>"#,
@@ -261,8 +322,9 @@ fn frame_body(out: &mut String, s: &ArenaSnapshot, g: &Geometry, style: &ArenaSt
     );
     let _ = writeln!(
         out,
-        r#"<text x="{:.1}" y="50" font-size="14" text-anchor="middle">robots harvesting {n_harvesting}, storing {n_storing}; food objects on the ground {}</text>"#,
+        r#"<text x="{:.1}" y="50" font-size="14" text-anchor="middle">robots {}; food objects on the ground {}</text>"#,
         g.size / 2.0,
+        counts.join(", "),
         s.items.len()
     );
     let star_r = (0.07 * g.scale).max(4.0);
@@ -312,9 +374,7 @@ pub fn animation_svg(frames: &[ArenaSnapshot], style: &ArenaStyle) -> Result<Str
     let first = frames.first().ok_or_else(|| ReportError::Empty { what: "animation frames".into() })?;
     for f in frames {
         validate(f)?;
-        let same = (f.nest_radius, f.cache_outer_radius, f.harvest_outer_radius)
-            == (first.nest_radius, first.cache_outer_radius, first.harvest_outer_radius);
-        if !same {
+        if f.ring_radii() != first.ring_radii() {
             return Err(ReportError::Inconsistent {
                 what: format!(
                     "frame at step {} has other arena radii than the frame at step {}",

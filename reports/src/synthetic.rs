@@ -106,6 +106,7 @@ pub fn arena(step: u64, robots: usize, objects: usize, seed: u64) -> ArenaSnapsh
         step,
         nest_radius: 1.0,
         cache_outer_radius: 3.0,
+        relay_radii: Vec::new(),
         harvest_outer_radius: 5.0,
         robots: robot_views,
         items,

@@ -14,6 +14,7 @@ fn small() -> ArenaSnapshot {
         step: 42,
         nest_radius: 1.0,
         cache_outer_radius: 3.0,
+        relay_radii: Vec::new(),
         harvest_outer_radius: 5.0,
         robots: vec![
             RobotView { x: 0.0, y: 4.0, task: RobotTask::Harvesting, laden: true },
@@ -91,6 +92,48 @@ fn bad_arenas_are_refused() {
     let mut s = small();
     s.robots[1].x = f64::NAN;
     assert!(matches!(snapshot_svg(&s, &ArenaStyle::default()), Err(ReportError::NonFinite { index: 1, .. })));
+}
+
+/// A chain of three tasks (ring radii 1, 3, 5, 7): four ground discs, the
+/// two caches in alternating blues, relay robots in their own colour.
+fn chain3() -> ArenaSnapshot {
+    let mut s = small();
+    s.cache_outer_radius = 3.0;
+    s.relay_radii = vec![5.0];
+    s.harvest_outer_radius = 7.0;
+    s.robots.push(RobotView { x: 4.0, y: 0.0, task: RobotTask::Relay(1), laden: true });
+    s
+}
+
+#[test]
+fn a_chain_draws_every_ring_and_its_relays() {
+    let svg = snapshot_svg(&chain3(), &ArenaStyle::default()).unwrap();
+    let doc = parse(&svg);
+    has_text(&doc, "robots harvesting 1, relay_1 1, storing 1; food objects on the ground 3");
+    for t in ["relay_1", "filled: laden", "cache (transfer) areas"] {
+        has_text(&doc, t);
+    }
+    let circles = arena_circles(&doc);
+    let fills: Vec<&str> = circles[..4].iter().map(|c| c.attribute("fill").unwrap()).collect();
+    // wall white, cache_1 (3..5 m) the lighter blue, cache_2 (1..3 m) sky-blue, nest yellow
+    assert_eq!(fills, vec!["#ffffff", "#c4e6f5", "#87ceeb", "#ffe74c"]);
+    let relay = circles.last().unwrap();
+    assert_eq!((relay.attribute("fill"), relay.attribute("stroke")), (Some("#2ca02c"), Some("#2ca02c")));
+    // The paper's arena is drawn as before: three discs.
+    let doc2 = snapshot_svg(&small(), &ArenaStyle::default()).unwrap();
+    assert_eq!(doc2.matches("stroke-width=\"1.5\"").count(), 3);
+    assert_eq!(svg.matches("stroke-width=\"1.5\"").count(), 4);
+}
+
+#[test]
+fn chain_radii_must_increase_and_agree_across_frames() {
+    let mut s = chain3();
+    s.relay_radii = vec![2.0];
+    assert!(matches!(snapshot_svg(&s, &ArenaStyle::default()), Err(ReportError::Inconsistent { .. })));
+    let mut other = chain3();
+    other.relay_radii = vec![4.0];
+    let e = animation_svg(&[chain3(), other], &ArenaStyle::default()).unwrap_err();
+    assert!(matches!(e, ReportError::Inconsistent { .. }), "{e:?}");
 }
 
 #[test]

@@ -161,6 +161,19 @@ const BAD_SCENARIOS: &[(&str, &str, &str)] = &[
     ("duplicate-key", "[swarm]\nrobots = 5\nrobots = 6\n", "duplicate key"),
     ("duplicate-table", "[run]\nsteps = 5\n[run]\nseed = 2\n", "duplicate"),
     ("control-name", "name = \"bell\\u0007\"\n", "name"),
+    ("ring-radii-order", "[arena]\nring_radii = [1.0, 5.0, 3.0, 7.0]\n", "arena.ring_radii"),
+    ("ring-radii-short", "[arena]\nring_radii = [1.0, 3.0]\n", "arena.ring_radii"),
+    ("ring-radii-many", "[arena]\nring_radii = [1, 2, 3, 4, 5, 6, 7, 8, 9, 10]\n", "arena.ring_radii"),
+    (
+        "arena-two-forms",
+        "[arena]\nring_radii = [1.0, 3.0, 5.0, 7.0]\ncache_outer_radius = 3.0\n",
+        "arena.ring_radii and arena.cache_outer_radius",
+    ),
+    (
+        "speed-factors-length",
+        "[arena]\nring_radii = [1.0, 3.0, 5.0, 7.0]\n[swarm]\ntask_speed_factors = [1.0, 1.0]\n",
+        "swarm.task_speed_factors",
+    ),
 ];
 
 /// The scenario rows for a command that takes (--preset | --scenario),
@@ -201,6 +214,15 @@ fn scenario_cases(dir: &TempDir, cmd: &[&str], tail: &[&str]) -> Vec<Case> {
         (
             vec!["--preset", "baseline", "--set", "arena.harvest_outer_radius=1e5"],
             "arena.harvest_outer_radius",
+        ),
+        (
+            vec!["--preset", "chain-3", "--set", "arena.nest_radius=0.5"],
+            "arena.ring_radii and arena.nest_radius",
+        ),
+        (vec!["--preset", "chain-3", "--set", "arena.ring_radii=[1, 3, 3, 7]"], "arena.ring_radii"),
+        (
+            vec!["--preset", "chain-4", "--set", "swarm.task_speed_factors=[1, 2, 1]"],
+            "swarm.task_speed_factors",
         ),
         (vec!["--preset", "baseline", "--steps", "0"], "run.steps"),
         (vec!["--preset", "baseline", "--repeats", "0"], "run.repeats"),

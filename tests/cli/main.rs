@@ -4,6 +4,7 @@
 mod bad_input;
 mod bench;
 mod calibrate;
+mod chain;
 mod claims;
 mod common;
 mod heldout;
