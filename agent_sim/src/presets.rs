@@ -95,21 +95,23 @@ fn chain(name: &str, ring_radii: &[f64], robots: u64, steps: u64) -> Scenario {
 }
 
 /// forager's chains of M >= 3 subtasks (issue 12; not experiments of the
-/// paper): cache rings 2 m wide like the paper's, and the paper's density
-/// of robots and items per m^2 of arena (50 on 25 pi m^2, 100 on 49 pi,
-/// 160 on 81 pi). The run length lets the slowest repeat settle well before
-/// the averaging window (the second half); see MODEL.md.
+/// paper): cache rings 2 m wide like the paper's, about the paper's density
+/// of robots and items per m^2 of arena (50 on 25 pi m^2; 100 on 49 pi, 160
+/// on 81 pi), 20 repeats. The runs are longer than the paper's 2000 steps
+/// so that every count has settled before the averaging window (the second
+/// half): chain-3 settles by step 2000 and runs 4000, chain-4 by step 4000
+/// and runs 8000 (MODEL.md, "Chains": the check and its numbers).
 pub fn chains() -> Vec<Preset> {
     vec![
         Preset {
             name: "chain-3",
             description: "forager's chain of 3 tasks: ring radii 1, 3, 5, 7 m, 100 robots, 100 items",
-            scenario: chain("chain-3", &[1.0, 3.0, 5.0, 7.0], 100, 2000),
+            scenario: chain("chain-3", &[1.0, 3.0, 5.0, 7.0], 100, 4000),
         },
         Preset {
             name: "chain-4",
             description: "forager's chain of 4 tasks: ring radii 1, 3, 5, 7, 9 m, 160 robots, 160 items",
-            scenario: chain("chain-4", &[1.0, 3.0, 5.0, 7.0, 9.0], 160, 2000),
+            scenario: chain("chain-4", &[1.0, 3.0, 5.0, 7.0, 9.0], 160, 8000),
         },
     ]
 }
