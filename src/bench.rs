@@ -2,9 +2,9 @@
 //! robots, or the paper's whole experiment set. Speed is shown by these
 //! benchmarks and criterion's, never by timed tests.
 
-use crate::error::Result;
+use crate::error::{bad_input, Result};
 use crate::scenario::{check, pool};
-use agent_sim::{presets, Scenario, Stepper, SwarmState};
+use agent_sim::{presets, CheckedScenario, Scenario, Stepper, SwarmState};
 use serde::Serialize;
 use std::time::Instant;
 
@@ -90,21 +90,40 @@ pub fn scenario(args: &BenchOptions) -> Scenario {
 /// Times `steps` steps of one repeat (after one warm-up step).
 pub fn one_run(args: &BenchOptions) -> Result<Report> {
     let params = check(scenario(args))?;
+    time_one_repeat(&params, args, "one repeat".into())
+}
+
+/// Times `args.steps` steps of one repeat of preset `name` as it is (its
+/// robots, arena and rules; `args.robots` and `args.density_preserving`
+/// are not used), after one warm-up step: a chain's cost per robot-step
+/// beside the baseline's.
+pub fn preset_run(name: &str, args: &BenchOptions) -> Result<Report> {
+    let mut s = presets::get(name)
+        .ok_or_else(|| bad_input(format!("--preset {name}: unknown preset; known: {}", presets::names())))?
+        .scenario;
+    s.run.steps = args.steps;
+    s.run.repeats = 1;
+    let params = check(s)?;
+    time_one_repeat(&params, args, format!("one repeat of preset {name}"))
+}
+
+fn time_one_repeat(params: &CheckedScenario, args: &BenchOptions, what: String) -> Result<Report> {
     let s = params.scenario();
+    let robots = s.swarm.robots;
     pool(args.jobs)?.install(|| {
         let mut rng = agent_sim::repeat_rng(s.run.seed, 0);
-        let mut state = SwarmState::new(&params, &mut rng);
-        let mut stepper = Stepper::new(&params);
-        stepper.step(&params, &mut state, &mut rng, &mut ());
+        let mut state = SwarmState::new(params, &mut rng);
+        let mut stepper = Stepper::new(params);
+        stepper.step(params, &mut state, &mut rng, &mut ());
         let start = Instant::now();
         for _ in 0..args.steps {
-            stepper.step(&params, &mut state, &mut rng, &mut ());
+            stepper.step(params, &mut state, &mut rng, &mut ());
         }
         let wall = start.elapsed().as_secs_f64();
-        let rs = (args.robots * args.steps) as f64;
+        let rs = (robots * args.steps) as f64;
         Ok(Report {
-            what: "one repeat".into(),
-            robots: args.robots,
+            what,
+            robots,
             steps: args.steps,
             jobs: args.jobs,
             density_preserving: args.density_preserving,

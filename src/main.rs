@@ -110,6 +110,7 @@ mod tests {
             "bench",
             "bench --robots 1000 --steps 20 --density-preserving --jobs 2",
             "bench --paper --jobs 2",
+            "bench --preset chain-3 --steps 20",
         ];
         for line in ok {
             let args = std::iter::once("forager").chain(line.split(' '));
@@ -148,6 +149,8 @@ mod tests {
             "report --from a",
             "bench --robots -5",
             "bench --steps x",
+            "bench --preset chain-3 --paper",
+            "bench --preset chain-3 --robots 10",
         ];
         for line in bad {
             let args = std::iter::once("forager").chain(line.split(' ').filter(|w| !w.is_empty()));

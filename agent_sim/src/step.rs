@@ -34,6 +34,7 @@ use rand_pcg::Pcg64Mcg;
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 use std::f64::consts::FRAC_PI_2;
+use std::num::NonZeroU8;
 
 /// A task change, as written to `transitions.csv`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
@@ -114,8 +115,9 @@ fn crossing(x: f64, y: f64, d: Dir, r: f64) -> Option<f64> {
 /// One decision about cache ring `ring` (k = 1..M-1, from the outside in).
 #[derive(Debug, Clone, Copy, PartialEq)]
 struct Choice {
-    /// The cache ring decided about.
-    ring: u8,
+    /// The cache ring decided about (never 0, so `Option<Choice>` costs no
+    /// tag: plans are copied for every robot at every step).
+    ring: NonZeroU8,
     /// The robot's new threshold for it.
     theta: f64,
     /// The task taken, if the robot changes task.
@@ -208,10 +210,20 @@ impl Consts {
         }
     }
 
-    /// The ring at distance `r` from the centre (0 nest .. M harvest).
+    /// The ring at distance `r` from the centre (0 nest .. M harvest):
+    /// `geometry::ring_of`, with the two comparisons of the paper's arena
+    /// first (the common case, and the hot path of every step).
     #[inline]
     fn ring(&self, r: f64) -> usize {
-        ring_of(&self.radii[..=self.m], r)
+        if r < self.radii[0] {
+            0
+        } else if r < self.radii[1] {
+            1
+        } else if self.m == 2 {
+            2
+        } else {
+            ring_of(&self.radii[..=self.m], r)
+        }
     }
 
     /// The ring where the task at `stage` picks up: M - stage (the harvest
@@ -487,7 +499,7 @@ impl Stepper {
                 r.timer[i] += 1;
             }
             for choice in plan.decisions.iter().flatten() {
-                r.theta[i * (c.m - 1) + usize::from(choice.ring) - 1] = choice.theta;
+                r.theta[i * (c.m - 1) + usize::from(choice.ring.get()) - 1] = choice.theta;
                 if let Some(to) = choice.to {
                     let from = r.task[i];
                     // Only a robot leaving an inner task can still be laden
@@ -835,7 +847,7 @@ impl View<'_> {
         let u = rng.random::<f64>();
         let to = switches(policy.decision, inner, resp.p_inner, u)
             .then(|| Task::at_stage(if inner { k - 1 } else { k }, m));
-        Choice { ring: k as u8, theta: resp.theta, to }
+        Choice { ring: NonZeroU8::new(k as u8).expect("cache rings count from 1"), theta: resp.theta, to }
     }
 }
 

@@ -1,6 +1,6 @@
 //! `forager bench`: simulation speed and memory, as JSON on stdout.
 
-use forager::bench::{one_run, paper_set, BenchOptions};
+use forager::bench::{one_run, paper_set, preset_run, BenchOptions};
 use forager::{bad_input, Result};
 
 /// Options of `forager bench`.
@@ -23,6 +23,10 @@ pub struct Args {
     /// repeats and steps), repeats in parallel on --jobs threads.
     #[arg(long)]
     pub paper: bool,
+    /// Instead: time one repeat of this preset as it is (its robots and
+    /// arena; --robots and --density-preserving do not apply), --steps steps.
+    #[arg(long, value_name = "NAME", conflicts_with_all = ["paper", "robots", "density_preserving"])]
+    pub preset: Option<String>,
 }
 
 /// Runs `forager bench`.
@@ -36,7 +40,11 @@ pub fn exec(args: Args) -> Result<()> {
         density_preserving: args.density_preserving,
         jobs: args.jobs,
     };
-    let report = if args.paper { paper_set(&opts)? } else { one_run(&opts)? };
+    let report = match (&args.preset, args.paper) {
+        (Some(name), _) => preset_run(name, &opts)?,
+        (None, true) => paper_set(&opts)?,
+        (None, false) => one_run(&opts)?,
+    };
     println!("{}", serde_json::to_string_pretty(&report)?);
     Ok(())
 }

@@ -606,6 +606,8 @@ fn predict_report_reproduce_bench_and_presets_refuse_bad_input() {
         (vec!["bench", "--robots", "0"], "robots"),
         (vec!["bench", "--robots", "1000000000000"], "robots"),
         (vec!["bench", "--steps", "0"], "--steps"),
+        (vec!["bench", "--preset", "nope"], "nope"),
+        (vec!["bench", "--preset", "chain-3", "--steps", "1000000000000"], "steps"),
         (vec!["bench", "--steps", "1000000000000"], "steps"),
         (vec!["presets", "--show", "nope"], "nope"),
         (vec!["simulat"], "simulate"),

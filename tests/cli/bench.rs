@@ -47,3 +47,13 @@ fn the_paper_set_reports_every_preset() {
     let rate = v["robot_steps_per_second"].as_f64().unwrap();
     assert!((rate * v["wall_seconds"].as_f64().unwrap() - rs).abs() < 1e-6 * rs, "{v}");
 }
+
+#[test]
+fn a_preset_is_timed_as_it_is() {
+    let v = bench(&["--preset", "chain-3", "--steps", "20"]);
+    assert_eq!((v["robots"].as_u64(), v["steps"].as_u64()), (Some(100), Some(20)));
+    assert_eq!(v["arena_radius"], 7.0);
+    assert_eq!(v["what"], "one repeat of preset chain-3");
+    let wall = v["wall_seconds"].as_f64().unwrap();
+    assert!((v["ns_per_robot_step"].as_f64().unwrap() - wall * 1e9 / 2000.0).abs() < 1e-6 * wall * 1e9);
+}
