@@ -1,7 +1,9 @@
 //! One step of the simulation at N = 50, 10^3, 10^4, 10^5 robots (and as
-//! many items), density-preserving (radii grow with sqrt(N/50)); every
-//! preset once on one thread; and the paper's whole set (every preset, 20
-//! repeats, 2000 steps) on all cores, as `forager bench --paper` runs it.
+//! many items), density-preserving (radii grow with sqrt(N/50)); one step
+//! of the baseline and of the chains (per robot: a chain should cost no
+//! more than the baseline); every preset once on one thread; and the
+//! paper's whole set (every preset, 20 repeats, 2000 steps) on all cores, as
+//! `forager bench --paper` runs it.
 
 use agent_sim::{CheckedScenario, Scenario, Stepper, SwarmState};
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
@@ -24,6 +26,27 @@ fn step(c: &mut Criterion) {
         }
         g.throughput(Throughput::Elements(n));
         g.bench_with_input(BenchmarkId::from_parameter(n), &n, |b, _| {
+            b.iter(|| stepper.step(&p, &mut state, &mut rng, &mut ()))
+        });
+    }
+    g.finish();
+}
+
+fn chains(c: &mut Criterion) {
+    let mut g = c.benchmark_group("chain_step");
+    g.sample_size(10);
+    for name in ["baseline", "chain-3", "chain-4"] {
+        let p = agent_sim::presets::get(name).unwrap().scenario.check().unwrap();
+        let n = p.scenario().swarm.robots;
+        let mut rng = agent_sim::repeat_rng(1, 0);
+        let mut state = SwarmState::new(&p, &mut rng);
+        let mut stepper = Stepper::new(&p);
+        // Warm up into the working regime (every task staffed, caches filled).
+        for _ in 0..1000 {
+            stepper.step(&p, &mut state, &mut rng, &mut ());
+        }
+        g.throughput(Throughput::Elements(n));
+        g.bench_with_input(BenchmarkId::from_parameter(name), &n, |b, _| {
             b.iter(|| stepper.step(&p, &mut state, &mut rng, &mut ()))
         });
     }
@@ -64,5 +87,5 @@ fn paper_set(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, step, paper_set);
+criterion_group!(benches, step, chains, paper_set);
 criterion_main!(benches);

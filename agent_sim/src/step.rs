@@ -353,7 +353,13 @@ impl Stepper {
         // 3x3 block of `Grid::nearest` catch more hits (bench --paper: -5 %).
         // Never finer than the robot grid, so validation's cell budget holds.
         let item_cell = cell.max(0.5 * s.swarm.camera_range);
-        let items = (0..c.m).map(|_| Grid::new(half, item_cell)).collect();
+        // Ring j's items lie inside radius r_j, so its grid need cover only
+        // that square (a query from outside it clamps to its edge cells and
+        // finds the same items: `Grid` answers do not depend on the layout).
+        // A chain's inner rings then cost cells in proportion to their area.
+        let items = (1..=c.m)
+            .map(|j| Grid::new(if j == c.m { half } else { c.radii[j] + s.swarm.robot_diameter }, item_cell))
+            .collect();
         Self {
             consts: c,
             robots_grid: Grid::new(half, cell),
