@@ -5,6 +5,9 @@
 //! from the harvest ring to the cache ring, storers from the cache ring to the
 //! nest, and every robot switches task with the response threshold rule
 //! (Eq 4, Eq 6), counting the demand d and the storers n with its own camera.
+//! A chain of M >= 3 tasks (forager's generalisation, `arena.ring_radii`) has
+//! M - 1 cache rings one inside the other and relay tasks between them, each
+//! task working its own pair of rings ([`task`], [`step`]).
 //!
 //! Main types:
 //! - [`Scenario`] (serde, defaults from the paper) validated into
@@ -54,4 +57,4 @@ pub use scenario_text::{closest_key, known_keys};
 pub use snapshot::Snapshot;
 pub use state::{StepStats, SwarmState};
 pub use step::{Observer, Stepper, TaskChange};
-pub use task::Task;
+pub use task::{task_names, Task, MAX_TASKS};
