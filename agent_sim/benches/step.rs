@@ -12,22 +12,31 @@ fn scenario(n: u64) -> CheckedScenario {
     Scenario::default().density_preserving(n).check().unwrap()
 }
 
+/// Benchmarks one step of `p`, as `id` in `g`, after `warm` steps into
+/// the working regime (every task staffed, items in the caches), with
+/// robots as the throughput's elements.
+fn bench_step(
+    g: &mut criterion::BenchmarkGroup<'_, criterion::measurement::WallTime>,
+    id: BenchmarkId,
+    p: &CheckedScenario,
+    warm: u64,
+) {
+    let n = p.scenario().swarm.robots;
+    let mut rng = agent_sim::repeat_rng(1, 0);
+    let mut state = SwarmState::new(p, &mut rng);
+    let mut stepper = Stepper::new(p);
+    for _ in 0..warm {
+        stepper.step(p, &mut state, &mut rng, &mut ());
+    }
+    g.throughput(Throughput::Elements(n));
+    g.bench_with_input(id, &n, |b, _| b.iter(|| stepper.step(p, &mut state, &mut rng, &mut ())));
+}
+
 fn step(c: &mut Criterion) {
     let mut g = c.benchmark_group("step");
     g.sample_size(10);
     for n in [50u64, 1_000, 10_000, 100_000] {
-        let p = scenario(n);
-        let mut rng = agent_sim::repeat_rng(1, 0);
-        let mut state = SwarmState::new(&p, &mut rng);
-        let mut stepper = Stepper::new(&p);
-        // Warm up into the working regime (storers present, items in the cache).
-        for _ in 0..300 {
-            stepper.step(&p, &mut state, &mut rng, &mut ());
-        }
-        g.throughput(Throughput::Elements(n));
-        g.bench_with_input(BenchmarkId::from_parameter(n), &n, |b, _| {
-            b.iter(|| stepper.step(&p, &mut state, &mut rng, &mut ()))
-        });
+        bench_step(&mut g, BenchmarkId::from_parameter(n), &scenario(n), 300);
     }
     g.finish();
 }
@@ -37,18 +46,7 @@ fn chains(c: &mut Criterion) {
     g.sample_size(10);
     for name in ["baseline", "chain-3", "chain-4"] {
         let p = agent_sim::presets::get(name).unwrap().scenario.check().unwrap();
-        let n = p.scenario().swarm.robots;
-        let mut rng = agent_sim::repeat_rng(1, 0);
-        let mut state = SwarmState::new(&p, &mut rng);
-        let mut stepper = Stepper::new(&p);
-        // Warm up into the working regime (every task staffed, caches filled).
-        for _ in 0..1000 {
-            stepper.step(&p, &mut state, &mut rng, &mut ());
-        }
-        g.throughput(Throughput::Elements(n));
-        g.bench_with_input(BenchmarkId::from_parameter(name), &n, |b, _| {
-            b.iter(|| stepper.step(&p, &mut state, &mut rng, &mut ()))
-        });
+        bench_step(&mut g, BenchmarkId::from_parameter(name), &p, 1000);
     }
     g.finish();
 }

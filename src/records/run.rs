@@ -653,34 +653,34 @@ pub struct ChainAppendixA {
     pub fractions: Vec<f64>,
 }
 
-/// The entries of a JSON object in the order the file has them (summary
-/// keys name tasks, so their order carries the chain's).
-struct Ordered(Vec<(String, serde_json::Value)>);
+/// The entries of a summary block, a JSON object whose keys name tasks and
+/// caches: read key by key, in any order.
+struct Entries(Vec<(String, serde_json::Value)>);
 
-impl<'de> Deserialize<'de> for Ordered {
+impl<'de> Deserialize<'de> for Entries {
     fn deserialize<D: serde::Deserializer<'de>>(d: D) -> std::result::Result<Self, D::Error> {
         struct V;
         impl<'de> serde::de::Visitor<'de> for V {
-            type Value = Ordered;
+            type Value = Entries;
             fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
                 f.write_str("an object")
             }
             fn visit_map<A: serde::de::MapAccess<'de>>(
                 self,
                 mut map: A,
-            ) -> std::result::Result<Ordered, A::Error> {
+            ) -> std::result::Result<Entries, A::Error> {
                 let mut out = Vec::new();
                 while let Some(entry) = map.next_entry()? {
                     out.push(entry);
                 }
-                Ok(Ordered(out))
+                Ok(Entries(out))
             }
         }
         d.deserialize_map(V)
     }
 }
 
-impl Ordered {
+impl Entries {
     /// Takes the value of `key` (which must be there) as a `T`.
     fn take<T: serde::de::DeserializeOwned, E: serde::de::Error>(
         &mut self,
@@ -693,6 +693,14 @@ impl Ordered {
             .ok_or_else(|| E::custom(format!("missing field `{key}`")))?;
         let (_, v) = self.0.remove(at);
         serde_json::from_value(v).map_err(|e| E::custom(format!("{key}: {e}")))
+    }
+
+    /// Takes the value of each of `keys`, in order.
+    fn take_each<T: serde::de::DeserializeOwned, E: serde::de::Error>(
+        &mut self,
+        keys: impl IntoIterator<Item = String>,
+    ) -> std::result::Result<Vec<T>, E> {
+        keys.into_iter().map(|k| self.take(&k)).collect()
     }
 
     /// The task names of the block's `n_<task>` keys, outer to inner
@@ -719,6 +727,24 @@ impl Ordered {
     }
 }
 
+/// A chain block's per-task keys: `n_<task>` for each task, then
+/// `<task>_fraction` for each task.
+fn per_task_keys(tasks: &[String]) -> (Vec<String>, Vec<String>) {
+    (
+        tasks.iter().map(|t| format!("n_{t}")).collect(),
+        tasks.iter().map(|t| format!("{t}_fraction")).collect(),
+    )
+}
+
+/// Writes `keys[i]: values[i]` for each i.
+fn serialize_entries<M: serde::ser::SerializeMap, T: Serialize>(
+    map: &mut M,
+    keys: &[String],
+    values: &[T],
+) -> std::result::Result<(), M::Error> {
+    keys.iter().zip(values).try_for_each(|(k, v)| map.serialize_entry(k, v))
+}
+
 impl Serialize for SteadyState {
     fn serialize<S: serde::Serializer>(&self, s: S) -> std::result::Result<S::Ok, S::Error> {
         use serde::ser::SerializeMap;
@@ -733,15 +759,10 @@ impl Serialize for SteadyState {
                 map.serialize_entry("cache_objects", &self.cache_objects)?;
             }
             Some(c) => {
-                for (t, v) in c.tasks.iter().zip(&c.n) {
-                    map.serialize_entry(&format!("n_{t}"), v)?;
-                }
-                for (t, v) in c.tasks.iter().zip(&c.fractions) {
-                    map.serialize_entry(&format!("{t}_fraction"), v)?;
-                }
-                for (name, v) in cache_names(c.tasks.len()).iter().zip(&c.caches) {
-                    map.serialize_entry(name, v)?;
-                }
+                let (counts, fractions) = per_task_keys(&c.tasks);
+                serialize_entries(&mut map, &counts, &c.n)?;
+                serialize_entries(&mut map, &fractions, &c.fractions)?;
+                serialize_entries(&mut map, &cache_names(c.tasks.len()), &c.caches)?;
             }
         }
         map.end()
@@ -750,7 +771,7 @@ impl Serialize for SteadyState {
 
 impl<'de> Deserialize<'de> for SteadyState {
     fn deserialize<D: serde::Deserializer<'de>>(d: D) -> std::result::Result<Self, D::Error> {
-        let mut o = Ordered::deserialize(d)?;
+        let mut o = Entries::deserialize(d)?;
         let from_step = o.take("from_step")?;
         let to_step = o.take("to_step")?;
         let tasks = o.chain_tasks();
@@ -773,12 +794,10 @@ impl<'de> Deserialize<'de> for SteadyState {
                  or n_<task>, <task>_fraction, cache_<k>_objects for three or more tasks",
             ));
         }
-        let take_all = |o: &mut Ordered, keys: Vec<String>| -> std::result::Result<Vec<MeanSd>, D::Error> {
-            keys.iter().map(|k| o.take(k)).collect()
-        };
-        let n = take_all(&mut o, tasks.iter().map(|t| format!("n_{t}")).collect())?;
-        let fractions = take_all(&mut o, tasks.iter().map(|t| format!("{t}_fraction")).collect())?;
-        let caches = take_all(&mut o, cache_names(tasks.len()))?;
+        let (counts, fraction_keys) = per_task_keys(&tasks);
+        let n: Vec<MeanSd> = o.take_each(counts)?;
+        let fractions: Vec<MeanSd> = o.take_each(fraction_keys)?;
+        let caches: Vec<MeanSd> = o.take_each(cache_names(tasks.len()))?;
         o.done("steady_state")?;
         let m = tasks.len();
         Ok(SteadyState {
@@ -803,12 +822,9 @@ impl Serialize for AppendixA {
                 map.serialize_entry("storing_fraction", &self.storing_fraction)?;
             }
             Some(c) => {
-                for (t, v) in c.tasks.iter().zip(&c.n) {
-                    map.serialize_entry(&format!("n_{t}"), v)?;
-                }
-                for (t, v) in c.tasks.iter().zip(&c.fractions) {
-                    map.serialize_entry(&format!("{t}_fraction"), v)?;
-                }
+                let (counts, fractions) = per_task_keys(&c.tasks);
+                serialize_entries(&mut map, &counts, &c.n)?;
+                serialize_entries(&mut map, &fractions, &c.fractions)?;
             }
         }
         map.end()
@@ -817,7 +833,7 @@ impl Serialize for AppendixA {
 
 impl<'de> Deserialize<'de> for AppendixA {
     fn deserialize<D: serde::Deserializer<'de>>(d: D) -> std::result::Result<Self, D::Error> {
-        let mut o = Ordered::deserialize(d)?;
+        let mut o = Entries::deserialize(d)?;
         let tasks = o.chain_tasks();
         if tasks == ["storing"] {
             let a = AppendixA {
@@ -834,12 +850,9 @@ impl<'de> Deserialize<'de> for AppendixA {
                  for three or more tasks",
             ));
         }
-        let n: Vec<f64> =
-            tasks.iter().map(|t| o.take(&format!("n_{t}"))).collect::<std::result::Result<_, D::Error>>()?;
-        let fractions: Vec<f64> = tasks
-            .iter()
-            .map(|t| o.take(&format!("{t}_fraction")))
-            .collect::<std::result::Result<_, D::Error>>()?;
+        let (counts, fraction_keys) = per_task_keys(&tasks);
+        let n: Vec<f64> = o.take_each(counts)?;
+        let fractions: Vec<f64> = o.take_each(fraction_keys)?;
         o.done("appendix_a")?;
         let m = tasks.len();
         Ok(AppendixA {
