@@ -1,4 +1,5 @@
-//! `forager presets`: list the built-in presets, or print one as TOML.
+//! `forager presets`: list the built-in presets (the paper's experiments,
+//! then the chains), or print one as TOML.
 
 use crate::error::bad_input;
 use crate::error::Result;
@@ -22,7 +23,8 @@ pub fn exec(args: Args) -> Result<()> {
             print!("{}", p.scenario.to_toml_string());
         }
         None => {
-            for p in presets::all() {
+            // The paper's experiments, then forager's chains.
+            for p in presets::all().into_iter().chain(presets::chains()) {
                 println!("{:<14} {}", p.name, p.description);
             }
         }
