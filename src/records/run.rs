@@ -564,8 +564,9 @@ pub struct Summary {
     /// Food items.
     pub objects: u64,
     /// The task names, outer to inner (`harvesting`, `relay_1`, ...,
-    /// `storing`).
-    #[serde(default = "two_task_names", skip_serializing_if = "is_two_tasks")]
+    /// `storing`); a summary written before chains has none and is read as
+    /// the paper's two.
+    #[serde(default = "two_task_names")]
     pub tasks: Vec<String>,
     /// Steady state (time average per repeat, then mean/sd across repeats).
     pub steady_state: SteadyState,
@@ -581,10 +582,6 @@ pub struct Summary {
 
 fn two_task_names() -> Vec<String> {
     agent_sim::task::task_names(2)
-}
-
-fn is_two_tasks(tasks: &[String]) -> bool {
-    tasks.len() == 2
 }
 
 /// Steady-state block of `summary.json`.
@@ -1179,6 +1176,19 @@ mod tests {
         std::fs::write(tmp.0.join(SUMMARY), edited.to_string()).unwrap();
         let e = Summary::read(&tmp.0.join(SUMMARY)).unwrap_err();
         assert!(e.to_string().contains("unknown key `cache_3_objects`"), "{e}");
+    }
+
+    #[test]
+    fn every_summary_names_its_tasks_and_one_written_without_them_reads_as_two() {
+        let p = params(40, 2);
+        let tables = RunTables::from_records(&agent_sim::run_all(&p, false).unwrap());
+        let summary = Summary::of(&p, &tables, 0.5).unwrap();
+        let mut v: serde_json::Value = serde_json::from_str(&summary.to_json().unwrap()).unwrap();
+        assert_eq!(v["tasks"], serde_json::json!(["harvesting", "storing"]));
+        v.as_object_mut().unwrap().remove("tasks");
+        let tmp = Tmp::new("no-tasks");
+        std::fs::write(tmp.0.join(SUMMARY), v.to_string()).unwrap();
+        assert_eq!(Summary::read(&tmp.0.join(SUMMARY)).unwrap(), summary);
     }
 
     #[test]
