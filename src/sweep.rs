@@ -163,6 +163,16 @@ impl SweepPlan {
         let scenarios: Vec<CheckedScenario> =
             points.iter().map(|p| point_scenario(base, &vary, p)).collect::<Result<_>>()?;
         check_budget(&vary, Some(&scenarios))?;
+        // sweep.csv's columns (n_storing, k_hs, k_sh) are the two-task ones.
+        if let Some((p, s)) = points.iter().zip(&scenarios).find(|(_, s)| s.tasks() != 2) {
+            return Err(bad_input(format!(
+                "sweep point {} ({}): a chain of {} tasks; sweeps over chains (M >= 3) are not built yet, \
+                 run each set-up with forager simulate",
+                p.dir,
+                describe(&vary, p),
+                s.tasks()
+            )));
+        }
         let mine = points
             .iter()
             .filter(|p| share.is_none_or(|(k, n)| p.index % n == k - 1))

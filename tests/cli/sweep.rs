@@ -155,6 +155,8 @@ fn sweep_and_merge_reject_bad_input() {
             &["sweep", "--preset", "baseline", "--vary", "swarm.robots=10", "--shard", "slurm"],
             "SLURM_ARRAY_TASK_ID",
         ),
+        // Chains have no sweep.csv yet: refused up front, not failed half-way.
+        (&["sweep", "--preset", "chain-3", "--vary", "swarm.robots=90,100"], "not built yet"),
     ];
     for (args, needle) in cases {
         let mut a = args.to_vec();
