@@ -56,6 +56,14 @@ pub const REGISTRY: &[Ambiguity] = &[
                     obtained from Eq. (4). A robot can change the currently assigned task to task j if the \
                     probability of task j is the largest among all tasks\"",
     },
+    Ambiguity {
+        option: "policy.known_target_count",
+        default: "in-ring",
+        alternatives: &["all-storers"],
+        sentences: "Sec. V-A, Eq. (19): \"assuming each robot knows the desired number of robots remaining in \
+                    the transfer area ... the threshold can be updated depending only on the current number of \
+                    robots in the transfer area\", with n_bar from Eq. (20)/(24), which counts every storer",
+    },
 ];
 
 /// One reading to run: all options at default (`default`) or one off it.

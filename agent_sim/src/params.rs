@@ -339,6 +339,18 @@ pub enum Decision {
     Argmax,
 }
 
+/// What `known-target`'s n counts in Eq 19 (a reading, issue 13).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Eq19Count {
+    /// The storers inside the transfer (cache) ring: "the current number of
+    /// robots in the transfer area" (Sec. V-A), as the text says.
+    InRing,
+    /// Every storer, wherever it is: like for like with n_bar, which Eq 24
+    /// gives for all storers.
+    AllStorers,
+}
+
 /// Task selection and threshold regulation (Section II-B).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
@@ -363,6 +375,10 @@ pub struct Policy {
     /// Appendix A's n_s = r_s/(r_s+r_h) N (Eq 24).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub known_target: Option<f64>,
+    /// What `known-target`'s n counts (Eq 19; see MODEL.md): the storers
+    /// in the cache ring (the text) or every storer (like for like with
+    /// Eq 24's n_bar).
+    pub known_target_count: Eq19Count,
 }
 
 impl Default for Policy {
@@ -377,6 +393,7 @@ impl Default for Policy {
             storing_update_period: 20,
             task_change_delay: 0,
             known_target: None,
+            known_target_count: Eq19Count::InRing,
         }
     }
 }

@@ -25,7 +25,7 @@
 
 use crate::geometry::{bearing, dir_of, norm, ring_of, rotate, rotate_by, sin_cos, uniform_in_ring, Dir};
 use crate::grid::Grid;
-use crate::params::{CheckedScenario, DropRule, PolicyKind};
+use crate::params::{CheckedScenario, DropRule, Eq19Count, PolicyKind};
 use crate::policy::{respond, switches, Observation};
 use crate::state::{SwarmState, NONE};
 use crate::task::{Task, MAX_TASKS};
@@ -297,6 +297,8 @@ pub struct Stepper {
     lying: [u32; MAX_TASKS + 1],
     /// Robots of each stage inside their pick-up ring, for known-target.
     in_ring: [u32; MAX_TASKS],
+    /// Robots of each stage anywhere, for known-target's `all-storers`.
+    of_stage: [u32; MAX_TASKS],
     plans: Vec<Plan>,
     /// Plans in the robot grid's cell order (the parallel path).
     plans_in_cell_order: Vec<Plan>,
@@ -316,6 +318,7 @@ struct View<'a> {
     /// pick-up ring (for known-target).
     lying: &'a [u32; MAX_TASKS + 1],
     in_ring: &'a [u32; MAX_TASKS],
+    of_stage: &'a [u32; MAX_TASKS],
     key: u64,
 }
 
@@ -366,6 +369,7 @@ impl Stepper {
             items,
             lying: [0; MAX_TASKS + 1],
             in_ring: [0; MAX_TASKS],
+            of_stage: [0; MAX_TASKS],
             plans: vec![Plan::default(); s.swarm.robots as usize],
             plans_in_cell_order: Vec::new(),
             // At most one change per robot per step: never grows.
@@ -386,12 +390,14 @@ impl Stepper {
         let c = &self.consts;
         self.robots_grid.clear();
         self.in_ring = [0; MAX_TASKS];
+        self.of_stage = [0; MAX_TASKS];
         let r = &state.robots;
         for i in 0..r.len() {
             if r.alive[i] {
                 self.robots_grid.push(i as u32, r.x[i], r.y[i]);
                 if r.task[i] != Task::HARVESTING {
                     let stage = r.task[i].stage(c.m);
+                    self.of_stage[stage] += 1;
                     if c.ring(norm(r.x[i], r.y[i])) == c.pick_ring(stage) {
                         self.in_ring[stage] += 1;
                     }
@@ -435,6 +441,7 @@ impl Stepper {
                 items: &self.items,
                 lying: &self.lying,
                 in_ring: &self.in_ring,
+                of_stage: &self.of_stage,
                 key,
             };
             let plans = &mut self.plans;
@@ -825,9 +832,16 @@ impl View<'_> {
         let r = &self.s.robots;
         let ring = c.m - k;
         let inner = Task::at_stage(k, c.m);
-        if self.p.scenario().policy.kind == PolicyKind::KnownTarget {
-            let me = r.task[i] == inner && c.ring(norm(r.x[i], r.y[i])) == ring;
-            return Observation { demand: self.lying[ring], workers: self.in_ring[k] - u32::from(me) };
+        let policy = &self.p.scenario().policy;
+        if policy.kind == PolicyKind::KnownTarget {
+            let workers = match policy.known_target_count {
+                Eq19Count::InRing => {
+                    let me = r.task[i] == inner && c.ring(norm(r.x[i], r.y[i])) == ring;
+                    self.in_ring[k] - u32::from(me)
+                }
+                Eq19Count::AllStorers => self.of_stage[k] - u32::from(r.task[i] == inner),
+            };
+            return Observation { demand: self.lying[ring], workers };
         }
         let (x, y) = (r.x[i], r.y[i]);
         let mut demand = 0;

@@ -349,6 +349,35 @@ fn known_target_sees_the_whole_cache_ring() {
     assert_eq!(s.robots.theta[0], 6.0);
 }
 
+/// Eq 19's n under its two readings: a storer in the nest is not in the
+/// transfer area (`in-ring`, the text) but is one of the storers Eq 24's
+/// n_bar counts (`all-storers`, like for like).
+#[test]
+fn known_target_counts_the_storers_in_the_ring_or_all_of_them() {
+    let theta_with = |count: agent_sim::Eq19Count| {
+        let p = quiet(|s| {
+            s.swarm.robots = 3;
+            s.swarm.objects = 2;
+            s.policy.kind = PolicyKind::KnownTarget;
+            s.policy.known_target = Some(5.0);
+            s.policy.decision = Decision::Argmax;
+            s.policy.known_target_count = count;
+        });
+        let mut h = robot(2.0, 0.0, 0.0, Task::HARVESTING);
+        h.carrying = 0;
+        let robots = [h, robot(-2.5, 0.0, 0.0, Task::STORING), robot(0.3, 0.3, 0.0, Task::STORING)];
+        let mut s = state(&p, &robots, &[(0.0, 0.0, 0), (-2.0, 0.5, NONE)]);
+        s.robots.drop_radius[0] = 2.0;
+        s.robots.theta[0] = 10.0;
+        step(&p, &mut s, &mut Recorder::default());
+        s.robots.theta[0]
+    };
+    // In the ring: one storer (the one in the nest is not), 10 - (5 - 1) = 6.
+    assert_eq!(theta_with(agent_sim::Eq19Count::InRing), 6.0);
+    // All storers: two, 10 - (5 - 2) = 7.
+    assert_eq!(theta_with(agent_sim::Eq19Count::AllStorers), 7.0);
+}
+
 #[test]
 fn on_entry_rule_drops_at_the_first_step_inside_the_cache() {
     let p = quiet(|s| {
