@@ -5,8 +5,6 @@
 use forager::reproduce::{self, plan, Options, Progress};
 use forager::scenario::pool;
 use forager::Result;
-use indicatif::{ProgressBar, ProgressStyle};
-use std::io::IsTerminal;
 use std::path::PathBuf;
 use std::time::Instant;
 
@@ -39,19 +37,13 @@ pub struct Args {
     pub readings: Option<String>,
 }
 
-/// A progress bar on stderr when it is a terminal; piped, nothing.
-struct Bar(ProgressBar);
+/// The reproduce's progress, on the shared bar (elapsed and ETA on a
+/// terminal; piped, nothing).
+struct Bar(indicatif::ProgressBar);
 
 impl Bar {
     fn new(len: u64) -> Self {
-        if !std::io::stderr().is_terminal() {
-            return Bar(ProgressBar::hidden());
-        }
-        let bar = ProgressBar::new(len);
-        if let Ok(style) = ProgressStyle::with_template("{elapsed_precise} [{bar:30}] {pos}/{len} {msg}") {
-            bar.set_style(style.progress_chars("=> "));
-        }
-        Bar(bar)
+        Bar(crate::cmd::common::progress_bar(len, "reproduce"))
     }
 }
 
