@@ -87,6 +87,15 @@ impl TaskGraph {
         Self { tasks, edges }
     }
 
+    /// A chain of `tasks` tasks, 0 - 1 - ... - (M-1): each task may switch to
+    /// its neighbours only (issue 12's chains, K tridiagonal). Edges in the
+    /// order (0, 1), (1, 0), (1, 2), (2, 1), ...; for two tasks this is
+    /// [`TaskGraph::complete`]`(2)`, edge for edge and in the same order.
+    pub fn chain(tasks: usize) -> Self {
+        let edges = (1..tasks).flat_map(|j| [(j - 1, j), (j, j - 1)]).collect();
+        Self { tasks, edges }
+    }
+
     /// A graph with the given edges; rejects loops, duplicates and indices
     /// outside `0..tasks`.
     pub fn new(tasks: usize, edges: Vec<(usize, usize)>) -> Result<Self, CalibrationError> {
@@ -328,6 +337,21 @@ impl Observations {
         self.moves[(r * (self.steps + 1) + s) * self.tasks * self.tasks + i * self.tasks + j]
     }
 
+    /// The first recorded transition that is not an edge of `graph`, as
+    /// (repeat index, step, from, to), in repeat, step, from, to order.
+    pub fn first_move_off(&self, graph: &TaskGraph) -> Option<(usize, usize, usize, usize)> {
+        let m = self.tasks;
+        (0..self.repeats).find_map(|r| {
+            (0..=self.steps).find_map(|s| {
+                (0..m).find_map(|i| {
+                    (0..m)
+                        .find(|&j| j != i && !graph.has_edge(i, j) && self.moves_at(r, s, i, j) > 0)
+                        .map(|j| (r, s, i, j))
+                })
+            })
+        })
+    }
+
     /// Objects in the cache at step `s` of repeat `r`, if recorded.
     pub fn cache_objects(&self, r: usize, s: usize) -> Option<u32> {
         self.cache.as_ref().map(|c| c[r * (self.steps + 1) + s])
@@ -453,5 +477,9 @@ mod tests {
         let g = TaskGraph::complete(3);
         assert_eq!(g.edges().len(), 6);
         assert!(g.has_edge(2, 0));
+        assert_eq!(TaskGraph::chain(2), TaskGraph::complete(2));
+        let c = TaskGraph::chain(4);
+        assert_eq!(c.edges(), &[(0, 1), (1, 0), (1, 2), (2, 1), (2, 3), (3, 2)]);
+        assert!(!c.has_edge(0, 2) && !c.has_edge(3, 0));
     }
 }

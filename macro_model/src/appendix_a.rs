@@ -151,6 +151,13 @@ pub fn chain_n(r: &[f64], n: f64) -> Result<Vec<f64>> {
     Ok(r.iter().map(|r_i| r_i / sum * n).collect())
 }
 
+/// The chained Eq 24 as fractions for ring radii `[r0, ..., rM]`:
+/// [`chain_n`] of [`chain_work_radii`] at N = 1 (two tasks: Eq 24's
+/// $(r_h, r_s) / (r_h + r_s)$).
+pub fn chain_fractions(ring_radii: &[f64]) -> Result<Vec<f64>> {
+    chain_n(&chain_work_radii(ring_radii), 1.0)
+}
+
 /// **forager's generalisation of Eq 21 to a chain, not the paper's.** Eq 21
 /// balances each task's robots against its objects over its area:
 /// $(d_i / r_i^2)\, n_i$ equal across the M tasks, with $\sum_i n_i = N$:
@@ -263,6 +270,10 @@ mod tests {
         for (got, want) in n.iter().zip([60.0, 140.0 / 3.0, 100.0 / 3.0, 20.0]) {
             assert!((got - want).abs() < 1e-12, "{n:?}");
         }
+        // As fractions of ring radii: the paper's arena is Eq 24's (0.625, 0.375).
+        assert_eq!(chain_fractions(&[1.0, 3.0, 5.0]).unwrap(), [0.625, 0.375]);
+        let x = chain_fractions(&[1.0, 3.0, 5.0, 7.0, 9.0]).unwrap();
+        assert!(x.iter().zip(&n).all(|(x, n)| (x * 160.0 - n).abs() < 1e-12), "{x:?}");
         // n_i / r_i is the same for every task (Eq 23 chained).
         let ratios: Vec<f64> = n.iter().zip([9.0, 7.0, 5.0, 3.0]).map(|(n, r)| n / r).collect();
         assert!(ratios.iter().all(|q| (q - 20.0 / 3.0).abs() < 1e-12), "{ratios:?}");

@@ -115,7 +115,7 @@ pub struct Calibration {
     pub tasks: Vec<String>,
     /// The pooled runs.
     pub obs: Observations,
-    /// The complete task graph the rates live on.
+    /// The task graph the rates live on: the chain 0 - 1 - ... - (M-1).
     pub graph: TaskGraph,
     /// The steady window.
     pub steady: StepWindow,
@@ -133,7 +133,8 @@ pub struct Calibration {
     pub rms: f64,
     /// The micro mean fractions over the steady window.
     pub micro_eq: Vec<f64>,
-    /// Appendix A's fractions (Eq 24) for the two-task arena.
+    /// Appendix A's fractions: Eq 24 for the two-task arena, the chained
+    /// Eq 24 for a chain.
     pub appendix_a: Option<Vec<f64>>,
     /// Eq 5 over the whole run, per edge.
     pub count_whole: Vec<RateEstimate>,
@@ -239,7 +240,18 @@ pub fn calibrate(sources: &[Source], opts: &CalibrateOptions) -> Result<Calibrat
     let tasks = first.tasks.clone();
     let m = tasks.len();
     let steps = obs.steps();
-    let graph = TaskGraph::complete(m);
+    // Robots change only between neighbouring tasks (agent_sim's chain; for
+    // two tasks the chain is the complete graph), so K is tridiagonal with
+    // exact zeros off the chain.
+    let graph = TaskGraph::chain(m);
+    if let Some((r, s, i, j)) = obs.first_move_off(&graph) {
+        return Err(bad_input(format!(
+            "--from {}: transitions.csv: a change from task {i} to task {j} (repeat {}, step {s}); \
+             robots change only between neighbouring tasks of the chain",
+            first.name,
+            obs.repeat_ids()[r]
+        )));
+    }
     let boot = opts.bootstrap;
     let steady = opts.steady_window(first, steps)?;
 
@@ -249,6 +261,11 @@ pub fn calibrate(sources: &[Source], opts: &CalibrateOptions) -> Result<Calibrat
         let x = appendix_a_fractions(arena.cache_outer_radius, arena.harvest_outer_radius)
             .map_err(|e| classify(e, "scenario.toml [arena]"))?;
         Some(x.to_vec())
+    } else if arena.is_chain() && arena.tasks() == m {
+        // The chained Eq 24 (forager's generalisation): x_i = r_i / sum_j r_j.
+        let x = macro_model::appendix_a::chain_fractions(&arena.ring_radii())
+            .map_err(|e| bad_input(format!("scenario.toml arena.ring_radii: {e}")))?;
+        Some(x)
     } else {
         None
     };
@@ -258,7 +275,7 @@ pub fn calibrate(sources: &[Source], opts: &CalibrateOptions) -> Result<Calibrat
     if let Some(target) = &opts.detailed_balance {
         let xbar = match target.as_str() {
             "appendix-a" => appendix_a.clone().ok_or_else(|| {
-                bad_input("--xbar appendix-a: needs the tasks harvesting,storing and the arena radii in scenario.toml")
+                bad_input("--xbar appendix-a: needs the tasks of the arena (harvesting,storing or a chain's) and its radii in scenario.toml")
             })?,
             "micro" => micro_eq.clone(),
             other => parse_xbar(other, m)?,

@@ -72,6 +72,15 @@ pub fn run(path: &Path, opts: &MacroOptions) -> Result<MacroRun> {
         return Err(bad_input("--dt: not with --feedback (the model steps once per micro step)"));
     }
     let rates = Rates::read(path).context("--feedback")?;
+    if rates.tasks.len() > 2 {
+        // MODEL.md section 8: the feedback form is k_hs, k_sh of one cache.
+        return Err(bad_input(format!(
+            "{flag}: tasks {:?}: the feedback model has two tasks and one cache (k_hs, k_sh as functions \
+             of the cache and x_s); a chain of {} tasks has none (use --rates or --rates-timeseries)",
+            rates.tasks,
+            rates.tasks.len()
+        )));
+    }
     let block = rates.feedback.as_ref().ok_or_else(|| {
         bad_input(format!(
             "{flag}: no \"feedback\" object (forager calibrate writes one for 2-task runs with cache counts)"

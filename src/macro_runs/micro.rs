@@ -8,7 +8,7 @@ use super::{flagged, lyapunov_json, trajectory_csv, MacroOptions, MacroRun};
 use crate::error::{bad_input, Result};
 use crate::records::run::{read_scenario, Summary, Timeseries, SCENARIO, SUMMARY, TIMESERIES};
 use macro_model::appendix_a::{predictions, target_from_n_storing, Predictions};
-use macro_model::lyapunov::{monitor_micro, noise_band, MicroOptions, NoiseBand};
+use macro_model::lyapunov::{monitor_micro, noise_band, MicroOptions, NoiseBand, Target};
 use macro_model::solve::Trajectory;
 use macro_model::stats::Stat;
 use serde_json::{json, Value};
@@ -29,7 +29,9 @@ pub struct MicroRunOptions {
 /// Appendix A.
 #[derive(Debug, Clone, PartialEq)]
 pub struct MicroRun {
-    /// (x_h, x_s) = (n_h, n_s) / (n_h + n_s) of the mean counts, t = step.
+    /// Task names, outer to inner (timeseries.csv's `n_<task>_mean` columns).
+    pub tasks: Vec<String>,
+    /// x_i = n_i / sum_j n_j of the mean counts, t = step (two tasks: (x_h, x_s)).
     pub fractions: Trajectory,
     /// Standard errors of the fractions' across-repeat means, when the
     /// folder says how many repeats there were.
@@ -40,15 +42,21 @@ pub struct MicroRun {
     pub robots: Option<f64>,
     /// Appendix A's storing fraction from summary.json.
     pub appendix_a_fraction: Option<f64>,
+    /// A chain's fractions of the chained Appendix A and where they came
+    /// from (summary.json, else scenario.toml's ring_radii).
+    pub chain_appendix_a: Option<(Vec<f64>, String)>,
     /// The steady storing fraction of summary.json.
     pub steady_storing_fraction: Option<f64>,
-    /// Eq 24 and the travel-time balance for scenario.toml's set-up.
+    /// A chain's steady fraction of every task from summary.json.
+    pub chain_steady: Option<Vec<f64>>,
+    /// Eq 24 and the travel-time balance for scenario.toml's set-up (two tasks).
     pub predictions: Option<Predictions>,
 }
 
 impl MicroRun {
-    /// Reads `timeseries.csv` (required, the tasks harvesting and storing),
-    /// and `summary.json` and `scenario.toml` when present.
+    /// Reads `timeseries.csv` (required: the two tasks harvesting and
+    /// storing, or a chain's), and `summary.json` and `scenario.toml` when
+    /// present.
     pub fn read(dir: &Path) -> Result<Self> {
         let flag = format!("--from {}", dir.display());
         if !dir.is_dir() {
@@ -61,25 +69,27 @@ impl MicroRun {
             )));
         }
         let ts = Timeseries::read(&path)?;
-        if ts.tasks != ["harvesting", "storing"] {
+        if ts.tasks != agent_sim::task::task_names(ts.tasks.len()) {
             return Err(bad_input(format!(
-                "{flag}: {TIMESERIES} has the tasks {:?}; --from monitors the two tasks harvesting, storing",
+                "{flag}: {TIMESERIES} has the tasks {:?}; --from monitors harvesting, storing or a chain \
+                 harvesting, relay_1, ..., storing",
                 ts.tasks
             )));
         }
         let (mut t, mut x, mut sds) = (Vec::new(), Vec::new(), Vec::new());
         for (line, row) in ts.rows.iter().enumerate() {
-            let (h, s) = (row.n[0], row.n[1]);
-            let n = h.mean + s.mean;
-            if !(n > 0.0 && h.mean >= 0.0 && s.mean >= 0.0) {
+            let n: f64 = row.n.iter().map(|c| c.mean).sum();
+            if !(n > 0.0 && row.n.iter().all(|c| c.mean >= 0.0)) {
+                let names: Vec<String> = ts.tasks.iter().map(|t| format!("n_{t}_mean")).collect();
                 return Err(bad_input(format!(
-                    "{flag}: {TIMESERIES} line {}: no robots (n_harvesting_mean + n_storing_mean = {n})",
-                    line + 2
+                    "{flag}: {TIMESERIES} line {}: no robots ({} = {n})",
+                    line + 2,
+                    names.join(" + ")
                 )));
             }
             t.push(row.step as f64);
-            x.push(vec![h.mean / n, s.mean / n]);
-            sds.push(vec![h.sd / n, s.sd / n]);
+            x.push(row.n.iter().map(|c| c.mean / n).collect());
+            sds.push(row.n.iter().map(|c| c.sd / n).collect::<Vec<f64>>());
         }
         let fractions = Trajectory::new(t, x).map_err(|e| bad_input(format!("{flag}: {TIMESERIES}: {e}")))?;
         // summary.json through its one reader, when the folder has one.
@@ -99,8 +109,25 @@ impl MicroRun {
             .or(scenario.as_ref().map(|s| f64::from(s.run.repeats)));
         let appendix_a_fraction = summary.as_ref().map(|s| s.appendix_a.storing_fraction);
         let steady_storing_fraction = summary.as_ref().map(|s| s.steady_state.storing_fraction.mean);
+        let chain_appendix_a = match (&summary, &scenario) {
+            (Some(s), _) if s.appendix_a.chain.is_some() => s
+                .appendix_a
+                .chain
+                .as_ref()
+                .map(|c| (c.fractions.clone(), "summary.json appendix_a (Eq 24 chained)".to_string())),
+            (_, Some(sc)) if sc.arena.is_chain() => {
+                let x = macro_model::appendix_a::chain_fractions(&sc.arena.ring_radii())
+                    .map_err(|e| bad_input(format!("{flag}: {SCENARIO}: {e}")))?;
+                Some((x, "scenario.toml ring_radii (Eq 24 chained)".to_string()))
+            }
+            _ => None,
+        };
+        let chain_steady = summary
+            .as_ref()
+            .and_then(|s| s.steady_state.chain.as_ref())
+            .map(|c| c.fractions.iter().map(|f| f.mean).collect());
         let predictions = match &scenario {
-            Some(s) => {
+            Some(s) if !s.arena.is_chain() => {
                 let (a, v_h) = (&s.arena, s.swarm.speed);
                 let v_s = v_h * s.swarm.storing_speed_factor;
                 let p = predictions(
@@ -113,7 +140,7 @@ impl MicroRun {
                 .map_err(|e| bad_input(format!("{flag}: {SCENARIO}: {e}")))?;
                 Some(p)
             }
-            None => None,
+            _ => None,
         };
         let standard_errors = match repeats {
             Some(r) if r >= 2.0 => {
@@ -122,21 +149,24 @@ impl MicroRun {
             _ => None,
         };
         Ok(MicroRun {
+            tasks: ts.tasks.clone(),
             fractions,
             standard_errors,
             repeats,
             robots,
             appendix_a_fraction,
+            chain_appendix_a,
             steady_storing_fraction,
+            chain_steady,
             predictions,
         })
     }
 }
 
-/// The storing fraction averaged over the last quarter of the series.
-fn tail_mean_storing(fractions: &Trajectory) -> f64 {
+/// Task `i`'s fraction averaged over the last quarter of the series.
+fn tail_mean(fractions: &Trajectory, i: usize) -> f64 {
     let n = fractions.len();
-    let tail: Vec<f64> = fractions.x[n - n.div_ceil(4)..].iter().map(|x| x[1]).collect();
+    let tail: Vec<f64> = fractions.x[n - n.div_ceil(4)..].iter().map(|x| x[i]).collect();
     Stat::of(&tail).mean
 }
 
@@ -150,8 +180,21 @@ pub fn run(dir: &Path, micro: &MicroRunOptions, opts: &MacroOptions) -> Result<M
         return Err(bad_input(format!("--noise-z {}: must be a finite number >= 0", micro.noise_z)));
     }
     let run = MicroRun::read(dir)?;
-    let (target, target_source) = match (opts.target_for(2)?, run.appendix_a_fraction, &run.predictions) {
+    let m = run.tasks.len();
+    let chain_target = match (&run.chain_appendix_a, m > 2) {
+        (Some((x, source)), true) => {
+            Some((Target::new(x.clone()).map_err(flagged("--from appendix_a"))?, source.clone()))
+        }
+        _ => None,
+    };
+    let (target, target_source) = match (opts.target_for(m)?, run.appendix_a_fraction, &run.predictions) {
         (Some(t), _, _) => (t, "--target".to_string()),
+        (None, _, _) if m > 2 => chain_target.ok_or_else(|| {
+            bad_input(format!(
+                "--from {}: neither summary.json appendix_a nor scenario.toml ring_radii found; give --target",
+                dir.display()
+            ))
+        })?,
         (None, Some(x_s), _) => (
             target_from_n_storing(x_s, 1.0).map_err(flagged("--from summary.json appendix_a"))?,
             "summary.json appendix_a (Eq 24)".to_string(),
@@ -212,7 +255,17 @@ pub fn run(dir: &Path, micro: &MicroRunOptions, opts: &MacroOptions) -> Result<M
             ),
         ),
     };
-    let steady = run.steady_storing_fraction.unwrap_or_else(|| tail_mean_storing(&run.fractions));
+    let steady = run.steady_storing_fraction.unwrap_or_else(|| tail_mean(&run.fractions, m - 1));
+    let equilibrium: Vec<f64> = match (m, &run.chain_steady) {
+        (2, _) => vec![1.0 - steady, steady],
+        (_, Some(x)) => x.clone(),
+        _ => (0..m).map(|i| tail_mean(&run.fractions, i)).collect(),
+    };
+    let steady_source = match (m, &run.chain_steady, run.steady_storing_fraction) {
+        (2, _, Some(_)) => "summary.json steady_state.storing_fraction",
+        (_, Some(_), _) if m > 2 => "summary.json steady_state.<task>_fraction",
+        _ => "mean of the last quarter of timeseries.csv",
+    };
     let nearest = run.predictions.map(|p| {
         let (d24, dtt) =
             ((p.eq24_storing_fraction - steady).abs(), (p.travel_time_storing_fraction - steady).abs());
@@ -238,18 +291,14 @@ pub fn run(dir: &Path, micro: &MicroRunOptions, opts: &MacroOptions) -> Result<M
     let summary = json!({
         "mode": "micro",
         "source": dir.display().to_string(),
-        "tasks": 2,
-        "task_names": ["harvesting", "storing"],
+        "tasks": m,
+        "task_names": run.tasks,
         "robots": run.robots,
         "repeats": run.repeats,
         "target": target.x_bar(),
         "target_source": target_source,
-        "equilibrium": [1.0 - steady, steady],
-        "equilibrium_source": if run.steady_storing_fraction.is_some() {
-            "summary.json steady_state.storing_fraction"
-        } else {
-            "mean of the last quarter of timeseries.csv"
-        },
+        "equilibrium": equilibrium,
+        "equilibrium_source": steady_source,
         "spectral_gap": Value::Null,
         "detailed_balance": Value::Null,
         "notes": "a micro run has no K: spectral_gap and detailed_balance are null (forager calibrate fits K)",

@@ -358,6 +358,44 @@ mod tests {
     }
 
     #[test]
+    fn a_chain_of_three_tasks_round_trips() {
+        let tasks: Vec<String> = ["harvesting", "relay_1", "storing"].map(String::from).to_vec();
+        let edge = |from: usize, to: usize, value: f64| RateEntry {
+            from,
+            to,
+            name: edge_label(&tasks, from, to),
+            value,
+            ci95: Some([value * 0.9, value * 1.1]),
+            ..RateEntry::default()
+        };
+        let chain = Rates {
+            tasks: tasks.clone(),
+            k: vec![vec![-0.01, 0.02, 0.0], vec![0.01, -0.028, 0.007], vec![0.0, 0.008, -0.007]],
+            rates: vec![edge(0, 1, 0.01), edge(1, 0, 0.02), edge(1, 2, 0.008), edge(2, 1, 0.007)],
+            equilibrium: Equilibria {
+                fitted: vec![0.48, 0.25, 0.27],
+                micro: vec![0.6, 0.21, 0.19],
+                appendix_a: Some(vec![7.0 / 15.0, 1.0 / 3.0, 0.2]),
+            },
+            feedback: None,
+            ..example()
+        };
+        assert_eq!(
+            chain.rates.iter().map(|e| e.name.as_str()).collect::<Vec<_>>(),
+            ["k_hr", "k_rh", "k_rs", "k_sr"]
+        );
+        let dir = std::env::temp_dir().join(format!("forager-rates-chain-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let path = dir.join(RATES);
+        let text = chain.to_json().unwrap();
+        std::fs::write(&path, &text).unwrap();
+        let back = Rates::read(&path).unwrap();
+        std::fs::remove_dir_all(&dir).ok();
+        assert_eq!(back, chain);
+        assert_eq!(back.to_json().unwrap(), text);
+    }
+
+    #[test]
     fn keys_are_sorted_and_absent_values_are_null() {
         let text = Rates { feedback: None, ..example() }.to_json().unwrap();
         assert!(text.starts_with("{\n  \"K\": ["), "{text}");

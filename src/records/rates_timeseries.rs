@@ -338,6 +338,31 @@ mod tests {
     }
 
     #[test]
+    fn a_chain_of_four_tasks_round_trips_with_index_labels() {
+        let tmp = Tmp::new("chain");
+        let tasks: Vec<String> = agent_sim::task::task_names(4);
+        let col = |series, cells: &[Option<f64>]| Column { series, cells: cells.to_vec() };
+        let mut columns: Vec<Column> = (0..4)
+            .map(|i| col(Series::Micro(i), &[Some(if i == 0 { 1.0 } else { 0.0 }), Some(0.25)]))
+            .collect();
+        for (i, j) in [(0, 1), (1, 0), (1, 2), (2, 1), (2, 3), (3, 2)] {
+            columns.push(col(Series::Rate { from: i, to: j, kind: RateKind::Window }, &[None, Some(0.01)]));
+            columns.push(col(
+                Series::Rate { from: i, to: j, kind: RateKind::Fitted },
+                &[Some(0.02), Some(0.02)],
+            ));
+        }
+        let ts = RatesTimeseries { tasks, columns };
+        let text = ts.to_csv();
+        assert!(text.starts_with(
+            "step,x_harvesting_micro,x_relay_1_micro,x_relay_2_micro,x_storing_micro,k_0_1_window,k_0_1_fitted,k_1_0_window,"
+        ), "{text}");
+        let back = RatesTimeseries::read(&tmp.write(&text)).unwrap();
+        assert_eq!(back, ts);
+        assert_eq!(back.to_csv(), text);
+    }
+
+    #[test]
     fn bad_files_are_refused_naming_the_row_and_column() {
         let tmp = Tmp::new("bad");
         let good = example().to_csv();

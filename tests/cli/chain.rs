@@ -115,3 +115,96 @@ fn a_chain_snapshot_draws_every_ring_and_task() {
         assert!(svg.contains(text), "no `{text}` in the picture");
     }
 }
+
+fn json(dir: &TempDir, sub: &str, file: &str) -> serde_json::Value {
+    serde_json::from_str(&read(dir, sub, file)).unwrap()
+}
+
+#[test]
+fn calibrate_on_a_chain_fits_a_tridiagonal_k_and_macro_runs_on_it() {
+    let dir = TempDir::new("chain-calibrate");
+    simulate(&dir, "c", &[]);
+    let (sim, cal) = (dir.join("c"), dir.join("cal"));
+    let o = run(&["calibrate", "--from", &sim, "--bootstrap", "50", "--out", &cal]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let r = json(&dir, "cal", "rates.json");
+    assert_eq!(r["tasks"], serde_json::json!(["harvesting", "relay_1", "storing"]));
+    let k: Vec<Vec<f64>> = serde_json::from_value(r["K"].clone()).unwrap();
+    // Zeros off the chain, exactly; every column sums to zero.
+    assert_eq!((k[2][0], k[0][2]), (0.0, 0.0), "{k:?}");
+    for i in 0..3 {
+        assert!(k.iter().map(|row| row[i]).sum::<f64>().abs() < 1e-12, "{k:?}");
+    }
+    let names: Vec<&str> =
+        r["rates"].as_array().unwrap().iter().map(|e| e["name"].as_str().unwrap()).collect();
+    assert_eq!(names, ["k_hr", "k_rh", "k_rs", "k_sr"]);
+    for e in r["rates"].as_array().unwrap() {
+        let (v, ci) = (e["value"].as_f64().unwrap(), e["ci95"].as_array().unwrap());
+        assert!(v > 0.0, "{e}");
+        assert!(ci[0].as_f64().unwrap() <= v && v <= ci[1].as_f64().unwrap(), "{e}");
+        assert_eq!(k[e["to"].as_u64().unwrap() as usize][e["from"].as_u64().unwrap() as usize], v);
+    }
+    // The chained Appendix A (x_i = r_i / sum r_j with r = 7, 5, 3).
+    let a: Vec<f64> = serde_json::from_value(r["equilibrium"]["appendix_a"].clone()).unwrap();
+    for (x, want) in a.iter().zip([7.0 / 15.0, 5.0 / 15.0, 3.0 / 15.0]) {
+        assert!((x - want).abs() < 1e-12, "{a:?}");
+    }
+    assert!(r["feedback"].is_null());
+    let ts = read(&dir, "cal", "rates_timeseries.csv");
+    let header = ts.lines().next().unwrap();
+    assert!(
+        header.contains(",k_hr,") && header.contains(",k_sr_fitted") && !header.contains("k_hs"),
+        "{header}"
+    );
+
+    // macro on every chain input.
+    let rates = format!("{cal}/rates.json");
+    let series = format!("{cal}/rates_timeseries.csv");
+    for (sub, args) in [
+        ("m-rates", vec!["--rates", &rates, "--x0", "1,0,0", "--t-end", "300"]),
+        ("m-series", vec!["--rates-timeseries", &series]),
+        ("m-from", vec!["--from", &sim]),
+    ] {
+        let out = dir.join(sub);
+        let mut line = vec!["macro", "--out", &out];
+        line.extend(args);
+        let o = run(&line);
+        assert!(o.status.success(), "{line:?}: {}", stderr(&o));
+        let s = json(&dir, sub, "summary.json");
+        assert_eq!(s["tasks"], 3, "{sub}: {s}");
+        let head = read(&dir, sub, "trajectory.csv");
+        assert!(head.starts_with("t,x_0,x_1,x_2,V,dVdt"), "{sub}: {head:.80}");
+    }
+    let from = json(&dir, "m-from", "summary.json");
+    assert_eq!(from["task_names"], serde_json::json!(["harvesting", "relay_1", "storing"]));
+    assert_eq!(from["target"].as_array().unwrap().len(), 3);
+    // The feedback model is the two-task one: a clear refusal, nothing written.
+    let out = dir.join("m-feedback");
+    let o = run(&["macro", "--feedback", &rates, "--out", &out]);
+    assert_bad_input(&o, "a chain of 3 tasks has none");
+    assert!(!std::path::Path::new(&out).exists());
+}
+
+#[test]
+fn calibrate_refuses_a_chain_run_with_a_change_off_the_chain() {
+    let dir = TempDir::new("chain-off");
+    let sim = dir.path().join("sim");
+    std::fs::create_dir_all(&sim).unwrap();
+    std::fs::write(
+        sim.join("scenario.toml"),
+        "name = \"fixture\"\n[arena]\nring_radii = [1.0, 3.0, 5.0, 7.0]\n[swarm]\nrobots = 4\nobjects = 4\n\
+         [run]\nsteps = 2\nrepeats = 1\nseed = 1\n",
+    )
+    .unwrap();
+    std::fs::write(
+        sim.join("runs.csv"),
+        "repeat,step,n_harvesting,n_relay_1,n_storing,cache_1_objects,cache_2_objects,task_changes,nest_deliveries\n\
+         0,0,4,0,0,0,0,0,0\n0,1,3,0,1,0,0,1,0\n0,2,3,0,1,0,0,1,0\n",
+    )
+    .unwrap();
+    std::fs::write(sim.join("transitions.csv"), "repeat,step,robot,from,to\n0,1,2,0,2\n").unwrap();
+    let out = dir.join("cal");
+    let o = run(&["calibrate", "--from", sim.to_str().unwrap(), "--out", &out]);
+    assert_bad_input(&o, "a change from task 0 to task 2");
+    assert!(!std::path::Path::new(&out).exists());
+}
