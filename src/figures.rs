@@ -145,26 +145,39 @@ pub fn fig2(run: &RunData) -> Result<String> {
 /// Repeat 0 of `run` at step 0 and at its last step, side by side, titled
 /// `start` and `end`.
 fn start_and_end(run: &RunData, start: String, end: String) -> Result<String> {
-    let params = run.scenario.clone().check()?;
-    let last = run.steps();
+    arena_start_and_end(&run.name, &run.scenario, run.steps(), start, end)
+}
+
+/// Repeat 0 of `scenario` (the run `name` of `last` steps) re-simulated and
+/// drawn at step 0 and step `last`, side by side; titles `start`, `end`.
+fn arena_start_and_end(
+    name: &str,
+    scenario: &agent_sim::Scenario,
+    last: u64,
+    start: String,
+    end: String,
+) -> Result<String> {
+    let params = scenario.clone().check()?;
     let fr = frames(&params, 0, vec![0, last]);
     let style = |title: String| ArenaStyle {
         title,
-        robot_diameter: run.scenario.swarm.robot_diameter,
+        robot_diameter: scenario.swarm.robot_diameter,
         ..ArenaStyle::default()
     };
     // With last = 0 the recorder keeps one frame for both steps.
     let (Some(first), Some(final_frame)) = (fr.first(), fr.last().filter(|_| fr.len() == 2 || last == 0))
     else {
-        return Err(failed(format!(
-            "re-simulating {} gave {} frames for steps 0 and {last}",
-            run.name,
-            fr.len()
-        )));
+        return Err(failed(format!("re-simulating {name} gave {} frames for steps 0 and {last}", fr.len())));
     };
     let a = snapshot_svg(first, &style(start))?;
     let b = snapshot_svg(final_frame, &style(end))?;
     side_by_side(&[a, b])
+}
+
+/// `name` with every character but ASCII letters, digits, `-` and `_`
+/// turned into `-`.
+pub fn file_stem(name: &str) -> String {
+    name.chars().map(|c| if c.is_ascii_alphanumeric() || c == '_' || c == '-' { c } else { '-' }).collect()
 }
 
 /// The file-name stem of each run's own figures, by run name: `run-` and
@@ -175,11 +188,7 @@ pub fn run_stems(runs: &Runs) -> BTreeMap<String, String> {
     let mut taken = BTreeSet::new();
     let mut out = BTreeMap::new();
     for name in runs.keys() {
-        let safe: String = name
-            .chars()
-            .map(|c| if c.is_ascii_alphanumeric() || c == '_' || c == '-' { c } else { '-' })
-            .collect();
-        let base = format!("run-{safe}");
+        let base = format!("run-{}", file_stem(name));
         let mut stem = base.clone();
         let mut k = 2;
         while !taken.insert(stem.clone()) {
@@ -242,23 +251,33 @@ pub fn run_counts(run: &RunData, stem: &str) -> Result<Vec<FigureOut>> {
 /// `<stem>-arena`: repeat 0 of `run` at the start and at the last step
 /// (re-simulated, as Fig. 2).
 pub fn run_arena(run: &RunData, stem: &str) -> Result<FigureOut> {
-    let svg = start_and_end(
-        run,
-        format!("forager: {}, repeat 0, start", run.name),
-        format!("forager: {}, repeat 0, last step", run.name),
+    let caption = format!(
+        "{}: the arena of repeat 0 at the start and at its last step, step {} (harvesters red, storers \
+         blue, filled when laden; food objects black stars)",
+        run.name,
+        run.steps()
+    );
+    arena_figure(&run.name, &run.scenario, run.steps(), stem, caption)
+}
+
+/// `<stem>-arena` of the run `name` of `scenario` over `last` steps, with
+/// `caption`: repeat 0 at the start and at the last step.
+pub(crate) fn arena_figure(
+    name: &str,
+    scenario: &agent_sim::Scenario,
+    last: u64,
+    stem: &str,
+    caption: String,
+) -> Result<FigureOut> {
+    let svg = arena_start_and_end(
+        name,
+        scenario,
+        last,
+        format!("forager: {name}, repeat 0, start"),
+        format!("forager: {name}, repeat 0, last step"),
     )
-    .with_context(|| format!("drawing the arena of {}", run.name))?;
-    Ok(FigureOut {
-        id: format!("{stem}-arena"),
-        caption: format!(
-            "{}: the arena of repeat 0 at the start and at its last step, step {} (harvesters red, storers \
-             blue, filled when laden; food objects black stars)",
-            run.name,
-            run.steps()
-        ),
-        svg,
-        run: Some(run.name.clone()),
-    })
+    .with_context(|| format!("drawing the arena of {name}"))?;
+    Ok(FigureOut { id: format!("{stem}-arena"), caption, svg, run: Some(name.to_string()) })
 }
 
 /// Nests standalone SVG documents left to right in one SVG.

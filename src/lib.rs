@@ -39,6 +39,7 @@
 
 pub mod bench;
 pub mod calibrate;
+pub mod chains;
 pub mod claims;
 pub mod error;
 pub mod figures;

@@ -353,35 +353,44 @@ fn beyond_noise(
 /// Half-width, in steps, of the Eq. (5) window for K(t) (calibrate's default).
 const KT_HALF_WIDTH: usize = 25;
 
-/// dx/dt = K(t) x from the micro start, K(t) the Eq. (5) rates of the run
-/// over a moving window, constant over each step and taken one Euler step
-/// at a time (as `forager macro --rates-timeseries --rate-column window`).
-fn measured_k(obs: &Observations) -> Result<Trajectory> {
-    let graph = TaskGraph::complete(2);
+/// The Eq. (5) rates of the run over a moving window of +-[`KT_HALF_WIDTH`]
+/// steps as one rate matrix per step, on the chain graph of its tasks (two
+/// tasks: harvesting <-> storing). An undefined rate (nobody in task i) is
+/// 0, as in `forager macro --rates-timeseries`.
+pub(crate) fn measured_ks(obs: &Observations) -> Result<Vec<RateMatrix>> {
+    let m = obs.tasks();
+    let graph = TaskGraph::chain(m);
     let series = rate_series(obs, &graph, KT_HALF_WIDTH, &Bootstrap { replicates: 0, seed: 1 })?;
     let ks = series
         .windowed
         .iter()
         .map(|row| {
-            let mut k = [[0.0; 2]; 2];
+            let mut k = vec![vec![0.0; m]; m];
             for (e, &(i, j)) in series.edges.iter().enumerate() {
-                // An undefined rate (nobody in task i) is 0, as in --rates-timeseries.
                 let r = row[e].value.unwrap_or(0.0);
                 k[j][i] += r;
                 k[i][i] -= r;
             }
-            RateMatrix::from_k_rows(&[k[0].to_vec(), k[1].to_vec()])
+            RateMatrix::from_k_rows(&k)
         })
         .collect::<std::result::Result<Vec<_>, _>>()?;
+    Ok(ks)
+}
+
+/// dx/dt = K(t) x from the micro start, K(t) = [`measured_ks`], constant
+/// over each step and taken one Euler step at a time (as `forager macro
+/// --rates-timeseries --rate-column window`).
+pub(crate) fn measured_k(obs: &Observations) -> Result<Trajectory> {
+    let ks = measured_ks(obs)?;
+    let steps = ks.len() as f64;
     let schedule = PiecewiseConstant::per_step(ks)?;
-    let x0: Vec<f64> = (0..2).map(|i| obs.mean_fraction(0, i)).collect();
-    let sol =
-        Stepper::new(1.0, StepMethod::Euler)?.integrate(&schedule, &x0, 0.0, series.windowed.len() as f64)?;
+    let x0: Vec<f64> = (0..obs.tasks()).map(|i| obs.mean_fraction(0, i)).collect();
+    let sol = Stepper::new(1.0, StepMethod::Euler)?.integrate(&schedule, &x0, 0.0, steps)?;
     Ok(sol.trajectory)
 }
 
 /// V (Eq. 8) along a trajectory against `target`.
-fn v_along(trajectory: &Trajectory, target: &Target) -> Result<Vec<f64>> {
+pub(crate) fn v_along(trajectory: &Trajectory, target: &Target) -> Result<Vec<f64>> {
     let mut monitor = LyapunovMonitor::new(target.clone(), MonitorOptions::new(0.0, 1e-6)?);
     let vs = trajectory.t.iter().zip(&trajectory.x).map(|(t, x)| monitor.observe(*t, x));
     Ok(vs.collect::<std::result::Result<Vec<_>, _>>()?)

@@ -479,14 +479,62 @@ pub fn read_runs(dirs: &[PathBuf]) -> Result<Runs> {
 /// `drawn.skipped`), a claim whose runs are missing is "not measured", a
 /// claim measured on a run that is not the preset of its name is flagged
 /// (`scenario_matches_preset: false`), and so is the run on the page.
+///
+/// A chain folder (M >= 3 tasks) adds its own figures and claims rows
+/// ([`crate::chains::chain_report`]) after those of the two-task runs.
 pub fn report(from: &[PathBuf], out: &Path) -> Result<Outcome> {
-    let runs = read_runs(from)?;
+    let (two, chains) = split_chains(from)?;
+    let runs = read_runs(&two)?;
     let staged = Staged::new(out)?;
-    let report = build_report(&runs, Figures::PaperAndEachRun, &())?;
-    let intro = intro(&runs, Figures::PaperAndEachRun, false, &report.drawn.skipped);
+    let mut report = build_report(&runs, Figures::PaperAndEachRun, &())?;
+    let mut names: Vec<String> = runs.keys().cloned().collect();
+    for chain in &chains {
+        if names.contains(&chain.name) {
+            return Err(bad_input(format!(
+                "--from: scenario `{}` is given twice; give each scenario once",
+                chain.name
+            )));
+        }
+        names.push(chain.name.clone());
+        let stem = format!("run-{}", crate::figures::file_stem(&chain.name));
+        let c = crate::chains::chain_report(chain, &stem)?;
+        report.drawn.figures.extend(c.figures);
+        report.claims.claims.extend(c.claims);
+    }
+    let mut intro = intro(&runs, Figures::PaperAndEachRun, false, &report.drawn.skipped);
+    if !chains.is_empty() {
+        let text: Vec<String> = chains
+            .iter()
+            .map(|c| {
+                format!(
+                    "{} ({} tasks, {} repeats x {} steps, seed {})",
+                    c.name,
+                    c.tasks().len(),
+                    c.repeats(),
+                    c.steps(),
+                    c.scenario.run.seed
+                )
+            })
+            .collect();
+        intro.push(format!("Chains: {}.", text.join(", ")));
+    }
     write_report(staged.path(), &report, &runs, intro)?;
     let out = staged.commit()?;
-    Ok(Outcome { out, runs: runs.len(), reused: 0, report })
+    Ok(Outcome { out, runs: runs.len() + chains.len(), reused: 0, report })
+}
+
+/// The folders of `from` that hold two tasks, and the chains read.
+fn split_chains(from: &[PathBuf]) -> Result<(Vec<PathBuf>, Vec<crate::chains::ChainRun>)> {
+    let (mut two, mut chains) = (Vec::new(), Vec::new());
+    for dir in from {
+        let folder = RunFolder::read(dir)?;
+        if folder.tables.tasks.len() > 2 {
+            chains.push(crate::chains::ChainRun::from_folder(folder)?);
+        } else {
+            two.push(dir.clone());
+        }
+    }
+    Ok((two, chains))
 }
 
 #[cfg(test)]

@@ -208,3 +208,33 @@ fn calibrate_refuses_a_chain_run_with_a_change_off_the_chain() {
     assert_bad_input(&o, "a change from task 0 to task 2");
     assert!(!std::path::Path::new(&out).exists());
 }
+
+#[test]
+fn report_on_a_chain_draws_its_figures_and_judges_its_claims() {
+    let dir = TempDir::new("chain-report");
+    simulate(&dir, "c", &[]);
+    let out = dir.join("rep");
+    let o = run(&["report", "--from", &dir.join("c"), "--out", &out]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    for f in ["run-chain-3-counts.svg", "run-chain-3-lyapunov.svg", "run-chain-3-arena.svg", "index.html"] {
+        let text = read(&dir, "rep", f);
+        assert!(text.contains("chain-3"), "{f}");
+    }
+    let counts = read(&dir, "rep", "run-chain-3-counts.svg");
+    for label in ["relay_1", "cache_2", "Appendix A chained"] {
+        assert!(counts.contains(label), "no {label} in the counts figure");
+    }
+    let claims = json(&dir, "rep", "claims.json");
+    let rows: Vec<&serde_json::Value> = claims["claims"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .filter(|c| c["id"].as_str().unwrap().starts_with("chain-3-"))
+        .collect();
+    assert_eq!(rows.len(), 6, "{rows:?}");
+    for c in &rows {
+        assert!(c["measured"].is_number(), "{c}");
+        assert!(c["verdict"] == "holds" || c["verdict"] == "does_not_hold", "{c}");
+        assert_eq!(c["scenarios"], serde_json::json!(["chain-3"]));
+    }
+}
