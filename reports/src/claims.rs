@@ -23,6 +23,9 @@ pub enum Verdict {
     DoesNotHold,
     /// Nothing was measured (run missing, quantity not defined).
     NotMeasured,
+    /// Measured, but on a run whose counts had not settled before the
+    /// window the claim reads, so no verdict is given.
+    NotSettled,
 }
 
 impl Verdict {
@@ -42,6 +45,7 @@ impl fmt::Display for Verdict {
             Verdict::Holds => "holds",
             Verdict::DoesNotHold => "does not hold",
             Verdict::NotMeasured => "not measured",
+            Verdict::NotSettled => "not settled",
         })
     }
 }
@@ -333,10 +337,30 @@ pub const MEASURED_ON_COLUMN: usize = 3;
 pub const VERDICT_COLUMN: usize = 9;
 
 impl ClaimsTable {
-    /// Number of claims with each verdict: (holds, does not hold, not measured).
+    /// Number of claims with each verdict: (holds, does not hold, not
+    /// measured); [`ClaimsTable::not_settled`] counts the rest.
     pub fn counts(&self) -> (usize, usize, usize) {
-        let n = |v| self.claims.iter().filter(|c| c.verdict == v).count();
-        (n(Verdict::Holds), n(Verdict::DoesNotHold), n(Verdict::NotMeasured))
+        (self.count(Verdict::Holds), self.count(Verdict::DoesNotHold), self.count(Verdict::NotMeasured))
+    }
+
+    /// Number of claims whose data had not settled ([`Verdict::NotSettled`]).
+    pub fn not_settled(&self) -> usize {
+        self.count(Verdict::NotSettled)
+    }
+
+    fn count(&self, v: Verdict) -> usize {
+        self.claims.iter().filter(|c| c.verdict == v).count()
+    }
+
+    /// "H hold, D do not hold, N not measured", with ", S not settled" when
+    /// any claim's data had not settled.
+    pub fn tally_text(&self) -> String {
+        let (h, d, n) = self.counts();
+        let mut out = format!("{h} hold, {d} do not hold, {n} not measured");
+        if self.not_settled() > 0 {
+            out.push_str(&format!(", {} not settled", self.not_settled()));
+        }
+        out
     }
 
     /// The cells of each row, in [`COLUMNS`] order, for people: notes and
@@ -377,9 +401,8 @@ impl ClaimsTable {
     /// when rows say what decides them, one table per [`Evidence`] kind
     /// (rows in table order within each).
     pub fn to_markdown(&self) -> String {
-        let (h, d, n) = self.counts();
         let mut out = String::from("# Claims: the paper against forager\n\n");
-        out.push_str(&format!("{h} hold, {d} do not hold, {n} not measured.\n\n"));
+        out.push_str(&format!("{}.\n\n", self.tally_text()));
         let rows = self.rows();
         let mut groups: Vec<(Option<Evidence>, Vec<&[String; 10]>)> = Vec::new();
         for kind in Evidence::ALL.map(Some).into_iter().chain([None]) {

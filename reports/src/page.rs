@@ -104,6 +104,7 @@ fn verdict_class(v: Verdict) -> &'static str {
         Verdict::Holds => "holds",
         Verdict::DoesNotHold => "does_not_hold",
         Verdict::NotMeasured => "not_measured",
+        Verdict::NotSettled => "not_settled",
     }
 }
 
@@ -111,8 +112,14 @@ fn verdict_class(v: Verdict) -> &'static str {
 /// the colour of its verdict.
 pub fn tally_html(table: &ClaimsTable) -> String {
     let (h, d, n) = table.counts();
+    let s = table.not_settled();
+    let settled = if s > 0 {
+        format!("<span class=\"not_settled\" style=\"background:#e4dcf2\">{s} not settled</span>")
+    } else {
+        String::new()
+    };
     format!(
-        "<p class=\"tally\"><span class=\"holds\">{h} hold</span><span class=\"does_not_hold\">{d} do not hold</span><span class=\"not_measured\">{n} not measured</span>(of {} claims)</p>\n",
+        "<p class=\"tally\"><span class=\"holds\">{h} hold</span><span class=\"does_not_hold\">{d} do not hold</span><span class=\"not_measured\">{n} not measured</span>{settled}(of {} claims)</p>\n",
         table.claims.len()
     )
 }

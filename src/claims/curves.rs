@@ -11,12 +11,10 @@
 
 use crate::records::run::RepeatRun;
 use crate::runs::RunData;
-use macro_model::stats::{across, steady_window, window_mean, Stat};
+use macro_model::stats::{across, settling, steady_window, window_mean, Stat};
 use reports::trace::RepeatTrace;
 
-/// Width of the moving mean used for "reaches", "settles" and "overshoot"
-/// (50 steps: 2.5 % of the paper's 2000-step runs).
-pub const MOVING_WINDOW: usize = 50;
+pub use macro_model::stats::{moving_mean, settling_step, MOVING_WINDOW};
 
 /// Sample sd of `v` over indices `from..=to` (the fluctuation in time).
 pub fn window_sd(v: &[f64], from: usize, to: usize) -> f64 {
@@ -124,18 +122,33 @@ fn across_repeats(run: &RunData, col: Column) -> (Vec<f64>, Vec<f64>) {
     across(&cols.iter().map(Vec::as_slice).collect::<Vec<_>>())
 }
 
-/// Trailing moving mean: entry i is the mean of `v[i + 1 - w ..= i]`;
-/// `None` for the first w - 1 entries.
-pub fn moving_mean(v: &[f64], w: usize) -> Vec<Option<f64>> {
-    let w = w.max(1);
-    let mut out = Vec::with_capacity(v.len());
-    let mut sum = 0.0;
-    for i in 0..v.len() {
-        sum += v[i];
-        if i >= w {
-            sum -= v[i - w];
+/// The counts a claim's settledness is judged on (the two-task counts of
+/// `summary.json`'s `settling` block).
+const SETTLING_COUNTS: [(&str, Column); 3] =
+    [("n_harvesting", n_harvesting), ("n_storing", n_storing), ("cache_objects", cache_objects)];
+
+/// The counts of `run` whose mean curve, cut to steps `segment.0..=segment.1`,
+/// has not settled before `window` (steps, inside the segment) by
+/// [`settling`], each as "baseline n_storing settles at step S (window from
+/// W)"; empty when every count settled.
+pub fn unsettled(run: &RunData, segment: (usize, usize), window: (usize, usize)) -> Vec<String> {
+    let end = segment.1.min(run.steps() as usize);
+    let repeats = run.repeats().len();
+    let mut out = Vec::new();
+    for (name, col) in SETTLING_COUNTS {
+        let (mean, sd) = across_repeats(run, col);
+        if segment.0 > end || end >= mean.len() {
+            continue;
         }
-        out.push((i + 1 >= w).then(|| sum / w as f64));
+        let cut = |v: &[f64]| v[segment.0..=end].to_vec();
+        let s =
+            settling(&cut(&mean), &cut(&sd), repeats, (window.0 - segment.0, window.1.min(end) - segment.0));
+        if !s.settled() {
+            let at = s
+                .step
+                .map_or("never settles".into(), |t| format!("settles at step {}", t as usize + segment.0));
+            out.push(format!("{} {name} {at} (window from step {})", run.name, window.0));
+        }
     }
     out
 }
@@ -143,19 +156,6 @@ pub fn moving_mean(v: &[f64], w: usize) -> Vec<Option<f64>> {
 /// The first step at which the moving mean of `v` is at least `level`.
 pub fn first_reaching(v: &[f64], level: f64) -> Option<usize> {
     moving_mean(v, MOVING_WINDOW).iter().position(|m| m.is_some_and(|m| m >= level))
-}
-
-/// The first step from which the moving mean of `v` stays within
-/// `tol * |target|` of `target` to the end of the run.
-pub fn settling_step(v: &[f64], target: f64, tol: f64) -> Option<usize> {
-    let mm = moving_mean(v, MOVING_WINDOW);
-    let inside = |m: &Option<f64>| m.is_some_and(|m| (m - target).abs() <= tol * target.abs());
-    let last_outside = mm.iter().rposition(|m| !inside(m));
-    match last_outside {
-        None => Some(0),
-        Some(i) if i + 1 < mm.len() => Some(i + 1),
-        Some(_) => None,
-    }
 }
 
 /// The first step at or after `from` from which `v` stays within `band`
@@ -316,13 +316,6 @@ mod tests {
     }
 
     #[test]
-    fn moving_mean_is_trailing() {
-        let m = moving_mean(&[1.0, 2.0, 3.0, 4.0], 2);
-        assert_eq!(m, vec![None, Some(1.5), Some(2.5), Some(3.5)]);
-        assert_eq!(moving_mean(&[2.0], 1), vec![Some(2.0)]);
-    }
-
-    #[test]
     fn reaching_settling_and_overshoot_on_a_ramp() {
         // 0 for 100 steps, then a ramp to 20 over 100 steps, then 20.
         let v: Vec<f64> = (0..400)
@@ -341,7 +334,7 @@ mod tests {
         // >= 18 first at a = 169 (900.8 / 50 = 18.016; a = 168 gives 17.89).
         assert_eq!(first_reaching(&v, 18.0), Some(218));
         // It never leaves [18, 22] again, so it settles there too.
-        assert_eq!(settling_step(&v, 20.0, 0.1), Some(218));
+        assert_eq!(settling_step(&v, 20.0, 2.0), Some(218));
         assert!(overshoot(&v, 20.0).abs() < 1e-12);
         // A spike of 30 on steps 250..300: overshoot (30 - 20) / 20 = 0.5.
         let mut w = v.clone();
@@ -351,8 +344,8 @@ mod tests {
         assert!((overshoot(&w, 20.0) - 0.5).abs() < 1e-12);
         // For i >= 299 the window holds k = 349 - i spike steps, mean
         // 20 + 10 k / 50 > 22 iff k > 10 iff i < 339: settles at 339.
-        assert_eq!(settling_step(&w, 20.0, 0.1), Some(339));
-        assert_eq!(settling_step(&[0.0; 60], 20.0, 0.1), None);
+        assert_eq!(settling_step(&w, 20.0, 2.0), Some(339));
+        assert_eq!(settling_step(&[0.0; 60], 20.0, 2.0), None);
     }
 
     #[test]

@@ -43,7 +43,7 @@ pub use specs::specs;
 
 use crate::runs::Runs;
 use macro_model::stats::Stat;
-use reports::claims::{Claim, ClaimsTable, Evidence, Test};
+use reports::claims::{Claim, ClaimsTable, Evidence, Test, Verdict};
 use std::collections::BTreeMap;
 
 /// A value forager measured, with its spread and a remark.
@@ -223,6 +223,13 @@ pub fn table(runs: &Runs, macro_findings: &MacroFindings) -> ClaimsTable {
         (names, matches)
     };
     let surveys_only = macro_findings.surveys_only();
+    let unsettled_in_window: BTreeMap<&str, Vec<String>> = runs
+        .iter()
+        .map(|(name, run)| {
+            let (from, to) = curves::window(run);
+            (name.as_str(), curves::unsettled(run, (0, to), (from, to)))
+        })
+        .collect();
     let claims = specs()
         .into_iter()
         .map(|s| {
@@ -261,8 +268,25 @@ pub fn table(runs: &Runs, macro_findings: &MacroFindings) -> ClaimsTable {
             if let Some(d) = s.depends_on {
                 c = c.depends_on(d);
             }
+            let unsettled: Vec<String> = c
+                .scenarios
+                .iter()
+                .filter_map(|n| runs.get(n).map(|run| (n, run)))
+                .flat_map(|(n, run)| match run.kidnap_step().filter(|_| AROUND_THE_EVENT.contains(&s.id)) {
+                    Some(e) => around_the_event_unsettled(run, e as usize),
+                    None => unsettled_in_window[n.as_str()].clone(),
+                })
+                .collect();
+            let judged = matches!(c.verdict, Verdict::Holds | Verdict::DoesNotHold);
+            let not_settled = (judged && !unsettled.is_empty()).then(|| {
+                c.verdict = Verdict::NotSettled;
+                format!("not settled: {}", unsettled.join(", "))
+            });
             let notes: Vec<String> =
-                [s.reading.map(|x| format!("reading: {x}")), m.note, missing].into_iter().flatten().collect();
+                [s.reading.map(|x| format!("reading: {x}")), m.note, missing, not_settled]
+                    .into_iter()
+                    .flatten()
+                    .collect();
             if !notes.is_empty() {
                 c = c.note(notes.join("; "));
             }
@@ -270,6 +294,23 @@ pub fn table(runs: &Runs, macro_findings: &MacroFindings) -> ClaimsTable {
         })
         .collect();
     ClaimsTable { claims }
+}
+
+/// The claims that read a kidnapping run around its event (the levels
+/// over steps [e/2, e - 1] before it and [(e + T)/2, T] after it), not its
+/// steady window [T/2, T], which starts at the paper's event.
+const AROUND_THE_EVENT: &[&str] =
+    &["fig10-kidnap-demand-reduced", "fig10-kidnap-recovers", "fig10-kidnap-settles-at-new-level"];
+
+/// The counts of `run` (kidnapping at step `e`) that have not settled
+/// before the windows around the event: steps 0..e - 1 before [e/2, e - 1],
+/// steps e..=T before [(e + T)/2, T].
+fn around_the_event_unsettled(run: &crate::runs::RunData, e: usize) -> Vec<String> {
+    let end = run.steps() as usize;
+    let before = e.saturating_sub(1);
+    let mut out = curves::unsettled(run, (0, before), (e / 2, before));
+    out.extend(curves::unsettled(run, (e, end), ((e + end) / 2, end)));
+    out
 }
 
 /// The claim ids, in table order (the rows of `claims.json`).
@@ -482,26 +523,59 @@ mod tests {
         }
     }
 
-    #[test]
-    fn the_storing_demand_is_reduced_after_its_peak() {
-        // Cache 20 before the event at 100, 40 on steps 100..200, then 10:
-        // the 50-step mean peaks at 40; the last half after the event,
-        // [200, 300], averages 10: 10 / 40 = 0.25.
+    /// kidnap-1000 with the event at 100 of 300 steps: cache 20 before it,
+    /// 40 on steps 100..`drop`, then 10.
+    fn cache_after_kidnap(drop: usize) -> reports::claims::Claim {
         let steps = 300;
         let mut run = synthetic("kidnap-1000", steps, &[(30.0, 20.0, 20.0)], 1, 0.0);
         run.scenario.events[0].step = 100;
         for t in 0..=steps {
             run.repeats[0].cache_objects[t] = match t {
                 0..100 => 20.0,
-                100..200 => 40.0,
+                t if t < drop => 40.0,
                 _ => 10.0,
             };
         }
         let mut runs = Runs::new();
         runs.insert("kidnap-1000".into(), run);
-        let c = claim(&table(&runs, &MacroFindings::default()), "fig10-kidnap-demand-reduced").clone();
+        claim(&table(&runs, &MacroFindings::default()), "fig10-kidnap-demand-reduced").clone()
+    }
+
+    #[test]
+    fn the_storing_demand_is_reduced_after_its_peak() {
+        // The 50-step mean peaks at 40; the last half after the event,
+        // [200, 300], averages 10: 10 / 40 = 0.25. It is 10 from step 150,
+        // so its 50-step mean settles at 199, before that window.
+        let c = cache_after_kidnap(150);
         assert_eq!(c.measured, Some(0.25), "{c:?}");
         assert_eq!(c.verdict, Verdict::Holds);
+    }
+
+    #[test]
+    fn a_claim_on_data_that_has_not_settled_says_not_settled() {
+        // Cache 40 until step 200, the start of the window after the event:
+        // its 50-step mean is within 1 (10 %) of 10 only from step 248 (one 40 in
+        // it: 10.6), so the claim is
+        // measured (0.25 again) but not judged.
+        let c = cache_after_kidnap(200);
+        assert_eq!(c.measured, Some(0.25), "{c:?}");
+        assert_eq!(c.verdict, Verdict::NotSettled);
+        let note = c.note.as_deref().unwrap();
+        assert!(
+            note.contains(
+                "not settled: kidnap-1000 cache_objects settles at step 248 (window from step 200)"
+            ),
+            "{note}"
+        );
+        // A steady claim on a baseline whose storers ramp through the whole
+        // run has not settled either.
+        let mut runs = Runs::new();
+        runs.insert("baseline".into(), synthetic("baseline", 400, &[(30.0, 20.0, 20.0)], 400, 0.1));
+        let t = table(&runs, &MacroFindings::default());
+        let c = claim(&t, "fig3a-storing-about-20");
+        assert_eq!(c.verdict, Verdict::NotSettled, "{c:?}");
+        assert_eq!(t.not_settled(), t.claims.iter().filter(|c| c.verdict == Verdict::NotSettled).count());
+        assert!(t.to_markdown().contains(&format!(", {} not settled.", t.not_settled())));
     }
 
     #[test]

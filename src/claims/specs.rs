@@ -11,7 +11,7 @@ use super::curves::{
 use super::{Measured, Source, Spec};
 use crate::records::run::RepeatRun;
 use crate::runs::{RunData, Runs};
-use macro_model::stats::{window_mean, Stat};
+use macro_model::stats::{window_mean, Stat, SETTLING_TOLERANCE};
 use reports::claims::{Evidence, Test};
 
 const STEADY: &str = "mean ± sd across repeats of each repeat's average over steps [T/2, T]";
@@ -71,7 +71,8 @@ fn t90(run: &RunData, col: Column) -> Option<usize> {
 /// steady value.
 fn settle(run: &RunData, col: Column) -> Option<usize> {
     let c = mean_curve(run, col);
-    settling_step(&c, curve_steady(run, &c), 0.1)
+    let steady = curve_steady(run, &c);
+    settling_step(&c, steady, SETTLING_TOLERANCE * steady.abs())
 }
 
 /// [`settle`] as a fraction of the run; a curve that ends outside its band

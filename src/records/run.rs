@@ -17,7 +17,7 @@
 
 use crate::error::{bad_input, Context, Result};
 use agent_sim::{CheckedScenario, RepeatRecord, Scenario};
-use macro_model::stats::{across, steady_window, MeanSd, Stat};
+use macro_model::stats::{across, settling, steady_window, MeanSd, Stat, SETTLING_RULE};
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 use std::fmt::Write as _;
@@ -564,6 +564,10 @@ pub struct Summary {
     pub tasks: Vec<String>,
     /// Steady state (time average per repeat, then mean/sd across repeats).
     pub steady_state: SteadyState,
+    /// Whether each count settled before the averaging window (issue 13,
+    /// item 5); a summary written before it has none.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub settling: Option<SettlingBlock>,
     /// Cumulative task changes at the end.
     pub task_changes_total: MeanSd,
     /// Cumulative nest deliveries at the end.
@@ -854,6 +858,109 @@ impl<'de> Deserialize<'de> for AppendixA {
     }
 }
 
+/// `settling` block of `summary.json`: for each count, `n_<task>` for
+/// each task then the caches (`cache_objects`, or `cache_<k>_objects` for
+/// a chain), whether its mean curve settled before the averaging window
+/// ([`macro_model::stats::settling`]).
+#[derive(Debug, Clone, PartialEq)]
+pub struct SettlingBlock(pub Vec<(String, CountSettling)>);
+
+/// The settling diagnostic of one count in `summary.json`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CountSettling {
+    /// The settling step (`null`: the curve ends outside its band).
+    pub step: Option<u64>,
+    /// The first step of the averaging window.
+    pub window_start: u64,
+    /// `step <= window_start`.
+    pub settled: bool,
+    /// The band's half-width (robots or items).
+    pub band: f64,
+    /// The rule, in words ([`SETTLING_RULE`]).
+    pub rule: String,
+}
+
+impl SettlingBlock {
+    /// The diagnostic of every count of `tables`, averaging window `window`.
+    pub fn of(tables: &RunTables, window: (u64, u64)) -> Self {
+        let steps = tables.repeats.iter().map(|r| r.counts.len()).min().unwrap_or(0);
+        let one = |f: &dyn Fn(&Counts) -> f64| {
+            let cols = tables.columns(f);
+            let (mean, sd) = across(&cols.iter().map(|c| &c[..steps]).collect::<Vec<_>>());
+            let s = settling(&mean, &sd, tables.repeats.len(), (window.0 as usize, window.1 as usize));
+            CountSettling {
+                step: s.step,
+                window_start: s.window_start,
+                settled: s.settled(),
+                band: s.band,
+                rule: SETTLING_RULE.into(),
+            }
+        };
+        let m = tables.tasks.len();
+        let entries = Self::keys(&tables.tasks).into_iter().enumerate().map(|(i, k)| {
+            let s = if i < m { one(&|c| f64::from(c.n[i])) } else { one(&|c| f64::from(c.caches[i - m])) };
+            (k, s)
+        });
+        SettlingBlock(entries.collect())
+    }
+
+    /// The keys of the counts of `tasks`, in the order the writer writes them.
+    fn keys(tasks: &[String]) -> Vec<String> {
+        per_task_keys(tasks).0.into_iter().chain(cache_names(tasks.len())).collect()
+    }
+
+    /// This block with its entries in the writer's order for `tasks` (a
+    /// tool that sorts JSON keys does not break it); an error names a
+    /// missing or unknown count.
+    fn in_order_of(mut self, tasks: &[String]) -> std::result::Result<Self, String> {
+        let keys = Self::keys(tasks);
+        if let Some((k, _)) = self.0.iter().find(|(k, _)| !keys.contains(k)) {
+            return Err(format!("unknown count `{k}`"));
+        }
+        let mut out = Vec::with_capacity(keys.len());
+        for k in keys {
+            let at = self.0.iter().position(|(e, _)| *e == k).ok_or(format!("missing count `{k}`"))?;
+            out.push(self.0.swap_remove(at));
+        }
+        Ok(SettlingBlock(out))
+    }
+
+    /// Every count settled before the window.
+    pub fn all_settled(&self) -> bool {
+        self.0.iter().all(|(_, s)| s.settled)
+    }
+
+    /// The counts that did not settle before the window.
+    pub fn unsettled(&self) -> Vec<&str> {
+        self.0.iter().filter(|(_, s)| !s.settled).map(|(k, _)| k.as_str()).collect()
+    }
+}
+
+impl Serialize for SettlingBlock {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> std::result::Result<S::Ok, S::Error> {
+        use serde::ser::SerializeMap;
+        let mut map = s.serialize_map(Some(self.0.len()))?;
+        self.0.iter().try_for_each(|(k, v)| map.serialize_entry(k, v))?;
+        map.end()
+    }
+}
+
+impl<'de> Deserialize<'de> for SettlingBlock {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> std::result::Result<Self, D::Error> {
+        let Entries(entries) = Entries::deserialize(d)?;
+        entries
+            .into_iter()
+            .map(|(k, v)| {
+                let s = serde_json::from_value(v)
+                    .map_err(|e| serde::de::Error::custom(format!("settling.{k}: {e}")))?;
+                Ok((k, s))
+            })
+            .collect::<std::result::Result<_, D::Error>>()
+            .map(SettlingBlock)
+    }
+}
+
 /// Performance block of `summary.json`.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -951,6 +1058,7 @@ impl Summary {
             objects: s.swarm.objects,
             tasks: tables.tasks.clone(),
             steady_state,
+            settling: Some(SettlingBlock::of(tables, (from, to))),
             task_changes_total: last(&|c| c.task_changes as f64),
             nest_deliveries_total: last(&|c| c.nest_deliveries as f64),
             appendix_a,
@@ -968,7 +1076,7 @@ impl Summary {
 
     /// Reads `summary.json` at `path`.
     pub fn read(path: &Path) -> Result<Self> {
-        let summary: Summary =
+        let mut summary: Summary =
             super::read_json(path, "the summary.json of forager simulate", "; remove it or rerun simulate")?;
         let blocks = [
             summary.steady_state.chain.as_ref().map(|c| &c.tasks),
@@ -984,6 +1092,14 @@ impl Summary {
                     summary.tasks
                 )));
             }
+        }
+        if let Some(block) = summary.settling.take() {
+            summary.settling = Some(block.in_order_of(&summary.tasks).map_err(|e| {
+                bad_input(format!(
+                    "{}: not the summary.json of forager simulate (settling: {e}); remove it or rerun simulate",
+                    path.display()
+                ))
+            })?);
         }
         Ok(summary)
     }
@@ -1181,6 +1297,38 @@ mod tests {
         let tmp = Tmp::new("no-tasks");
         std::fs::write(tmp.0.join(SUMMARY), v.to_string()).unwrap();
         assert_eq!(Summary::read(&tmp.0.join(SUMMARY)).unwrap(), summary);
+    }
+
+    #[test]
+    fn the_settling_block_reads_back_in_any_key_order_and_refuses_unknown_counts() {
+        let p = params(120, 2);
+        let tables = RunTables::from_records(&agent_sim::run_all(&p, false).unwrap());
+        let summary = Summary::of(&p, &tables, 0.5).unwrap();
+        let block = summary.settling.as_ref().unwrap();
+        let keys: Vec<&str> = block.0.iter().map(|(k, _)| k.as_str()).collect();
+        assert_eq!(keys, ["n_harvesting", "n_storing", "cache_objects"]);
+        for (_, s) in &block.0 {
+            assert_eq!(s.window_start, 60);
+            assert_eq!(s.settled, s.step.is_some_and(|t| t <= 60));
+            assert!(s.band > 0.0 && s.rule == SETTLING_RULE);
+        }
+        // serde_json::Value sorts the keys: the reader puts them back.
+        let v: serde_json::Value = serde_json::from_str(&summary.to_json().unwrap()).unwrap();
+        let tmp = Tmp::new("settling");
+        std::fs::write(tmp.0.join(SUMMARY), v.to_string()).unwrap();
+        let back = Summary::read(&tmp.0.join(SUMMARY)).unwrap();
+        assert_eq!(back, summary);
+        assert_eq!(back.to_json().unwrap(), summary.to_json().unwrap());
+        let mut edited = v.clone();
+        edited["settling"]["n_relay_1"] = edited["settling"]["n_storing"].clone();
+        std::fs::write(tmp.0.join(SUMMARY), edited.to_string()).unwrap();
+        let e = Summary::read(&tmp.0.join(SUMMARY)).unwrap_err();
+        assert!(e.is_bad_input() && e.to_string().contains("unknown count `n_relay_1`"), "{e}");
+        // A summary written before the diagnostic reads without it.
+        let mut old = v;
+        old.as_object_mut().unwrap().remove("settling");
+        std::fs::write(tmp.0.join(SUMMARY), old.to_string()).unwrap();
+        assert_eq!(Summary::read(&tmp.0.join(SUMMARY)).unwrap().settling, None);
     }
 
     #[test]

@@ -108,11 +108,7 @@ impl Outcome {
     /// "F figures, claims: H hold, D do not hold, N not measured": the
     /// tally the CLI prints.
     pub fn tally(&self) -> String {
-        let (h, d, n) = self.report.claims.counts();
-        format!(
-            "{} figures, claims: {h} hold, {d} do not hold, {n} not measured",
-            self.report.drawn.figures.len()
-        )
+        format!("{} figures, claims: {}", self.report.drawn.figures.len(), self.report.claims.tally_text())
     }
 }
 
