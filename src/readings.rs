@@ -64,6 +64,21 @@ pub const REGISTRY: &[Ambiguity] = &[
                     the transfer area ... the threshold can be updated depending only on the current number of \
                     robots in the transfer area\", with n_bar from Eq. (20)/(24), which counts every storer",
     },
+    Ambiguity {
+        option: "swarm.speed_reading",
+        default: "mean",
+        alternatives: &["max"],
+        sentences: "Sec. IV-B \"The maximum moving speed of robots is 10 cm per time step\" with \"maximum 10% \
+                    random noise signals are added to ... motor control\": 10 cm is the wheels' mean (top 11 cm) \
+                    or their top (mean 9.1 cm)",
+    },
+    Ambiguity {
+        option: "swarm.bearing_noise_scale_deg",
+        default: "90",
+        alternatives: &["180", "360"],
+        sentences: "Sec. IV-B \"maximum 10% random noise signals are added to sensor data\": 10 % of which angle \
+                    for a bearing (a quarter, a half or a whole turn: up to 9, 18 or 36 deg)",
+    },
 ];
 
 /// One reading to run: all options at default (`default`) or one off it.
@@ -296,14 +311,25 @@ mod tests {
 
     #[test]
     fn the_registry_defaults_are_the_scenario_defaults() {
-        let toml = agent_sim::Scenario::default().to_toml_string();
+        // Setting an option to its registry default changes nothing; each
+        // alternative changes the scenario, and scenario.toml writes it
+        // (options written only off their default keep old files' bytes).
+        let base = agent_sim::Scenario::default();
         for a in REGISTRY {
             let (_, key) = a.option.split_once('.').unwrap();
-            let line = format!("{key} = \"{}\"", a.default);
-            assert!(toml.contains(&line), "{} default {} not in the scenario defaults", a.option, a.default);
+            let at_default = base.with_set(&format!("{}={}", a.option, a.default)).unwrap();
+            assert_eq!(at_default, base, "{} default {} is not the scenario default", a.option, a.default);
             for v in a.alternatives {
-                let s = agent_sim::Scenario::default().with_set(&format!("{}={v}", a.option)).unwrap();
-                assert!(s.to_toml_string().contains(&format!("{key} = \"{v}\"")), "{} = {v}", a.option);
+                let s = base.with_set(&format!("{}={v}", a.option)).unwrap();
+                assert_ne!(s, base, "{} = {v}", a.option);
+                let line = s
+                    .to_toml_string()
+                    .lines()
+                    .find(|l| l.starts_with(&format!("{key} = ")))
+                    .map(String::from);
+                let line = line.unwrap_or_else(|| panic!("{} = {v} not written", a.option));
+                assert!(line.trim_matches('"').contains(v.trim_end_matches(".0")), "{line} for {v}");
+                s.check().unwrap();
             }
         }
     }

@@ -51,7 +51,7 @@ pub mod task;
 pub use error::{ConfigError, Error};
 pub use params::{
     Arena, CheckedScenario, Decision, DropRule, Eq19Count, Event, EventAction, Policy, PolicyKind, Run,
-    Scenario, Swarm,
+    Scenario, SpeedReading, Swarm,
 };
 pub use run::{repeat_rng, run_all, run_repeat, InvariantChecker, Recorder, Repeat, RepeatRecord};
 pub use scenario_text::{closest_key, known_keys};

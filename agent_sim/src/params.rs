@@ -264,6 +264,30 @@ pub enum DropRule {
     OnEntry,
 }
 
+/// What `swarm.speed` is, given the wheel noise (a reading, issue 13).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum SpeedReading {
+    /// The mean forward speed (the top is `speed` x (1 + noise)).
+    #[default]
+    Mean,
+    /// The top forward speed (the mean is `speed` / (1 + noise)).
+    Max,
+}
+
+impl SpeedReading {
+    fn is_default(&self) -> bool {
+        *self == SpeedReading::default()
+    }
+}
+
+/// `swarm.bearing_noise_scale_deg`'s default: a quarter turn (MODEL.md).
+pub const DEFAULT_BEARING_NOISE_SCALE_DEG: f64 = 90.0;
+
+fn is_default_bearing_scale(deg: &f64) -> bool {
+    *deg == DEFAULT_BEARING_NOISE_SCALE_DEG
+}
+
 /// The robots and the food items (Section IV-B, Section V).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
@@ -289,6 +313,21 @@ pub struct Swarm {
     pub ir_range: f64,
     /// Largest relative noise on sensing and motor control (paper: 10%).
     pub noise: f64,
+    /// What `speed` is (a reading, issue 13; MODEL.md "Robots"): `mean`,
+    /// each wheel at `speed` x (1 + U(-noise, noise)), so the top speed is
+    /// `speed` x (1 + noise); or `max`, the wheels at `speed` / (1 + noise)
+    /// x (1 + U(-noise, noise)), so `speed` is the top ("the maximum moving
+    /// speed of robots is 10 cm per time step", Sec. IV-B). Written only
+    /// off its default.
+    #[serde(skip_serializing_if = "SpeedReading::is_default")]
+    pub speed_reading: SpeedReading,
+    /// The largest bearing error per unit of `noise`, in degrees (a
+    /// reading, issue 13): a measured bearing is off by up to `noise` x
+    /// this (default 90: 10 % of a quarter turn, 9 deg; 180 and 360 read
+    /// "10 % noise" against a half or a whole turn). Written only off its
+    /// default.
+    #[serde(skip_serializing_if = "is_default_bearing_scale")]
+    pub bearing_noise_scale_deg: f64,
     /// Where harvesters drop their item in the cache ring (ambiguous in the
     /// paper; see MODEL.md).
     pub drop_rule: DropRule,
@@ -309,6 +348,8 @@ impl Default for Swarm {
             camera_range: 3.0,
             ir_range: 0.2,
             noise: 0.1,
+            speed_reading: SpeedReading::Mean,
+            bearing_noise_scale_deg: DEFAULT_BEARING_NOISE_SCALE_DEG,
             drop_rule: DropRule::OnEntry,
             wander_turn: 0.5,
         }
@@ -774,6 +815,13 @@ impl Scenario {
         }
         positive("swarm.camera_range", s.camera_range)?;
         non_negative("swarm.ir_range", s.ir_range)?;
+        finite("swarm.bearing_noise_scale_deg", s.bearing_noise_scale_deg)?;
+        if !(0.0..=360.0).contains(&s.bearing_noise_scale_deg) {
+            return Err(ConfigError::new(
+                "swarm.bearing_noise_scale_deg",
+                format!("must be in [0, 360] degrees per unit of noise, got {}", s.bearing_noise_scale_deg),
+            ));
+        }
         finite("swarm.noise", s.noise)?;
         if !(0.0..1.0).contains(&s.noise) {
             return Err(ConfigError::new("swarm.noise", format!("must be in [0, 1), got {}", s.noise)));
@@ -879,6 +927,23 @@ mod tests {
 
     fn field_of(s: Scenario) -> String {
         s.check().expect_err("should be rejected").field
+    }
+
+    #[test]
+    fn the_noise_readings_are_checked_and_written_only_off_their_default() {
+        for bad in [-1.0, 361.0, f64::NAN] {
+            let mut s = Scenario::default();
+            s.swarm.bearing_noise_scale_deg = bad;
+            assert_eq!(field_of(s), "swarm.bearing_noise_scale_deg", "{bad}");
+        }
+        let text = Scenario::default().to_toml_string();
+        assert!(!text.contains("speed_reading") && !text.contains("bearing_noise_scale_deg"), "{text}");
+        let mut s = Scenario::default();
+        s.swarm.speed_reading = SpeedReading::Max;
+        s.swarm.bearing_noise_scale_deg = 180.0;
+        let text = s.to_toml_string();
+        assert!(text.contains("speed_reading = \"max\"") && text.contains("bearing_noise_scale_deg = 180.0"));
+        assert_eq!(Scenario::from_toml_str(&text).unwrap(), s);
     }
 
     #[test]

@@ -15,6 +15,9 @@ pub fn known_keys() -> Vec<String> {
     let mut s = Scenario::default();
     s.policy.known_target = Some(0.0);
     s.swarm.task_speed_factors = Some(vec![1.0, 1.0]);
+    // Written only off their defaults.
+    s.swarm.speed_reading = crate::params::SpeedReading::Max;
+    s.swarm.bearing_noise_scale_deg = 0.0;
     let table: toml::Table = toml::Table::try_from(&s).expect("the default scenario serialises");
     for (section, v) in &table {
         match v {

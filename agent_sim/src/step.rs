@@ -25,7 +25,7 @@
 
 use crate::geometry::{bearing, dir_of, norm, ring_of, rotate, rotate_by, sin_cos, uniform_in_ring, Dir};
 use crate::grid::Grid;
-use crate::params::{CheckedScenario, DropRule, Eq19Count, PolicyKind};
+use crate::params::{CheckedScenario, DropRule, Eq19Count, PolicyKind, SpeedReading};
 use crate::policy::{respond, switches, Observation};
 use crate::state::{SwarmState, NONE};
 use crate::task::{Task, MAX_TASKS};
@@ -171,6 +171,8 @@ struct Consts {
     ir_range: f64,
     ir_reach: f64,
     noise: f64,
+    /// The largest bearing error, rad (`noise` x the bearing noise scale).
+    bearing_noise: f64,
     wander: f64,
     drop_rule: DropRule,
 }
@@ -183,8 +185,13 @@ impl Consts {
         let mut radii = [0.0; MAX_TASKS + 1];
         radii[..=m].copy_from_slice(&s.arena.ring_radii());
         let mut speeds = [0.0; MAX_TASKS];
+        // `swarm.speed_reading`: the wheels' mean speed, or their top one.
+        let speed = match s.swarm.speed_reading {
+            SpeedReading::Mean => s.swarm.speed,
+            SpeedReading::Max => s.swarm.speed / (1.0 + s.swarm.noise),
+        };
         for (v, f) in speeds.iter_mut().zip(p.speed_factors()) {
-            *v = s.swarm.speed * f;
+            *v = speed * f;
         }
         let mut known_targets = [0.0; MAX_TASKS];
         if s.policy.kind == PolicyKind::KnownTarget {
@@ -205,6 +212,8 @@ impl Consts {
             ir_range: s.swarm.ir_range,
             ir_reach: s.swarm.ir_range + s.swarm.robot_diameter,
             noise: s.swarm.noise,
+            // 90 deg / 90 = 1 exactly, so the default is noise x pi/2 to the bit.
+            bearing_noise: s.swarm.noise * (FRAC_PI_2 * (s.swarm.bearing_noise_scale_deg / 90.0)),
             wander: s.swarm.wander_turn,
             drop_rule: s.swarm.drop_rule,
         }
@@ -671,10 +680,11 @@ impl View<'_> {
         self.drive(i, goal, speed, stage, &mut rng).decided(periodic, None)
     }
 
-    /// A bearing as the robot measures it: off by up to noise x 90 deg.
+    /// A bearing as the robot measures it: off by up to noise x
+    /// `swarm.bearing_noise_scale_deg` (default 90 deg).
     #[inline]
     fn sense_bearing(&self, b: Dir, rng: &mut Pcg64Mcg) -> Dir {
-        rotate(b, self.c.noise * FRAC_PI_2 * sym(rng))
+        rotate(b, self.c.bearing_noise * sym(rng))
     }
 
     /// Turns the goal into a move: wander turn, ring keeping, obstacle

@@ -627,3 +627,63 @@ fn a_kidnap_of_a_relay_task_removes_only_its_robots() {
     assert_eq!(s.items.carrier[0], NONE, "its item is left where it stood");
     assert_eq!(s.stats(&p).n(), [1, 0, 1]);
 }
+
+// ------------------------------------------------ readings of the noise (issue 13)
+
+/// One laden harvester at (4, 0) heading for the light, noise 0.1 on and
+/// `edit` applied: its move in one step from each of `seeds` seeds, as
+/// (length, angle off the inward direction in degrees).
+fn noisy_moves_to_the_light(edit: impl Fn(&mut Scenario), seeds: u64) -> Vec<(f64, f64)> {
+    let p = quiet(|s| {
+        s.swarm.robots = 1;
+        s.swarm.objects = 1;
+        s.swarm.noise = 0.1;
+        edit(s);
+    });
+    (0..seeds)
+        .map(|seed| {
+            let mut r = robot(4.0, 0.0, std::f64::consts::PI, Task::HARVESTING);
+            r.carrying = 0;
+            let mut s = state(&p, &[r], &[(0.0, 0.0, 0)]);
+            let mut rng = Pcg64Mcg::seed_from_u64(seed);
+            Stepper::new(&p).step(&p, &mut s, &mut rng, &mut Recorder::default());
+            let (dx, dy) = (s.robots.x[0] - 4.0, s.robots.y[0]);
+            (dx.hypot(dy), dy.atan2(-dx).to_degrees().abs())
+        })
+        .collect()
+}
+
+#[test]
+fn speed_reading_max_makes_swarm_speed_the_top_speed() {
+    let stat = |v: &[(f64, f64)]| {
+        let top = v.iter().map(|m| m.0).fold(0.0, f64::max);
+        (top, v.iter().map(|m| m.0).sum::<f64>() / v.len() as f64)
+    };
+    // mean (the default): wheels at 0.1 x (1 + U(-0.1, 0.1)), top 0.11.
+    let (top, mean) = stat(&noisy_moves_to_the_light(|_| {}, 400));
+    assert!(top <= 0.11 + 1e-12 && top > 0.108, "top {top}");
+    assert!((mean - 0.1).abs() < 0.002, "mean {mean}");
+    // max: wheels at 0.1 / 1.1 x (1 + U(-0.1, 0.1)), top 0.1, mean 0.0909.
+    let (top, mean) =
+        stat(&noisy_moves_to_the_light(|s| s.swarm.speed_reading = agent_sim::SpeedReading::Max, 400));
+    assert!(top <= 0.1 + 1e-12 && top > 0.098, "top {top}");
+    assert!((mean - 0.1 / 1.1).abs() < 0.002, "mean {mean}");
+}
+
+#[test]
+fn the_bearing_noise_scale_sets_the_largest_bearing_error() {
+    // The move's direction is the measured bearing turned by half the
+    // step's wheel turn, at most (0.02 / 0.12) / 2 rad = 4.8 deg (wheels
+    // 0.1 x (1 +- 0.1) apart by up to 0.02 m per step, wheel base 0.12 m).
+    let turn = (0.2 * 0.1 / 0.12 / 2.0f64).to_degrees();
+    let worst = |deg: f64| {
+        let moves = noisy_moves_to_the_light(|s| s.swarm.bearing_noise_scale_deg = deg, 400);
+        moves.iter().map(|m| m.1).fold(0.0, f64::max)
+    };
+    let none = worst(0.0);
+    assert!(none <= turn + 1e-9, "{none}");
+    let quarter = worst(90.0);
+    assert!(quarter <= 9.0 + turn + 1e-9 && quarter > 8.0, "{quarter}");
+    let whole = worst(360.0);
+    assert!(whole <= 36.0 + turn + 1e-9 && whole > 30.0, "{whole}");
+}
