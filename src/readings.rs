@@ -20,6 +20,8 @@ use crate::reproduce::macro_part;
 use crate::runs::{RunData, Runs};
 use agent_sim::CheckedScenario;
 use reports::claims::Verdict;
+use reports::number::sig4;
+use reports::page::{ReadingsRow, ReadingsSection, ReportPage};
 use serde::{Deserialize, Serialize};
 use std::fmt::Write as _;
 use std::path::Path;
@@ -164,10 +166,17 @@ pub struct ReadingsTable {
     pub claims: Vec<ClaimReadings>,
 }
 
-/// Writes `readings.json` and `readings.md` into `dir`, each atomically.
-pub fn write(dir: &Path, table: &ReadingsTable) -> Result<()> {
+/// Writes `readings.json` and `readings.md` into `dir`, each atomically,
+/// and, given the `page` a reproduce wrote there, `index.html` again with
+/// the readings section ([`ReadingsTable::page_section`]).
+pub fn write(dir: &Path, table: &ReadingsTable, page: Option<&ReportPage>) -> Result<()> {
     crate::output::write_file_atomic(&dir.join(READINGS_JSON), table.to_json()?.as_bytes())?;
-    crate::output::write_file_atomic(&dir.join(READINGS_MD), table.to_markdown().as_bytes())
+    crate::output::write_file_atomic(&dir.join(READINGS_MD), table.to_markdown().as_bytes())?;
+    if let Some(page) = page {
+        let page = ReportPage { readings: Some(table.page_section()), ..page.clone() };
+        crate::output::write_file_atomic(&dir.join("index.html"), page.to_html()?.as_bytes())?;
+    }
+    Ok(())
 }
 
 /// `readings.json`'s file name.
@@ -201,14 +210,41 @@ impl ReadingsTable {
             .collect()
     }
 
-    /// `readings.md`: one line of summary, then a table of every claim.
-    pub fn to_markdown(&self) -> String {
+    /// "R of C claims have the same verdict under all N readings."
+    pub fn summary(&self) -> String {
         let robust = self.claims.iter().filter(|c| c.robust).count();
-        let mut out = format!(
-            "# Claims under every reading\n\n{robust} of {} claims have the same verdict under all {} readings.\n\n",
+        format!(
+            "{robust} of {} claims have the same verdict under all {} readings.",
             self.claims.len(),
             self.readings.len()
-        );
+        )
+    }
+
+    /// The page's section: the summary, the table, links to the files.
+    pub fn page_section(&self) -> ReadingsSection {
+        ReadingsSection {
+            summary: self.summary(),
+            readings: self.readings.iter().map(|r| r.name.clone()).collect(),
+            rows: self
+                .claims
+                .iter()
+                .map(|c| ReadingsRow {
+                    id: c.id.clone(),
+                    robust: c.robust,
+                    cells: c
+                        .by_reading
+                        .iter()
+                        .map(|b| (b.verdict, b.measured.map_or("-".into(), sig4)))
+                        .collect(),
+                })
+                .collect(),
+            files: vec![READINGS_MD.into(), READINGS_JSON.into()],
+        }
+    }
+
+    /// `readings.md`: one line of summary, then a table of every claim.
+    pub fn to_markdown(&self) -> String {
+        let mut out = format!("# Claims under every reading\n\n{}\n\n", self.summary());
         out.push_str("| claim | robust |");
         for r in &self.readings {
             let _ = write!(out, " {} |", r.name);

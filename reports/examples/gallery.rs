@@ -181,6 +181,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             note: None,
         }],
         warnings: vec![],
+        readings: None,
     };
     std::fs::write(dir.join("index.html"), page.to_html()?)?;
     Ok(())

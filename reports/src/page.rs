@@ -75,6 +75,75 @@ pub struct ReportPage {
     pub figures: Vec<PageFigure>,
     /// The scenarios of the runs.
     pub scenarios: Vec<ScenarioText>,
+    /// The claims under every reading (`forager reproduce --readings`),
+    /// shown after the claims table; none: no section.
+    #[serde(default)]
+    pub readings: Option<ReadingsSection>,
+}
+
+/// The page's section of the claims under every reading of the paper.
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+pub struct ReadingsSection {
+    /// One sentence of summary (e.g. "63 of 70 claims ...").
+    pub summary: String,
+    /// The readings, `default` first (the table's columns).
+    pub readings: Vec<String>,
+    /// One row per claim.
+    pub rows: Vec<ReadingsRow>,
+    /// Relative paths of the files the section shows (readings.md, readings.json).
+    pub files: Vec<String>,
+}
+
+/// One claim under every reading.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ReadingsRow {
+    /// The claim's id.
+    pub id: String,
+    /// The same verdict under every reading.
+    pub robust: bool,
+    /// Under each reading: the verdict and the measured value (4
+    /// significant digits, "-" when not measured).
+    pub cells: Vec<(Verdict, String)>,
+}
+
+/// The readings section as HTML: the summary, links to its files, a table
+/// with a column per reading, each cell in the colour of its verdict.
+fn readings_html(out: &mut String, r: &ReadingsSection) -> Result<()> {
+    out.push_str("<h2 id=\"readings\">Claims under every reading</h2>\n");
+    let _ = writeln!(out, "<p>{}</p>", escape(&r.summary));
+    let mut links = Vec::new();
+    for f in &r.files {
+        if !is_relative(f) {
+            return Err(ReportError::Inconsistent {
+                what: format!("readings file `{f}` is not a relative path"),
+            });
+        }
+        links.push(format!("<a href=\"{0}\">{0}</a>", escape(f)));
+    }
+    if !links.is_empty() {
+        let _ = writeln!(out, "<p>Files: {}</p>", links.join(", "));
+    }
+    out.push_str("<table>\n<tr><th>claim</th><th>robust</th>");
+    for name in &r.readings {
+        let _ = write!(out, "<th>{}</th>", escape(name));
+    }
+    out.push_str("</tr>\n");
+    for row in &r.rows {
+        let robust = if row.robust { "yes" } else { "depends on the reading" };
+        let _ = write!(out, "<tr><td>{}</td><td>{robust}</td>", escape(&row.id));
+        for (v, m) in &row.cells {
+            let _ = write!(
+                out,
+                "<td class=\"{}\">{} ({})</td>",
+                verdict_class(*v),
+                escape(&v.to_string()),
+                escape(m)
+            );
+        }
+        out.push_str("</tr>\n");
+    }
+    out.push_str("</table>\n");
+    Ok(())
 }
 
 const CSS: &str = "body{font-family:sans-serif;max-width:1200px;margin:2em auto;padding:0 1em;color:#111}\
@@ -217,6 +286,9 @@ impl ReportPage {
         if self.claims.is_some() {
             out.push_str("<li><a href=\"#claims\">Claims</a></li>\n");
         }
+        if self.readings.is_some() {
+            out.push_str("<li><a href=\"#readings\">Claims under every reading</a></li>\n");
+        }
         if !self.scenarios.is_empty() {
             out.push_str("<li><a href=\"#scenarios\">Scenarios</a></li>\n");
         }
@@ -235,6 +307,9 @@ impl ReportPage {
         if let Some(table) = &self.claims {
             out.push_str("<h2 id=\"claims\">Claims</h2>\n");
             out.push_str(&claims_html(table));
+        }
+        if let Some(r) = &self.readings {
+            readings_html(&mut out, r)?;
         }
         if !self.scenarios.is_empty() {
             out.push_str("<h2 id=\"scenarios\">Scenarios</h2>\n");

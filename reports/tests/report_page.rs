@@ -110,6 +110,7 @@ fn page_is_self_contained_xml_with_figures_table_and_scenarios() {
             note: None,
         }],
         warnings: vec![],
+        readings: None,
     };
     let html = page.to_html().unwrap();
     let doc = parse(&html);
@@ -188,6 +189,7 @@ fn page_order_is_counts_figures_claims_scenarios() {
             text: "name = \"x\"\n".into(),
             note: Some("no preset".into()),
         }],
+        readings: None,
     };
     let html = page.to_html().unwrap();
     let at = |needle: &str| html.find(needle).unwrap_or_else(|| panic!("{needle} missing:\n{html}"));
@@ -251,4 +253,35 @@ fn claims_table_cells_are_for_people_and_json_keeps_every_digit() {
         Claim::judged("s", "survey", "Sec. III", "-", "cases", Test::AtMost { bound: 0.0 }, Some(0.0), None);
     assert_eq!(survey.measured_on_text(), "no run");
     assert!(!survey.flagged());
+}
+
+#[test]
+fn the_readings_section_shows_every_reading_and_links_its_files_only_when_given() {
+    use reports::page::{ReadingsRow, ReadingsSection};
+    let plain = ReportPage { title: "t".into(), ..ReportPage::default() };
+    let without = plain.to_html().unwrap();
+    assert!(!without.contains("readings"), "{without}");
+    let section = ReadingsSection {
+        summary: "1 of 2 claims have the same verdict under all 2 readings.".into(),
+        readings: vec!["default".into(), "swarm.drop_rule=uniform-path".into()],
+        rows: vec![
+            ReadingsRow { id: "a".into(), robust: true, cells: vec![(Verdict::Holds, "1".into()); 2] },
+            ReadingsRow {
+                id: "b".into(),
+                robust: false,
+                cells: vec![(Verdict::Holds, "18.7".into()), (Verdict::DoesNotHold, "14.4".into())],
+            },
+        ],
+        files: vec!["readings.md".into(), "readings.json".into()],
+    };
+    let html = ReportPage { readings: Some(section.clone()), ..plain.clone() }.to_html().unwrap();
+    assert!(html.contains("<li><a href=\"#readings\">"), "{html}");
+    assert!(html.contains("<h2 id=\"readings\">Claims under every reading</h2>"));
+    assert!(
+        html.contains("<a href=\"readings.md\">readings.md</a>, <a href=\"readings.json\">readings.json</a>")
+    );
+    assert!(html.contains("<th>swarm.drop_rule=uniform-path</th>"));
+    assert!(html.contains("<td>b</td><td>depends on the reading</td><td class=\"holds\">holds (18.7)</td><td class=\"does_not_hold\">does not hold (14.4)</td>"));
+    let bad = ReadingsSection { files: vec!["/abs/readings.md".into()], ..section };
+    assert!(ReportPage { readings: Some(bad), ..plain }.to_html().is_err());
 }

@@ -86,7 +86,7 @@ pub fn exec(args: Args) -> Result<()> {
         });
         bar.finish_and_clear();
         let table = table?;
-        forager::readings::write(&done.out, &table)?;
+        forager::readings::write(&done.out, &table, done.report.page.as_ref())?;
         let robust = table.claims.iter().filter(|c| c.robust).count();
         eprintln!(
             "readings: {robust} of {} claims robust under {} readings; {:.1} s -> {}",

@@ -89,6 +89,9 @@ pub struct Report {
     pub findings: MacroFindings,
     /// The claims table.
     pub claims: ClaimsTable,
+    /// The page as written (`None` until [`write_report`]); a later
+    /// section (the readings) is added to it and the page written again.
+    pub page: Option<ReportPage>,
 }
 
 /// What [`run`] or [`report`] did.
@@ -169,7 +172,7 @@ pub fn build_report(runs: &Runs, which: Figures, progress: &dyn Progress) -> Res
         }
     }
     let claims = claims::table(runs, &macro_out.findings);
-    Ok(Report { drawn, findings: macro_out.findings, claims })
+    Ok(Report { drawn, findings: macro_out.findings, claims, page: None })
 }
 
 /// The figures of one run, whatever its scenario, in page order: its
@@ -184,8 +187,8 @@ pub fn run_figures(run: &RunData, stem: &str) -> Result<Drawn> {
 }
 
 /// Writes the figures, `claims.json`, `claims.md` and `index.html` into
-/// `dir`, the page opening with `intro`.
-pub fn write_report(dir: &Path, report: &Report, runs: &Runs, intro: Vec<String>) -> Result<()> {
+/// `dir`, the page opening with `intro`; the page is kept in `report`.
+pub fn write_report(dir: &Path, report: &mut Report, runs: &Runs, intro: Vec<String>) -> Result<()> {
     let write = |name: &str, text: &str| {
         std::fs::write(dir.join(name), text).with_context(|| format!("writing {name}"))
     };
@@ -214,8 +217,11 @@ pub fn write_report(dir: &Path, report: &Report, runs: &Runs, intro: Vec<String>
                 note: note.map(|n| format!("This run {n}.")),
             })
             .collect(),
+        readings: None,
     };
-    write("index.html", &page.to_html()?)
+    write("index.html", &page.to_html()?)?;
+    report.page = Some(page);
+    Ok(())
 }
 
 /// The page's warning about run `name`, which `note`
@@ -355,9 +361,10 @@ impl Job<'_> {
 
     /// The report of `runs`, written into `dir`.
     fn report(&self, runs: &Runs, dir: &Path) -> Result<Report> {
-        let report = self.pool.install(|| build_report(runs, Figures::Paper, self.progress))?;
+        let mut report = self.pool.install(|| build_report(runs, Figures::Paper, self.progress))?;
         self.progress.step();
-        write_report(dir, &report, runs, intro(runs, Figures::Paper, self.quick, &report.drawn.skipped))?;
+        let intro = intro(runs, Figures::Paper, self.quick, &report.drawn.skipped);
+        write_report(dir, &mut report, runs, intro)?;
         Ok(report)
     }
 
@@ -478,9 +485,9 @@ pub fn read_runs(dirs: &[PathBuf]) -> Result<Runs> {
 pub fn report(from: &[PathBuf], out: &Path) -> Result<Outcome> {
     let runs = read_runs(from)?;
     let staged = Staged::new(out)?;
-    let report = build_report(&runs, Figures::PaperAndEachRun, &())?;
+    let mut report = build_report(&runs, Figures::PaperAndEachRun, &())?;
     let intro = intro(&runs, Figures::PaperAndEachRun, false, &report.drawn.skipped);
-    write_report(staged.path(), &report, &runs, intro)?;
+    write_report(staged.path(), &mut report, &runs, intro)?;
     let out = staged.commit()?;
     Ok(Outcome { out, runs: runs.len(), reused: 0, report })
 }

@@ -35,9 +35,21 @@ fn reproduce_readings_writes_the_contract_of_readings_json() {
     assert!(std::fs::read_to_string(Path::new(&out).join("readings.md"))
         .unwrap()
         .contains("| claim | robust |"));
+    // The page gains the section, linking both files, a column per reading.
+    let page = std::fs::read_to_string(Path::new(&out).join("index.html")).unwrap();
+    assert!(page.contains("<h2 id=\"readings\">Claims under every reading</h2>"), "no readings section");
+    assert!(page.contains("<a href=\"readings.json\">readings.json</a>"));
+    for r in c_names(&v) {
+        assert!(page.contains(&format!("<th>{r}</th>")), "no column {r}");
+    }
     assert_bad_input(
         &run(&["reproduce", "--quick", "--readings", "gravity", "--out", &dir.join("x")]),
         "--readings gravity",
     );
     assert!(!Path::new(&dir.join("x")).exists());
+}
+
+/// The reading names of a readings.json.
+fn c_names(v: &serde_json::Value) -> Vec<String> {
+    v["readings"].as_array().unwrap().iter().map(|r| r["name"].as_str().unwrap().to_string()).collect()
 }
