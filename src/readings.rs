@@ -20,6 +20,8 @@ use crate::reproduce::macro_part;
 use crate::runs::{RunData, Runs};
 use agent_sim::CheckedScenario;
 use reports::claims::Verdict;
+use reports::number::sig4;
+use reports::page::{ReadingsRow, ReadingsSection, ReportPage};
 use serde::{Deserialize, Serialize};
 use std::fmt::Write as _;
 use std::path::Path;
@@ -63,6 +65,21 @@ pub const REGISTRY: &[Ambiguity] = &[
         sentences: "Sec. V-A, Eq. (19): \"assuming each robot knows the desired number of robots remaining in \
                     the transfer area ... the threshold can be updated depending only on the current number of \
                     robots in the transfer area\", with n_bar from Eq. (20)/(24), which counts every storer",
+    },
+    Ambiguity {
+        option: "swarm.speed_reading",
+        default: "mean",
+        alternatives: &["max"],
+        sentences: "Sec. IV-B \"The maximum moving speed of robots is 10 cm per time step\" with \"maximum 10% \
+                    random noise signals are added to ... motor control\": 10 cm is the wheels' mean (top 11 cm) \
+                    or their top (mean 9.1 cm)",
+    },
+    Ambiguity {
+        option: "swarm.bearing_noise_scale_deg",
+        default: "90",
+        alternatives: &["180", "360"],
+        sentences: "Sec. IV-B \"maximum 10% random noise signals are added to sensor data\": 10 % of which angle \
+                    for a bearing (a quarter, a half or a whole turn: up to 9, 18 or 36 deg)",
     },
 ];
 
@@ -149,10 +166,17 @@ pub struct ReadingsTable {
     pub claims: Vec<ClaimReadings>,
 }
 
-/// Writes `readings.json` and `readings.md` into `dir`, each atomically.
-pub fn write(dir: &Path, table: &ReadingsTable) -> Result<()> {
+/// Writes `readings.json` and `readings.md` into `dir`, each atomically,
+/// and, given the `page` a reproduce wrote there, `index.html` again with
+/// the readings section ([`ReadingsTable::page_section`]).
+pub fn write(dir: &Path, table: &ReadingsTable, page: Option<&ReportPage>) -> Result<()> {
     crate::output::write_file_atomic(&dir.join(READINGS_JSON), table.to_json()?.as_bytes())?;
-    crate::output::write_file_atomic(&dir.join(READINGS_MD), table.to_markdown().as_bytes())
+    crate::output::write_file_atomic(&dir.join(READINGS_MD), table.to_markdown().as_bytes())?;
+    if let Some(page) = page {
+        let page = ReportPage { readings: Some(table.page_section()), ..page.clone() };
+        crate::output::write_file_atomic(&dir.join("index.html"), page.to_html()?.as_bytes())?;
+    }
+    Ok(())
 }
 
 /// `readings.json`'s file name.
@@ -186,14 +210,41 @@ impl ReadingsTable {
             .collect()
     }
 
-    /// `readings.md`: one line of summary, then a table of every claim.
-    pub fn to_markdown(&self) -> String {
+    /// "R of C claims have the same verdict under all N readings."
+    pub fn summary(&self) -> String {
         let robust = self.claims.iter().filter(|c| c.robust).count();
-        let mut out = format!(
-            "# Claims under every reading\n\n{robust} of {} claims have the same verdict under all {} readings.\n\n",
+        format!(
+            "{robust} of {} claims have the same verdict under all {} readings.",
             self.claims.len(),
             self.readings.len()
-        );
+        )
+    }
+
+    /// The page's section: the summary, the table, links to the files.
+    pub fn page_section(&self) -> ReadingsSection {
+        ReadingsSection {
+            summary: self.summary(),
+            readings: self.readings.iter().map(|r| r.name.clone()).collect(),
+            rows: self
+                .claims
+                .iter()
+                .map(|c| ReadingsRow {
+                    id: c.id.clone(),
+                    robust: c.robust,
+                    cells: c
+                        .by_reading
+                        .iter()
+                        .map(|b| (b.verdict, b.measured.map_or("-".into(), sig4)))
+                        .collect(),
+                })
+                .collect(),
+            files: vec![READINGS_MD.into(), READINGS_JSON.into()],
+        }
+    }
+
+    /// `readings.md`: one line of summary, then a table of every claim.
+    pub fn to_markdown(&self) -> String {
+        let mut out = format!("# Claims under every reading\n\n{}\n\n", self.summary());
         out.push_str("| claim | robust |");
         for r in &self.readings {
             let _ = write!(out, " {} |", r.name);
@@ -296,14 +347,25 @@ mod tests {
 
     #[test]
     fn the_registry_defaults_are_the_scenario_defaults() {
-        let toml = agent_sim::Scenario::default().to_toml_string();
+        // Setting an option to its registry default changes nothing; each
+        // alternative changes the scenario, and scenario.toml writes it
+        // (options written only off their default keep old files' bytes).
+        let base = agent_sim::Scenario::default();
         for a in REGISTRY {
             let (_, key) = a.option.split_once('.').unwrap();
-            let line = format!("{key} = \"{}\"", a.default);
-            assert!(toml.contains(&line), "{} default {} not in the scenario defaults", a.option, a.default);
+            let at_default = base.with_set(&format!("{}={}", a.option, a.default)).unwrap();
+            assert_eq!(at_default, base, "{} default {} is not the scenario default", a.option, a.default);
             for v in a.alternatives {
-                let s = agent_sim::Scenario::default().with_set(&format!("{}={v}", a.option)).unwrap();
-                assert!(s.to_toml_string().contains(&format!("{key} = \"{v}\"")), "{} = {v}", a.option);
+                let s = base.with_set(&format!("{}={v}", a.option)).unwrap();
+                assert_ne!(s, base, "{} = {v}", a.option);
+                let line = s
+                    .to_toml_string()
+                    .lines()
+                    .find(|l| l.starts_with(&format!("{key} = ")))
+                    .map(String::from);
+                let line = line.unwrap_or_else(|| panic!("{} = {v} not written", a.option));
+                assert!(line.trim_matches('"').contains(v.trim_end_matches(".0")), "{line} for {v}");
+                s.check().unwrap();
             }
         }
     }
