@@ -19,9 +19,9 @@ pub const MAX_STEPS: u64 = 100_000_000;
 /// Largest number of repeats accepted in one run.
 pub const MAX_REPEATS: u32 = 100_000;
 /// Largest number of recorded steps, `run.repeats x (run.steps + 1)`. Every
-/// recorded step is a row in memory (a `StepStats`, 104 bytes: counts for
+/// recorded step is a row in memory (a `StepStats`, 120 bytes: counts for
 /// up to `MAX_TASKS` tasks) and in `runs.csv` (about 30 bytes), so the bound
-/// keeps a whole run's records near 2.5 GiB.
+/// keeps a whole run's records near 2.8 GiB.
 pub const MAX_RECORDED_STEPS: u64 = 20_000_000;
 /// Largest amount of work accepted, `swarm.robots x run.steps x
 /// run.repeats` robot-steps: at the paper's size a robot-step takes tens of

@@ -89,6 +89,15 @@ pub struct SwarmState {
     pub nest_deliveries: u64,
     /// Robots removed by events so far.
     pub removed: u64,
+    /// Cumulative wandering robot-steps: steps in which a robot, active and
+    /// unladen in its pick-up ring, saw no item and explored (Section IV-B;
+    /// MODEL.md, "Activity"). Observed only: nothing reads it back.
+    #[serde(default)]
+    pub wandering_steps: u64,
+    /// Cumulative IR-avoidance turns: robot-steps in which the IR scan saw
+    /// a robot or the wall and turned the robot away (Section IV-B).
+    #[serde(default)]
+    pub avoidance_turns: u64,
 }
 
 /// Swarm-level counts at one step.
@@ -114,6 +123,10 @@ pub struct StepStats {
     pub task_changes: u64,
     /// Cumulative nest deliveries.
     pub nest_deliveries: u64,
+    /// Cumulative wandering robot-steps ([`SwarmState::wandering_steps`]).
+    pub wandering_steps: u64,
+    /// Cumulative IR-avoidance turns ([`SwarmState::avoidance_turns`]).
+    pub avoidance_turns: u64,
 }
 
 impl StepStats {
@@ -181,6 +194,10 @@ struct StepStatsForm {
     carried: u32,
     task_changes: u64,
     nest_deliveries: u64,
+    #[serde(default)]
+    wandering_steps: u64,
+    #[serde(default)]
+    avoidance_turns: u64,
 }
 
 impl From<StepStats> for StepStatsForm {
@@ -198,6 +215,8 @@ impl From<StepStats> for StepStatsForm {
             carried: s.carried,
             task_changes: s.task_changes,
             nest_deliveries: s.nest_deliveries,
+            wandering_steps: s.wandering_steps,
+            avoidance_turns: s.avoidance_turns,
         }
     }
 }
@@ -227,6 +246,8 @@ impl TryFrom<StepStatsForm> for StepStats {
         s.carried = f.carried;
         s.task_changes = f.task_changes;
         s.nest_deliveries = f.nest_deliveries;
+        s.wandering_steps = f.wandering_steps;
+        s.avoidance_turns = f.avoidance_turns;
         Ok(s)
     }
 }
@@ -274,7 +295,16 @@ impl SwarmState {
             items.x.push(x);
             items.y.push(y);
         }
-        Self { step: 0, robots, items, task_changes: 0, nest_deliveries: 0, removed: 0 }
+        Self {
+            step: 0,
+            robots,
+            items,
+            task_changes: 0,
+            nest_deliveries: 0,
+            removed: 0,
+            wandering_steps: 0,
+            avoidance_turns: 0,
+        }
     }
 
     /// Counts at this step.
@@ -284,6 +314,8 @@ impl SwarmState {
         let mut st = StepStats::new(self.step, m);
         st.task_changes = self.task_changes;
         st.nest_deliveries = self.nest_deliveries;
+        st.wandering_steps = self.wandering_steps;
+        st.avoidance_turns = self.avoidance_turns;
         for i in 0..self.robots.len() {
             if self.robots.alive[i] {
                 st.n[self.robots.task[i].stage(m).min(m - 1)] += 1;

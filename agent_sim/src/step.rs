@@ -137,11 +137,24 @@ struct Plan {
     decisions: [Option<Choice>; 2],
     /// Whether the robot was active (not pausing) this step.
     active: bool,
+    /// Counted, never read by the model: the robot wandered (unladen in its
+    /// pick-up ring, no item in sight) and the IR scan turned it away.
+    wandering: bool,
+    avoided: bool,
 }
 
 impl Default for Plan {
     fn default() -> Self {
-        Self { x: 0.0, y: 0.0, dir: (1.0, 0.0), action: Action::None, decisions: [None; 2], active: false }
+        Self {
+            x: 0.0,
+            y: 0.0,
+            dir: (1.0, 0.0),
+            action: Action::None,
+            decisions: [None; 2],
+            active: false,
+            wandering: false,
+            avoided: false,
+        }
     }
 }
 
@@ -471,7 +484,15 @@ impl Stepper {
         self.changes.clear();
         self.claimed.iter_mut().for_each(|x| *x = false);
         let step = state.step + 1;
-        let SwarmState { robots: r, items, task_changes, nest_deliveries, .. } = state;
+        let SwarmState {
+            robots: r,
+            items,
+            task_changes,
+            nest_deliveries,
+            wandering_steps,
+            avoidance_turns,
+            ..
+        } = state;
         for (i, plan) in self.plans.iter().enumerate() {
             if !r.alive[i] {
                 continue;
@@ -480,6 +501,8 @@ impl Stepper {
                 r.pause[i] = r.pause[i].saturating_sub(1);
                 continue;
             }
+            *wandering_steps += u64::from(plan.wandering);
+            *avoidance_turns += u64::from(plan.avoided);
             r.x[i] = plan.x;
             r.y[i] = plan.y;
             r.dir_x[i] = plan.dir.0;
@@ -594,7 +617,7 @@ impl View<'_> {
         let stage = r.task[i].stage(m);
         let pick = c.pick_ring(stage);
         let laden = r.carrying[i] != NONE;
-        let stay = |action| Plan { x, y, dir: h, action, decisions: [None; 2], active: true };
+        let stay = |action| Plan { x, y, dir: h, action, active: true, ..Plan::default() };
         let speed = c.speeds[stage];
         let outward = || dir_of(x, y);
         let inward = || {
@@ -713,7 +736,7 @@ impl View<'_> {
                 heading = rotate(back, FRAC_PI_2 * sym(rng));
             }
         }
-        heading = self.avoid(i, heading, rng);
+        let (heading, avoided) = self.avoid(i, heading, rng);
         // Differential drive with wheel speeds off by up to noise (Section
         // IV-B); the wheel base is the robot's diameter. The robot moves
         // along its heading turned by half the step's turn (the midpoint
@@ -753,16 +776,16 @@ impl View<'_> {
             nd = (-(c2 * nd.0 + s2 * nd.1), -(s2 * nd.0 - c2 * nd.1));
         }
         let action = if arrived { Action::Drop } else { Action::None };
-        Plan { x: nx, y: ny, dir: nd, action, decisions: [None; 2], active: true }
+        Plan { x: nx, y: ny, dir: nd, action, decisions: [None; 2], active: true, wandering, avoided }
     }
 
     /// Eight IR sensors over the front 180 deg see robots and the wall within
     /// `ir_range` of the robot's edge; the robot turns away from the side
-    /// that sees more (Section IV-B).
-    fn avoid(&self, i: usize, heading: Dir, rng: &mut Pcg64Mcg) -> Dir {
+    /// that sees more (Section IV-B). True when it turned (an avoidance turn).
+    fn avoid(&self, i: usize, heading: Dir, rng: &mut Pcg64Mcg) -> (Dir, bool) {
         let c = self.c;
         if c.ir_range <= 0.0 {
-            return heading;
+            return (heading, false);
         }
         let r = &self.s.robots;
         let (x, y) = (r.x[i], r.y[i]);
@@ -805,7 +828,7 @@ impl View<'_> {
             sense(x, y, rad, gap_wall, sym(rng));
         }
         if !any {
-            return heading;
+            return (heading, false);
         }
         // Sensors 0..3 look right (negative bearings), 4..7 left; front
         // sensors weigh more.
@@ -816,12 +839,12 @@ impl View<'_> {
             total += a;
         }
         if total == 0.0 {
-            return heading;
+            return (heading, false);
         }
         if push.abs() < 1e-9 {
             push = if rng.random::<bool>() { 1.0 } else { -1.0 };
         }
-        rotate(heading, FRAC_PI_2 * push.clamp(-1.0, 1.0))
+        (rotate(heading, FRAC_PI_2 * push.clamp(-1.0, 1.0)), true)
     }
 
     /// The camera's view of cache ring `k` (Section IV-B): d items lying in

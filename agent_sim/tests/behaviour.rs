@@ -56,7 +56,16 @@ fn state(p: &CheckedScenario, robots: &[R], items: &[(f64, f64, u32)]) -> SwarmS
         y: items.iter().map(|i| i.1).collect(),
         carrier: items.iter().map(|i| i.2).collect(),
     };
-    let st = SwarmState { step: 0, robots: rs, items: it, task_changes: 0, nest_deliveries: 0, removed: 0 };
+    let st = SwarmState {
+        step: 0,
+        robots: rs,
+        items: it,
+        task_changes: 0,
+        nest_deliveries: 0,
+        removed: 0,
+        wandering_steps: 0,
+        avoidance_turns: 0,
+    };
     st.check_invariants(p).unwrap();
     st
 }
@@ -289,6 +298,33 @@ fn ir_sensors_turn_a_robot_away_from_one_ahead() {
     s.robots.y = vec![3.5, 3.47];
     step(&p, &mut s, &mut Recorder::default());
     assert!(s.robots.heading(0) > 0.3, "turned left: heading {}", s.robots.heading(0));
+}
+
+#[test]
+fn activity_counts_wandering_robots_and_avoidance_turns_only() {
+    let p = quiet(|s| {
+        s.swarm.robots = 3;
+        s.swarm.objects = 2;
+    });
+    // Robots 0 and 1 see no item within 3 m: both wander. Only robot 0 has
+    // a robot within IR range in front of it (robot 0 is behind robot 1),
+    // so one avoidance turn. Robot 2 is laden: not wandering.
+    let mut laden = robot(-4.0, 0.0, 0.0, Task::HARVESTING);
+    laden.carrying = 1;
+    let mut s = state(
+        &p,
+        &[robot(0.0, 3.5, 0.0, Task::HARVESTING), robot(0.2, 3.47, 0.0, Task::HARVESTING), laden],
+        &[(-4.5, 0.0, NONE), (0.0, 0.0, 2)],
+    );
+    let mut rec = Recorder::default();
+    step(&p, &mut s, &mut rec);
+    assert_eq!((s.wandering_steps, s.avoidance_turns), (2, 1));
+    let st = rec.series.last().unwrap();
+    assert_eq!((st.wandering_steps, st.avoidance_turns), (2, 1));
+    // Cumulative, at most one of each per robot and step.
+    step(&p, &mut s, &mut rec);
+    assert!((2..=4).contains(&s.wandering_steps), "{}", s.wandering_steps);
+    assert!((1..=3).contains(&s.avoidance_turns), "{}", s.avoidance_turns);
 }
 
 #[test]

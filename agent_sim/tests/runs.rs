@@ -25,6 +25,17 @@ fn every_preset_keeps_its_invariants_on_every_step() {
                 }
             }
             assert_eq!(state.task_changes as usize, rec.transitions.len());
+            // Activity: cumulative, at most one wandering step and one
+            // avoidance turn per robot that took the step.
+            for w in rec.series.windows(2) {
+                let (dw, da) = (
+                    w[1].wandering_steps.checked_sub(w[0].wandering_steps),
+                    w[1].avoidance_turns.checked_sub(w[0].avoidance_turns),
+                );
+                let robots = u64::from(w[0].robots());
+                assert!(dw.is_some_and(|d| d <= robots) && da.is_some_and(|d| d <= robots), "{}", p.name);
+            }
+            assert!(state.wandering_steps > 0 && state.avoidance_turns > 0, "{}", p.name);
         }
     }
 }

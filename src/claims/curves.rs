@@ -434,6 +434,7 @@ mod tests {
                 caches: vec![c],
                 task_changes: 0,
                 nest_deliveries: 0,
+                activity: None,
             })
             .collect();
         let changes = changes

@@ -1231,6 +1231,7 @@ mod tests {
                 caches: vec![c],
                 task_changes: 0,
                 nest_deliveries: 0,
+                activity: None,
             })
             .collect();
         RepeatRun { repeat: 0, counts, changes: vec![] }

@@ -59,7 +59,25 @@ pub struct Counts {
     pub task_changes: u64,
     /// Cumulative nest deliveries.
     pub nest_deliveries: u64,
+    /// Cumulative wandering steps and avoidance turns (the last two columns
+    /// of `runs.csv`; `None` in a `runs.csv` written before they existed).
+    pub activity: Option<Activity>,
 }
+
+/// The per-robot activity of a swarm up to a step, summed over robots
+/// (MODEL.md, "Activity"): the columns `wandering_steps,avoidance_turns`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct Activity {
+    /// Cumulative robot-steps of wandering (active, unladen, in the task's
+    /// pick-up ring, no item in sight).
+    pub wandering_steps: u64,
+    /// Cumulative robot-steps in which the IR scan turned the robot away
+    /// from a robot or the wall.
+    pub avoidance_turns: u64,
+}
+
+/// The two activity columns of `runs.csv`, after the existing ones.
+pub const ACTIVITY_COLUMNS: [&str; 2] = ["wandering_steps", "avoidance_turns"];
 
 /// One task change (a row of `transitions.csv` without its repeat): robot
 /// `robot` left task `from` for task `to` during the update from `step - 1`
@@ -117,6 +135,10 @@ impl RunTables {
                         caches: s.caches().to_vec(),
                         task_changes: s.task_changes,
                         nest_deliveries: s.nest_deliveries,
+                        activity: Some(Activity {
+                            wandering_steps: s.wandering_steps,
+                            avoidance_turns: s.avoidance_turns,
+                        }),
                     })
                     .collect(),
                 changes: r
@@ -145,12 +167,25 @@ impl RunTables {
         self.repeats.first().and_then(|r| r.counts.last()).map_or(0, |c| c.step)
     }
 
+    /// True when the counts carry the activity columns (every row does, or
+    /// none: the first row tells).
+    pub fn has_activity(&self) -> bool {
+        self.repeats.first().and_then(|r| r.counts.first()).is_some_and(|c| c.activity.is_some())
+    }
+
     /// The header of `runs.csv`.
     pub fn runs_header(&self) -> String {
+        Self::header_of(&self.tasks, self.has_activity())
+    }
+
+    fn header_of(tasks: &[String], activity: bool) -> String {
         let mut head = vec!["repeat".to_string(), "step".to_string()];
-        head.extend(self.tasks.iter().map(|t| format!("n_{t}")));
-        head.extend(cache_names(self.tasks.len()));
+        head.extend(tasks.iter().map(|t| format!("n_{t}")));
+        head.extend(cache_names(tasks.len()));
         head.extend(["task_changes".to_string(), "nest_deliveries".to_string()]);
+        if activity {
+            head.extend(ACTIVITY_COLUMNS.map(str::to_string));
+        }
         head.join(",")
     }
 
@@ -163,7 +198,11 @@ impl RunTables {
                 for v in c.n.iter().chain(&c.caches) {
                     let _ = write!(out, ",{v}");
                 }
-                let _ = writeln!(out, ",{},{}", c.task_changes, c.nest_deliveries);
+                let _ = write!(out, ",{},{}", c.task_changes, c.nest_deliveries);
+                if let Some(a) = c.activity {
+                    let _ = write!(out, ",{},{}", a.wandering_steps, a.avoidance_turns);
+                }
+                out.push('\n');
             }
         }
         out
@@ -309,10 +348,11 @@ fn read_runs(path: &Path) -> Result<(Vec<String>, Vec<RepeatRun>)> {
         .collect();
     let tasks: Vec<String> =
         header.iter().skip(2).map_while(|c| c.strip_prefix("n_")).map(str::to_string).collect();
-    let expected = RunTables { tasks: tasks.clone(), repeats: vec![] }.runs_header();
+    let activity = header.ends_with(&ACTIVITY_COLUMNS.map(str::to_string));
+    let expected = RunTables::header_of(&tasks, activity);
     if tasks.len() < 2 || header.join(",") != expected {
         return Err(bad_input(format!(
-            "{}: header is not repeat,step,n_<task>... (two or more tasks),<cache columns>,task_changes,nest_deliveries{}",
+            "{}: header is not repeat,step,n_<task>... (two or more tasks),<cache columns>,task_changes,nest_deliveries[,wandering_steps,avoidance_turns]{}",
             path.display(),
             if tasks.len() >= 2 { format!(" (expected {expected})") } else { String::new() }
         )));
@@ -324,6 +364,12 @@ fn read_runs(path: &Path) -> Result<(Vec<String>, Vec<RepeatRun>)> {
         let v = counts_of(path, row, &rec, &header)?;
         let line = line_of(&rec, row);
         let n = v[2..2 + m].iter().map(|&x| narrow::<u32>(path, line, "n", x)).collect::<Result<_>>()?;
+        let (v, activity) = if activity {
+            let (v, a) = v.split_at(v.len() - 2);
+            (v, Some(Activity { wandering_steps: a[0], avoidance_turns: a[1] }))
+        } else {
+            (&v[..], None)
+        };
         let caches = v[2 + m..v.len() - 2]
             .iter()
             .map(|&x| narrow::<u32>(path, line, "cache", x))
@@ -334,6 +380,7 @@ fn read_runs(path: &Path) -> Result<(Vec<String>, Vec<RepeatRun>)> {
             caches,
             task_changes: v[v.len() - 2],
             nest_deliveries: v[v.len() - 1],
+            activity,
         });
     }
     if by_repeat.is_empty() {
@@ -568,6 +615,10 @@ pub struct Summary {
     pub task_changes_total: MeanSd,
     /// Cumulative nest deliveries at the end.
     pub nest_deliveries_total: MeanSd,
+    /// Wandering and IR-avoidance turns (absent from a summary of runs
+    /// recorded without them).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub activity: Option<ActivitySummary>,
     /// Appendix A (Eq 24; chained for M >= 3).
     pub appendix_a: AppendixA,
     /// Wall time (the only part that differs between two runs).
@@ -854,6 +905,74 @@ impl<'de> Deserialize<'de> for AppendixA {
     }
 }
 
+/// Activity block of `summary.json` (MODEL.md, "Activity"): per
+/// robot-step, a time average over the steady window (wandering steps and
+/// avoidance turns of steps `from_step..=to_step` over the robot-steps
+/// taken in them), then mean/sd across repeats; and the totals at the end.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ActivitySummary {
+    /// Wandering steps per robot-step in the steady window.
+    pub wandering_per_robot_step: MeanSd,
+    /// Avoidance turns per robot-step in the steady window.
+    pub avoidance_turns_per_robot_step: MeanSd,
+    /// Wandering steps of the whole run, summed over robots.
+    pub wandering_steps_total: MeanSd,
+    /// Avoidance turns of the whole run, summed over robots.
+    pub avoidance_turns_total: MeanSd,
+}
+
+impl ActivitySummary {
+    /// The block for `tables` and the steady window `from..=to`, or `None`
+    /// when the tables carry no activity.
+    pub fn of(tables: &RunTables, from: u64, to: u64) -> Option<Self> {
+        if !tables.has_activity() {
+            return None;
+        }
+        let per_robot_step = |f: fn(&Activity) -> u64| -> MeanSd {
+            let per: Vec<f64> = tables.repeats.iter().map(|r| window_rate(&r.counts, from, to, f)).collect();
+            Stat::of(&per).mean_sd()
+        };
+        let total = |f: fn(&Activity) -> u64| -> MeanSd {
+            let v: Vec<f64> = tables
+                .repeats
+                .iter()
+                .map(|r| r.counts.last().and_then(|c| c.activity.as_ref()).map_or(0.0, |a| f(a) as f64))
+                .collect();
+            Stat::of(&v).mean_sd()
+        };
+        Some(ActivitySummary {
+            wandering_per_robot_step: per_robot_step(|a| a.wandering_steps),
+            avoidance_turns_per_robot_step: per_robot_step(|a| a.avoidance_turns),
+            wandering_steps_total: total(|a| a.wandering_steps),
+            avoidance_turns_total: total(|a| a.avoidance_turns),
+        })
+    }
+}
+
+/// The count `f` of steps `from..=to` (the updates into those steps) over
+/// the robot-steps taken in them: robots alive at step t - 1 take step t.
+/// 0 when no robot stepped.
+pub fn window_rate(counts: &[Counts], from: u64, to: u64, f: fn(&Activity) -> u64) -> f64 {
+    let at = |step: u64| counts.iter().find(|c| c.step == step);
+    let value = |step: u64| at(step).and_then(|c| c.activity.as_ref()).map_or(0, f);
+    let from = from.max(1);
+    if to < from {
+        return 0.0;
+    }
+    let events = value(to).saturating_sub(value(from - 1));
+    let robot_steps: u64 = counts
+        .iter()
+        .filter(|c| c.step + 1 >= from && c.step < to)
+        .map(|c| u64::from(c.n.iter().sum::<u32>()))
+        .sum();
+    if robot_steps == 0 {
+        0.0
+    } else {
+        events as f64 / robot_steps as f64
+    }
+}
+
 /// Performance block of `summary.json`.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -953,6 +1072,7 @@ impl Summary {
             steady_state,
             task_changes_total: last(&|c| c.task_changes as f64),
             nest_deliveries_total: last(&|c| c.nest_deliveries as f64),
+            activity: ActivitySummary::of(tables, from, to),
             appendix_a,
             performance: Performance {
                 wall_seconds,
@@ -1197,6 +1317,7 @@ mod tests {
                         caches: vec![1, 4],
                         task_changes: s,
                         nest_deliveries: 0,
+                        activity: None,
                     })
                     .collect(),
                 changes: vec![Change { step: 1, robot: 4, from: 0, to: 1 }],
@@ -1219,6 +1340,42 @@ mod tests {
         let ts = Timeseries::read(&tmp.0.join(TIMESERIES)).unwrap();
         assert_eq!(ts.rows[2].caches[1], MeanSd { mean: 4.0, sd: 0.0 });
         assert_eq!(ts.to_csv(), Timeseries::of(&tables).to_csv());
+    }
+
+    #[test]
+    fn activity_per_robot_step_is_the_window_count_over_the_robot_steps_taken() {
+        // 4 robots at steps 0 and 1, 2 from step 2 on (a kidnapping after
+        // step 1); wandering 0, 2, 5, 6, 8 cumulative.
+        let counts: Vec<Counts> = [(4, 0), (4, 2), (2, 5), (2, 6), (2, 8)]
+            .iter()
+            .enumerate()
+            .map(|(t, &(n, w))| Counts {
+                step: t as u64,
+                n: vec![n, 0],
+                caches: vec![0],
+                task_changes: 0,
+                nest_deliveries: 0,
+                activity: Some(Activity { wandering_steps: w, avoidance_turns: 2 * w }),
+            })
+            .collect();
+        // Steps 2..=4: 8 - 2 = 6 events over 4 + 2 + 2 robot-steps.
+        assert_eq!(window_rate(&counts, 2, 4, |a| a.wandering_steps), 6.0 / 8.0);
+        // From step 0 means from step 1 (step 0 is the initial state).
+        assert_eq!(window_rate(&counts, 0, 1, |a| a.avoidance_turns), 4.0 / 4.0);
+        let tables = RunTables {
+            tasks: vec!["harvesting".into(), "storing".into()],
+            repeats: vec![RepeatRun { repeat: 0, counts, changes: vec![] }],
+        };
+        let a = ActivitySummary::of(&tables, 2, 4).unwrap();
+        assert_eq!(a.wandering_per_robot_step.mean, 0.75);
+        assert_eq!(a.avoidance_turns_total.mean, 16.0);
+        assert!(tables.runs_csv().starts_with(
+            "repeat,step,n_harvesting,n_storing,cache_objects,task_changes,nest_deliveries,wandering_steps,avoidance_turns\n0,0,4,0,0,0,0,0,0\n"
+        ));
+        let tmp = Tmp::new("activity");
+        std::fs::write(tmp.0.join(RUNS), tables.runs_csv()).unwrap();
+        std::fs::write(tmp.0.join(TRANSITIONS), tables.transitions_csv()).unwrap();
+        assert_eq!(RunTables::read(&tmp.0).unwrap(), tables);
     }
 
     #[test]
