@@ -84,6 +84,7 @@ mod tests {
     fn every_subcommand_parses_its_valid_lines_and_refuses_the_invalid() {
         let ok: &[&str] = &[
             "simulate --preset baseline --out o",
+            "simulate --preset baseline --record-thresholds 50 --out o",
             "simulate --scenario s.toml --set swarm.robots=10 --set arena.harvest_outer_radius=7 --repeats 2 --steps 10 --seed 3 --jobs 2 --check-invariants --out o",
             "presets",
             "presets --show baseline",
@@ -125,6 +126,7 @@ mod tests {
             "simulate --preset baseline",
             "simulate --preset baseline --scenario s.toml --out o",
             "simulate --preset baseline --repeats -1 --out o",
+            "simulate --preset baseline --record-thresholds -5 --out o",
             "simulate --preset baseline --jobs x --out o",
             "presets --show",
             "macro --out o --x0 1,0 --t-end 10",

@@ -53,7 +53,10 @@ pub use params::{
     Arena, CheckedScenario, Decision, DropRule, Eq19Count, Event, EventAction, Policy, PolicyKind, Run,
     Scenario, Swarm,
 };
-pub use run::{repeat_rng, run_all, run_repeat, InvariantChecker, Recorder, Repeat, RepeatRecord};
+pub use run::{
+    repeat_rng, run_all, run_all_recording, run_repeat, InvariantChecker, Recorder, Repeat, RepeatRecord,
+    ThetaSample, ThresholdRecorder,
+};
 pub use scenario_text::{closest_key, known_keys};
 pub use snapshot::Snapshot;
 pub use state::{StepStats, SwarmState};

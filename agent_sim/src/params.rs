@@ -295,6 +295,17 @@ pub struct Swarm {
     /// Largest random turn per step of a wandering robot, in rad (not given
     /// by the paper; see MODEL.md).
     pub wander_turn: f64,
+    /// Task partitioning (the paper's method, default true). False is the
+    /// first strategy of Section VI: every robot carries its item from the
+    /// harvest ring straight to the nest, "carrying food by itself", with no
+    /// cache and no task changes (the `no-partition` preset). Written to
+    /// scenario.toml only when false.
+    #[serde(skip_serializing_if = "is_true")]
+    pub partition: bool,
+}
+
+fn is_true(b: &bool) -> bool {
+    *b
 }
 
 impl Default for Swarm {
@@ -311,6 +322,7 @@ impl Default for Swarm {
             noise: 0.1,
             drop_rule: DropRule::OnEntry,
             wander_turn: 0.5,
+            partition: true,
         }
     }
 }

@@ -116,14 +116,32 @@ pub fn chains() -> Vec<Preset> {
     ]
 }
 
-/// The preset called `name`: a paper experiment or a chain.
+/// Section VI's strategies without task allocation, against which the
+/// paper's conclusion is checked (issue 16; not an experiment of the paper):
+/// `no-partition`, the baseline's arena, robots and objects with
+/// `swarm.partition = false` (every robot carries its item to the nest).
+pub fn strategies() -> Vec<Preset> {
+    vec![Preset {
+        name: "no-partition",
+        description: "Sec. VI's first strategy: every robot carries its item straight to the nest, no cache, no task changes",
+        scenario: named("no-partition", |s| s.swarm.partition = false),
+    }]
+}
+
+/// Every preset, in listing order: the paper's experiments, the chains,
+/// the strategies.
+pub fn every() -> Vec<Preset> {
+    all().into_iter().chain(chains()).chain(strategies()).collect()
+}
+
+/// The preset called `name`: a paper experiment, a chain or a strategy.
 pub fn get(name: &str) -> Option<Preset> {
-    all().into_iter().chain(chains()).find(|p| p.name == name)
+    every().into_iter().find(|p| p.name == name)
 }
 
 /// The preset names, comma separated (for error messages).
 pub fn names() -> String {
-    all().iter().chain(&chains()).map(|p| p.name).collect::<Vec<_>>().join(", ")
+    every().iter().map(|p| p.name).collect::<Vec<_>>().join(", ")
 }
 
 #[cfg(test)]
@@ -132,7 +150,7 @@ mod tests {
 
     #[test]
     fn every_preset_is_valid_and_named_after_itself() {
-        for p in all().into_iter().chain(chains()) {
+        for p in every() {
             assert_eq!(p.scenario.name, p.name);
             p.scenario.clone().check().unwrap();
             let text = p.scenario.to_toml_string();

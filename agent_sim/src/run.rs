@@ -5,6 +5,7 @@ use crate::error::Error;
 use crate::params::CheckedScenario;
 use crate::state::{StepStats, SwarmState};
 use crate::step::{Observer, Stepper, TaskChange};
+use crate::task::Task;
 use rand::SeedableRng;
 use rand_pcg::Pcg64Mcg;
 use rayon::prelude::*;
@@ -35,6 +36,72 @@ impl Observer for Recorder {
     fn on_step(&mut self, params: &CheckedScenario, state: &SwarmState, changes: &[TaskChange]) {
         self.series.push(state.stats(params));
         self.transitions.extend_from_slice(changes);
+    }
+}
+
+/// One robot's threshold for one cache ring at a recorded step (a row of
+/// `thresholds.csv`).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ThetaSample {
+    /// The step.
+    pub step: u64,
+    /// The robot's index.
+    pub robot: u32,
+    /// The robot's task at that step.
+    pub task: Task,
+    /// The cache ring the threshold is for (k = 1..M-1, from the outside
+    /// in; 1 for the paper's one cache).
+    pub cache: u8,
+    /// theta (Eq 6).
+    pub theta: f64,
+}
+
+/// Records every alive robot's thresholds every `every` steps (from step 0)
+/// and at the last step: an observer, so the run is the same with or
+/// without it.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ThresholdRecorder {
+    /// The recording period in steps (>= 1).
+    pub every: u64,
+    /// The samples, in step, robot, cache order.
+    pub samples: Vec<ThetaSample>,
+}
+
+impl ThresholdRecorder {
+    /// A recorder of every `every` steps (0 is taken as 1).
+    pub fn new(every: u64) -> Self {
+        Self { every: every.max(1), samples: Vec::new() }
+    }
+
+    fn record(&mut self, params: &CheckedScenario, state: &SwarmState) {
+        let last = params.scenario().run.steps;
+        if !state.step.is_multiple_of(self.every) && state.step != last {
+            return;
+        }
+        let per = params.tasks() - 1;
+        let r = &state.robots;
+        for i in (0..r.len()).filter(|&i| r.alive[i]) {
+            for k in 0..per {
+                self.samples.push(ThetaSample {
+                    step: state.step,
+                    robot: i as u32,
+                    task: r.task[i],
+                    cache: (k + 1) as u8,
+                    theta: r.theta[i * per + k],
+                });
+            }
+        }
+    }
+}
+
+impl Observer for ThresholdRecorder {
+    fn on_start(&mut self, params: &CheckedScenario, state: &SwarmState) {
+        self.record(params, state);
+    }
+    fn on_step(&mut self, params: &CheckedScenario, state: &SwarmState, _changes: &[TaskChange]) {
+        self.record(params, state);
     }
 }
 
@@ -198,25 +265,39 @@ pub struct RepeatRecord {
     pub repeat: u32,
     /// What the recorder saw.
     pub record: Recorder,
+    /// The thresholds, when they were recorded ([`run_all_recording`]).
+    pub thresholds: Option<ThresholdRecorder>,
 }
 
 /// Runs every repeat (in parallel on the current rayon pool), recording each;
 /// with `check_invariants`, fails on the first violated invariant.
 pub fn run_all(params: &CheckedScenario, check_invariants: bool) -> Result<Vec<RepeatRecord>, Error> {
+    run_all_recording(params, check_invariants, None)
+}
+
+/// [`run_all`], also recording the thresholds every `thresholds_every`
+/// steps when it is `Some` ([`ThresholdRecorder`]; the counts and changes
+/// are the same either way).
+pub fn run_all_recording(
+    params: &CheckedScenario,
+    check_invariants: bool,
+    thresholds_every: Option<u64>,
+) -> Result<Vec<RepeatRecord>, Error> {
     let repeats = params.scenario().run.repeats;
     // One repeat per rayon task, so an idle thread can always steal the next.
     (0..repeats)
         .into_par_iter()
         .with_max_len(1)
         .map(|repeat| {
-            let mut obs = (Recorder::default(), InvariantChecker::default());
-            if check_invariants {
-                run_repeat(params, repeat, &mut obs);
-                obs.1.result()?;
-            } else {
-                run_repeat(params, repeat, &mut obs.0);
+            let mut record = Recorder::default();
+            let mut thresholds = thresholds_every.map(ThresholdRecorder::new);
+            let mut checker = check_invariants.then(InvariantChecker::default);
+            let mut obs = (&mut record, (thresholds.as_mut(), checker.as_mut()));
+            run_repeat(params, repeat, &mut obs);
+            if let Some(c) = &checker {
+                c.result()?;
             }
-            Ok(RepeatRecord { repeat, record: obs.0 })
+            Ok(RepeatRecord { repeat, record, thresholds })
         })
         .collect()
 }

@@ -15,6 +15,7 @@ pub fn known_keys() -> Vec<String> {
     let mut s = Scenario::default();
     s.policy.known_target = Some(0.0);
     s.swarm.task_speed_factors = Some(vec![1.0, 1.0]);
+    s.swarm.partition = false;
     let table: toml::Table = toml::Table::try_from(&s).expect("the default scenario serialises");
     for (section, v) in &table {
         match v {

@@ -63,6 +63,29 @@ pub trait Observer {
 /// The observer that observes nothing.
 impl Observer for () {}
 
+impl<O: Observer + ?Sized> Observer for &mut O {
+    fn on_start(&mut self, p: &CheckedScenario, s: &SwarmState) {
+        (**self).on_start(p, s);
+    }
+    fn on_step(&mut self, p: &CheckedScenario, s: &SwarmState, c: &[TaskChange]) {
+        (**self).on_step(p, s, c);
+    }
+}
+
+/// An optional observer: observes when it is there.
+impl<O: Observer> Observer for Option<O> {
+    fn on_start(&mut self, p: &CheckedScenario, s: &SwarmState) {
+        if let Some(o) = self {
+            o.on_start(p, s);
+        }
+    }
+    fn on_step(&mut self, p: &CheckedScenario, s: &SwarmState, c: &[TaskChange]) {
+        if let Some(o) = self {
+            o.on_step(p, s, c);
+        }
+    }
+}
+
 impl<A: Observer, B: Observer> Observer for (A, B) {
     fn on_start(&mut self, p: &CheckedScenario, s: &SwarmState) {
         self.0.on_start(p, s);
@@ -186,6 +209,8 @@ struct Consts {
     noise: f64,
     wander: f64,
     drop_rule: DropRule,
+    /// `swarm.partition`: false, every robot delivers its own item.
+    partition: bool,
 }
 
 impl Consts {
@@ -220,6 +245,7 @@ impl Consts {
             noise: s.swarm.noise,
             wander: s.swarm.wander_turn,
             drop_rule: s.swarm.drop_rule,
+            partition: s.swarm.partition,
         }
     }
 
@@ -633,7 +659,10 @@ impl View<'_> {
         } else {
             None
         };
-        if laden && stage == m - 1 && ring == 0 {
+        // Without partitioning every task's carrier is the last: it carries
+        // straight to the nest, never drops in a cache nor decides.
+        let delivers = stage == m - 1 || !c.partition;
+        if laden && delivers && ring == 0 {
             return stay(Action::Deliver).decided(periodic, None);
         }
         if let Some(Choice { to: Some(_), .. }) = periodic {
@@ -641,7 +670,7 @@ impl View<'_> {
             // drops its item there (outside the nest).
             return stay(Action::None).decided(periodic, None);
         }
-        if laden && stage + 1 < m {
+        if laden && !delivers {
             // Carrying to the drop ring (cache stage + 1, ring pick - 1).
             if ring < pick && rad <= r.drop_radius[i] + 1e-12 {
                 let dropped = self.decide(i, stage + 1, false, &mut rng);

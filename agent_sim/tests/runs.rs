@@ -5,7 +5,7 @@ use agent_sim::{presets, run_repeat, InvariantChecker, Recorder, Stepper, SwarmS
 
 #[test]
 fn every_preset_keeps_its_invariants_on_every_step() {
-    for p in presets::all().into_iter().chain(presets::chains()) {
+    for p in presets::every() {
         let mut s = p.scenario.clone();
         s.run.steps = s.run.steps.min(1200);
         let params = s.check().unwrap();
@@ -122,4 +122,26 @@ fn a_chain_works_every_ring() {
         let forward = obs.1.transitions.iter().filter(|c| c.to.stage(m) > c.from.stage(m)).count();
         assert!(forward > 0 && forward < obs.1.transitions.len(), "{name}: changes both ways");
     }
+}
+
+#[test]
+fn no_partition_delivers_without_a_cache_or_a_task_change() {
+    let mut s = presets::get("no-partition").unwrap().scenario;
+    s.run.steps = 600;
+    let params = s.clone().check().unwrap();
+    let base = presets::get("baseline").unwrap().scenario;
+    // The baseline's arena, robots and objects.
+    assert_eq!(
+        (s.arena.clone(), s.swarm.robots, s.swarm.objects),
+        (base.arena, base.swarm.robots, base.swarm.objects)
+    );
+    let mut rec = Recorder::default();
+    let state = run_repeat(&params, 0, &mut rec);
+    assert_eq!(state.task_changes, 0);
+    assert!(rec.series.iter().all(|st| st.n_storing() == 0 && st.cache_objects() == 0));
+    assert!(state.nest_deliveries > 10, "{}", state.nest_deliveries);
+    assert!(state.robots.theta.iter().all(|&t| t == params.scenario().policy.theta_min));
+    // A scenario with partitioning on writes no `partition` line.
+    assert!(!presets::get("baseline").unwrap().scenario.to_toml_string().contains("partition"));
+    assert!(s.to_toml_string().contains("partition = false"));
 }

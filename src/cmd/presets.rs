@@ -1,5 +1,5 @@
 //! `forager presets`: list the built-in presets (the paper's experiments,
-//! then the chains), or print one as TOML.
+//! then the chains, then `no-partition`), or print one as TOML.
 
 use crate::error::bad_input;
 use crate::error::Result;
@@ -23,8 +23,9 @@ pub fn exec(args: Args) -> Result<()> {
             print!("{}", p.scenario.to_toml_string());
         }
         None => {
-            // The paper's experiments, then forager's chains.
-            for p in presets::all().into_iter().chain(presets::chains()) {
+            // The paper's experiments, then forager's chains, then Section
+            // VI's strategy without partitioning.
+            for p in presets::every() {
                 println!("{:<14} {}", p.name, p.description);
             }
         }

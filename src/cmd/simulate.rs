@@ -4,6 +4,7 @@ use crate::cmd::common::ScenarioArgs;
 use crate::error::Result;
 use crate::output::Staged;
 use forager::records::run::{write_folder, RunTables};
+use forager::records::thresholds::Thresholds;
 use forager::scenario::pool;
 use std::path::PathBuf;
 use std::time::Instant;
@@ -20,6 +21,10 @@ pub struct Args {
     /// conserved, thresholds in range); a violation fails the run.
     #[arg(long)]
     pub check_invariants: bool,
+    /// Also write thresholds.csv: every robot's threshold every K steps
+    /// (and at the last step); 0 = do not record.
+    #[arg(long, value_name = "K", default_value_t = 0)]
+    pub record_thresholds: u64,
     /// Output folder (created; replaced whole on success).
     #[arg(long)]
     pub out: PathBuf,
@@ -28,11 +33,19 @@ pub struct Args {
 /// Runs `forager simulate`.
 pub fn exec(args: Args) -> Result<()> {
     let params = args.scenario.checked()?;
+    let every = (args.record_thresholds > 0).then_some(args.record_thresholds);
+    if let Some(k) = every {
+        forager::records::thresholds::check_budget(&params, k)?;
+    }
     let staged = Staged::new(&args.out)?;
     let start = Instant::now();
-    let records = pool(args.jobs)?.install(|| agent_sim::run_all(&params, args.check_invariants))?;
+    let records =
+        pool(args.jobs)?.install(|| agent_sim::run_all_recording(&params, args.check_invariants, every))?;
     let wall = start.elapsed().as_secs_f64();
     let summary = write_folder(staged.path(), &params, &RunTables::from_records(&records), wall)?;
+    if let Some(t) = Thresholds::from_records(&records, params.tasks()) {
+        t.write(staged.path())?;
+    }
     let out = staged.commit()?;
     let ss = &summary.steady_state;
     let head = format!(

@@ -8,7 +8,8 @@
 //! - [`claims`]: `claims.json` of `forager reproduce` and `forager report`;
 //! - [`rates`]: `rates.json` of `forager calibrate`;
 //! - [`rates_timeseries`]: `rates_timeseries.csv` of `forager calibrate`;
-//! - [`surface`]: the rate surface of `forager calibrate --surface`.
+//! - [`surface`]: the rate surface of `forager calibrate --surface`;
+//! - [`thresholds`]: `thresholds.csv` of `forager simulate --record-thresholds`.
 
 pub mod claims;
 pub mod rates;
@@ -16,6 +17,7 @@ pub mod rates_timeseries;
 pub mod run;
 pub mod surface;
 pub mod sweep;
+pub mod thresholds;
 
 use crate::error::{bad_input, Result};
 use serde::{de::DeserializeOwned, Serialize};
@@ -49,6 +51,30 @@ pub fn read_whole_csv(path: &Path) -> Result<String> {
         )));
     }
     Ok(text)
+}
+
+/// The header of the CSV at `path` that `rdr` reads, each name trimmed.
+pub fn header_of(rdr: &mut csv::Reader<&[u8]>, path: &Path) -> Result<Vec<String>> {
+    Ok(rdr
+        .headers()
+        .map_err(|e| bad_input(format!("{}: {e}", path.display())))?
+        .iter()
+        .map(|h| h.trim().to_string())
+        .collect())
+}
+
+/// The line of `rec` in its file (the header is line 1; `row` counts the
+/// records from 0), after checking it has the header's `width` fields.
+pub fn whole_row(path: &Path, row: usize, rec: &csv::StringRecord, width: usize) -> Result<u64> {
+    let line = rec.position().map_or(row as u64 + 2, |p| p.line());
+    if rec.len() != width {
+        return Err(bad_input(format!(
+            "{} line {line}: has {} fields, the header {width}; the file is truncated or ragged",
+            path.display(),
+            rec.len()
+        )));
+    }
+    Ok(line)
 }
 
 /// A CSV reader over `text` that lets ragged rows through, so the row

@@ -231,12 +231,7 @@ impl RunTables {
         let index: BTreeMap<u32, usize> = repeats.iter().enumerate().map(|(i, r)| (r.repeat, i)).collect();
         let text = super::read_whole_csv(&path)?;
         let mut rdr = super::csv_over(&text);
-        let header: Vec<String> = rdr
-            .headers()
-            .map_err(|e| bad_input(format!("{}: {e}", path.display())))?
-            .iter()
-            .map(|h| h.trim().to_string())
-            .collect();
+        let header = super::header_of(&mut rdr, &path)?;
         if header != ["repeat", "step", "robot", "from", "to"] {
             return Err(bad_input(format!("{}: header is not repeat,step,robot,from,to", path.display())));
         }
@@ -308,15 +303,7 @@ fn line_of(rec: &csv::StringRecord, row: usize) -> u64 {
 /// Every cell of `rec` as a count: a whole number >= 0 (NaN, inf, negative
 /// numbers and fractions are refused, naming the column).
 fn counts_of(path: &Path, row: usize, rec: &csv::StringRecord, names: &[String]) -> Result<Vec<u64>> {
-    let line = line_of(rec, row);
-    if rec.len() != names.len() {
-        return Err(bad_input(format!(
-            "{} line {line}: has {} fields, the header {}; the file is truncated or ragged",
-            path.display(),
-            rec.len(),
-            names.len()
-        )));
-    }
+    let line = super::whole_row(path, row, rec, names.len())?;
     rec.iter()
         .zip(names)
         .map(|(cell, name)| {
@@ -340,12 +327,7 @@ fn narrow<T: TryFrom<u64>>(path: &Path, line: u64, name: &str, v: u64) -> Result
 fn read_runs(path: &Path) -> Result<(Vec<String>, Vec<RepeatRun>)> {
     let text = super::read_whole_csv(path)?;
     let mut rdr = super::csv_over(&text);
-    let header: Vec<String> = rdr
-        .headers()
-        .map_err(|e| bad_input(format!("{}: {e}", path.display())))?
-        .iter()
-        .map(|h| h.trim().to_string())
-        .collect();
+    let header = super::header_of(&mut rdr, path)?;
     let tasks: Vec<String> =
         header.iter().skip(2).map_while(|c| c.strip_prefix("n_")).map(str::to_string).collect();
     let activity = header.ends_with(&ACTIVITY_COLUMNS.map(str::to_string));
@@ -517,12 +499,7 @@ impl Timeseries {
     pub fn read(path: &Path) -> Result<Self> {
         let text = super::read_whole_csv(path)?;
         let mut rdr = super::csv_over(&text);
-        let header: Vec<String> = rdr
-            .headers()
-            .map_err(|e| bad_input(format!("{}: {e}", path.display())))?
-            .iter()
-            .map(|h| h.trim().to_string())
-            .collect();
+        let header = super::header_of(&mut rdr, path)?;
         let tasks: Vec<String> = header
             .iter()
             .skip(1)

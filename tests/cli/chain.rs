@@ -89,8 +89,13 @@ fn the_chain_presets_are_listed_with_their_arena() {
     let o = run(&["presets"]);
     assert!(o.status.success(), "{}", stderr(&o));
     let names: Vec<String> = stdout(&o).lines().map(|l| l.split(' ').next().unwrap().to_string()).collect();
-    assert_eq!(names.len(), PRESETS.len() + 2);
-    assert_eq!(names[PRESETS.len()..], ["chain-3", "chain-4"], "the chains after the paper's experiments");
+    assert_eq!(names.len(), PRESETS.len() + 2 + STRATEGIES.len());
+    assert_eq!(
+        names[PRESETS.len()..PRESETS.len() + 2],
+        ["chain-3", "chain-4"],
+        "the chains after the paper's experiments"
+    );
+    assert_eq!(names[PRESETS.len() + 2..], STRATEGIES, "the strategies after the chains");
     let o = run(&["presets", "--show", "chain-4"]);
     assert!(o.status.success(), "{}", stderr(&o));
     let toml = stdout(&o);

@@ -80,3 +80,7 @@ pub const PRESETS: [&str; 10] = [
     "delay-50",
     "kidnap-1000",
 ];
+
+/// Section VI's strategy without partitioning: listed after the chains and
+/// run by `reproduce` after the paper's experiments.
+pub const STRATEGIES: [&str; 1] = ["no-partition"];
