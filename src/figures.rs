@@ -131,6 +131,53 @@ fn draw(id: &str, runs: &Runs) -> Result<Option<String>> {
     }))
 }
 
+/// The runs whose thresholds are drawn (issue 16), in page order.
+pub const THRESHOLD_RUNS: [&str; 1] = ["baseline"];
+
+/// `thresholds-<run>` (theta over time) and `specialisation-<run>` (task
+/// changes against the final theta) of each run of [`THRESHOLD_RUNS`] that
+/// recorded its thresholds.
+pub fn threshold_figures(runs: &Runs) -> Result<Drawn> {
+    use crate::specialisation::{robot_points, theta_bands};
+    use reports::threshold_figs;
+    let mut drawn = Drawn::default();
+    for name in THRESHOLD_RUNS {
+        let Some(run) = runs.get(name) else {
+            drawn.skipped.push(format!("thresholds-{name}: needs runs {name}"));
+            continue;
+        };
+        let (Some(bands), Some(points)) = (theta_bands(run), robot_points(run, 10)) else {
+            drawn.skipped.push(format!("thresholds-{name}: the run has no thresholds.csv"));
+            continue;
+        };
+        let every = bands.t.get(1).copied().unwrap_or(0.0);
+        drawn.figures.push(FigureOut {
+            id: format!("thresholds-{name}"),
+            caption: format!(
+                "{name}: the robots' thresholds (Eq. 6) over time, recorded every {every} steps: (a) median \
+                 and 10-90 % band across the robots of {}, quartiles dotted, theta_min and theta_max dashed; \
+                 (b) the sd across a repeat's robots, mean over repeats (\"each robot thus has a different threshold\")",
+                repeats_text(run)
+            ),
+            svg: threshold_figs::theta_over_time(&bands).with_context(|| format!("drawing the thresholds of {name}"))?,
+            run: None,
+        });
+        drawn.figures.push(FigureOut {
+            id: format!("specialisation-{name}"),
+            caption: format!(
+                "{name}: each robot's task changes over the run against its threshold at the last step, one \
+                 point per robot and repeat ({}); black: the mean of the robots in each tenth of \
+                 [theta_min, theta_max] (\"a robot with lower thresholds ... specializes at one task\")",
+                repeats_text(run)
+            ),
+            svg: threshold_figs::specialisation(&points)
+                .with_context(|| format!("drawing the specialisation of {name}"))?,
+            run: None,
+        });
+    }
+    Ok(drawn)
+}
+
 /// Fig. 2: repeat 0 of `run` re-simulated from its scenario (a repeat's
 /// stream depends on (seed, repeat) only), at step 0 and at the last step,
 /// side by side.

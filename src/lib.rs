@@ -51,6 +51,7 @@ pub mod reproduce;
 pub mod runs;
 pub mod scenario;
 pub mod slurm;
+pub mod specialisation;
 pub mod sweep;
 
 pub use error::{bad_input, Context, Error, Result};

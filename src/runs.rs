@@ -12,6 +12,7 @@
 
 use crate::error::{bad_input, Context, Result};
 use crate::records::run::{RunFolder, RunTables};
+use crate::records::thresholds::{Thresholds, THRESHOLDS};
 use agent_sim::{presets, EventAction, Scenario, Task};
 use reports::trace::{AppendixARef, RepeatTrace, ScenarioTrace};
 use std::collections::BTreeMap;
@@ -105,6 +106,8 @@ pub struct RunData {
     pub(crate) tables: RunTables,
     /// The counts of `tables`, per repeat in repeat order, as f64 series.
     pub(crate) repeats: Vec<RepeatTrace>,
+    /// `thresholds.csv`, when the run recorded it.
+    pub(crate) thresholds: Option<Thresholds>,
 }
 
 /// One repeat's counts as the figures' series (the two-task arena).
@@ -132,15 +135,29 @@ impl RunData {
             )));
         }
         let repeats = tables.repeats.iter().map(repeat_trace).collect();
-        Ok(RunData { name, scenario, scenario_toml, tables, repeats })
+        Ok(RunData { name, scenario, scenario_toml, tables, repeats, thresholds: None })
     }
 
     /// A `forager simulate` folder read through [`RunFolder::read`], named
-    /// by its `summary.json`.
+    /// by its `summary.json`, with its `thresholds.csv` when there is one.
     pub fn from_folder(folder: RunFolder) -> Result<Self> {
         let dir = folder.path.display().to_string();
-        Self::new(folder.summary.scenario, folder.scenario, folder.scenario_toml, folder.tables)
-            .with_context(|| dir)
+        let path = folder.path.join(THRESHOLDS);
+        let thresholds = if path.exists() { Some(Thresholds::read(&path)?) } else { None };
+        let run = Self::new(folder.summary.scenario, folder.scenario, folder.scenario_toml, folder.tables)
+            .with_context(|| dir)?;
+        Ok(run.with_thresholds(thresholds))
+    }
+
+    /// The run with its recorded thresholds.
+    pub fn with_thresholds(mut self, thresholds: Option<Thresholds>) -> Self {
+        self.thresholds = thresholds;
+        self
+    }
+
+    /// `thresholds.csv`, when the run recorded it.
+    pub fn thresholds(&self) -> Option<&Thresholds> {
+        self.thresholds.as_ref()
     }
 
     /// Reads the `forager simulate` folder `dir` ([`RunFolder::read`]).
@@ -251,6 +268,7 @@ impl RunData {
             scenario,
             tables: RunTables { tasks: vec!["harvesting".into(), "storing".into()], repeats: vec![] },
             repeats,
+            thresholds: None,
         }
     }
 }

@@ -59,6 +59,8 @@ pub enum LineKind {
     Dotted,
     /// Solid line with a marker at every point (sweeps with few x values).
     Markers,
+    /// A small marker at every point, no line (a scatter of robots).
+    Points,
 }
 
 /// The spread drawn as a translucent band around a series.

@@ -18,7 +18,8 @@
 //! - one module per figure family: [`paper_figs`] (Figs. 3-10),
 //!   [`arena`] (Fig. 2 snapshot and animated SVG), [`macro_figs`] (micro
 //!   vs macro, V(t) on a log axis), [`sweep`] (fitted rates vs a swept
-//!   parameter), [`run_figs`] (the counts of any one run, preset or not).
+//!   parameter), [`run_figs`] (the counts of any one run, preset or not),
+//!   [`threshold_figs`] (thresholds over time, specialisation).
 //! - [`claims`]: [`claims::Claim`], [`claims::Verdict`], [`claims::Test`];
 //!   `claims.md` and `claims.json`. [`page`]: the self-contained
 //!   `index.html`. [`number`]: numbers for people (four significant digits).
@@ -52,6 +53,7 @@ pub mod paper_figs;
 pub mod run_figs;
 pub mod sweep;
 pub mod synthetic;
+pub mod threshold_figs;
 pub mod trace;
 
 pub use chart::{Band, Figure, LineKind, Panel, RefLine, Rgb, Series, VLine, YAxis};

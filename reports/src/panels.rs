@@ -125,7 +125,7 @@ fn x_range(panel: &Panel) -> Range<f64> {
         lo -= 0.5;
         hi += 0.5;
     }
-    if panel.series.iter().any(|s| s.line == LineKind::Markers) {
+    if panel.series.iter().any(|s| matches!(s.line, LineKind::Markers | LineKind::Points)) {
         // Markers on the frame would be half hidden.
         let pad = 0.05 * (hi - lo);
         lo -= pad;
@@ -336,6 +336,9 @@ where
             chart.draw_series(std::iter::once(PathElement::new(pts.clone(), style)))?;
             chart.draw_series(pts.into_iter().map(|p| Circle::new(p, 4, colour.filled())))?;
         }
+        LineKind::Points => {
+            chart.draw_series(pts.into_iter().map(|p| Circle::new(p, 2, colour.mix(0.5).filled())))?;
+        }
     }
     Ok(())
 }
@@ -461,6 +464,9 @@ fn draw_legend(
                     LineKind::Markers => {
                         area.draw(&PathElement::new(pts, style))?;
                         area.draw(&Circle::new((x + LEGEND_SWATCH_PX / 2, y), 4, c.filled()))?;
+                    }
+                    LineKind::Points => {
+                        area.draw(&Circle::new((x + LEGEND_SWATCH_PX / 2, y), 3, c.filled()))?;
                     }
                 }
             }

@@ -309,6 +309,96 @@ fn rates_follow_demand(run: &RunData, to_storing: bool) -> Measured {
     }
 }
 
+/// A run's thresholds are needed: a run without `thresholds.csv` is not
+/// measured, and says so.
+const NO_THRESHOLDS: &str = "the run has no thresholds.csv (forager simulate --record-thresholds K)";
+
+fn thresholds_stat(stat: Option<Stat>) -> Measured {
+    stat.map_or_else(|| Measured::default().note(NO_THRESHOLDS), Measured::stat)
+}
+
+/// Sec. V.A: the sd of theta across a repeat's robots at step 0, with the
+/// spread at the last step beside it.
+fn initial_threshold_spread(run: &RunData) -> Measured {
+    use crate::specialisation::spread_at;
+    match (spread_at(run, 0), spread_at(run, run.steps())) {
+        (Some(start), Some(end)) => {
+            Measured::plain(start).note(format!("sd across robots at the last step: {end:.3}"))
+        }
+        _ => Measured::default().note(NO_THRESHOLDS),
+    }
+}
+
+/// Sec. V.A specialisation, with Pearson's r of final theta and changes.
+fn low_threshold_fewer_changes(run: &RunData) -> Measured {
+    use crate::specialisation::{high_over_low_theta_changes, theta_changes_correlation};
+    let m = thresholds_stat(high_over_low_theta_changes(run));
+    match theta_changes_correlation(run) {
+        Some(r) => m.note(format!(
+            "Pearson r of final theta and task changes per robot: {:.3} ± {:.3}",
+            r.mean, r.sd
+        )),
+        None => m,
+    }
+}
+
+/// Each repeat's activity `f` per robot-step over the whole run
+/// ([`crate::records::run::window_rate`] over steps 1..=T).
+fn activity_rate(run: &RunData, f: fn(&crate::records::run::Activity) -> u64) -> Option<Stat> {
+    let tables = run.tables();
+    if !tables.has_activity() {
+        return None;
+    }
+    let steps = run.steps();
+    let per: Vec<f64> =
+        tables.repeats.iter().map(|r| crate::records::run::window_rate(&r.counts, 1, steps, f)).collect();
+    Some(Stat::of(&per))
+}
+
+const NO_ACTIVITY: &str = "the run's runs.csv has no wandering_steps,avoidance_turns columns";
+
+/// Fig. 4's runs: the largest over the smallest wandering rate.
+fn wandering_constant(runs: &Runs) -> Measured {
+    let names = ["baseline", "double-both", "double-robots"];
+    let rates: Option<Vec<Stat>> =
+        names.iter().map(|n| activity_rate(r(runs, n), |a| a.wandering_steps)).collect();
+    let Some(rates) = rates else { return Measured::default().note(NO_ACTIVITY) };
+    let means: Vec<f64> = rates.iter().map(|s| s.mean).collect();
+    let max = means.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+    let min = means.iter().copied().fold(f64::INFINITY, f64::min);
+    let listed: Vec<String> = names.iter().zip(&means).map(|(n, m)| format!("{n} {m:.4}")).collect();
+    Measured::plain(max / min).note(format!("wandering steps per robot-step: {}", listed.join(", ")))
+}
+
+/// Sec. VII: no-partition's avoidance turns per robot-step over the
+/// baseline's.
+fn interference_ratio(runs: &Runs) -> Measured {
+    let f = |n: &str| activity_rate(r(runs, n), |a| a.avoidance_turns);
+    match (f("no-partition"), f("baseline")) {
+        (Some(a), Some(b)) => Measured::pair(ratio(a, b)).note(format!(
+            "avoidance turns per robot-step: no-partition {:.4}, baseline {:.4}",
+            a.mean, b.mean
+        )),
+        _ => Measured::default().note(NO_ACTIVITY),
+    }
+}
+
+/// Sec. V.E: the harvesters left at the kidnapping that switch to storing
+/// within 100 steps against those that do not, by mean theta at the event.
+fn low_thresholds_switch(run: &RunData) -> Measured {
+    let Some(event) = run.kidnap_step() else {
+        return Measured::default().note("the run has no kidnapping of storers");
+    };
+    match crate::specialisation::switchers_theta_ratio(run, event, 100) {
+        Some((v, yes, no)) => {
+            Measured::plain(v).note(format!("{yes} switchers, {no} stayers over the repeats"))
+        }
+        None => Measured::default().note(format!(
+            "no thresholds recorded at step {event}, or no harvester switched or stayed ({NO_THRESHOLDS})"
+        )),
+    }
+}
+
 fn survey(s: Option<(usize, usize)>, what: &str) -> Option<Measured> {
     s.map(|(k, n)| Measured::plain(k as f64).note(format!("{what} in {k} of {n} cases")))
 }
@@ -1210,6 +1300,91 @@ pub fn specs() -> Vec<Spec> {
             test: Test::Relative { expected: 1.0, tol: 0.10 },
             how: R(METHOD_RUNS, robots_as_demands),
             reading: Some("fractions of robots proportional to fractions of demands that both sum to 1 must be equal (Sec. II-B: 'equal to the proportion of subtasks to be done'); d_s = the cache count, d_h = objects outside it; 'equal' = the 'the same' rule in each set-up"),
+            evidence: Swarm,
+            depends_on: None,
+        },
+        Spec {
+            id: "sec7-partition-more-deliveries",
+            claim: "Task partitioning gives better overall swarm performance than every robot carrying its own item to the nest",
+            source: "Sec. VII (Sec. VI's first strategy)",
+            paper: "\"This approach has the effect of reducing interference among the individual robots because different types of workers become more segregated and the improved transport efficiency allows for better overall swarm performance\"",
+            unit: "total nest deliveries at T, baseline / no-partition, ratio of means ± standard error",
+            test: Test::AtLeast { bound: 1.05 },
+            how: R(&["baseline", "no-partition"], |x| total_ratio(x, "baseline", "no-partition", nest_deliveries)),
+            reading: Some("performance = objects stored in the nest (Sec. V, Fig. 4(b)); the strategy without allocation = Sec. VI's first: every robot carries its item from the harvest ring straight to the nest (no-partition: the baseline's arena, robots and objects); 'better' = the 'more' rule"),
+            evidence: Swarm,
+            depends_on: None,
+        },
+        Spec {
+            id: "sec7-partition-less-interference",
+            claim: "Task partitioning reduces interference among the robots: fewer IR-avoidance turns than without partitioning",
+            source: "Sec. VII",
+            paper: "\"reducing interference among the individual robots because different types of workers become more segregated\"",
+            unit: "IR-avoidance turns per robot-step over the whole run, no-partition / baseline, ratio of means ± standard error",
+            test: Test::AtLeast { bound: 1.05 },
+            how: R(&["baseline", "no-partition"], interference_ratio),
+            reading: Some("interference = robots turning away from each other or the arena's rim on their IR scan (Sec. IV-B; MODEL.md, 'Activity'), per robot-step; 'reducing' = the baseline at least 5 % below no-partition (the 'fewer' rule)"),
+            evidence: Swarm,
+            depends_on: None,
+        },
+        // Thresholds and activity (issue 16, section 2)
+        Spec {
+            id: "sec5a-initial-thresholds-identical",
+            claim: "The initial thresholds of all robots are identical",
+            source: "Sec. V.A (Sec. IV-B)",
+            paper: "\"This occurs because the initial thresholds of all robots are identical and improvements occur once individual thresholds begin to fluctuate\"",
+            unit: "sd of theta across a repeat's robots at step 0, mean over repeats (thresholds.csv)",
+            test: Test::AtMost { bound: 0.0 },
+            how: R(&["baseline"], |x| initial_threshold_spread(r(x, "baseline"))),
+            reading: Some("the premise of the sentence, read off the recorded thresholds (true by Sec. IV-B's set-up: every robot starts at theta_min); that it causes the overshoot is not tested (it would need a run with spread initial thresholds)"),
+            evidence: Swarm,
+            depends_on: None,
+        },
+        Spec {
+            id: "sec5a-thresholds-differ",
+            claim: "After updating, each robot has a different threshold",
+            source: "Sec. V.A",
+            paper: "\"all robots start with the minimum threshold and after updating the threshold, the distribution of thresholds changes. Each robot thus has a different threshold\"",
+            unit: "share of pairs of robots of a repeat whose thresholds differ at the last step, mean ± sd across repeats",
+            test: Test::AtLeast { bound: 0.9 },
+            how: R(&["baseline"], |x| thresholds_stat(crate::specialisation::pairs_differing(r(x, "baseline")))),
+            reading: Some("'each robot a different threshold' = almost every pair of robots differs (at least 90 % of pairs); thresholds move by whole numbers under Eq. (6) (d and n are counts, eta = 1), so at most theta_max - theta_min + 1 = 50 values exist and 'all distinct' is not the reading"),
+            evidence: Swarm,
+            depends_on: None,
+        },
+        Spec {
+            id: "sec5a-low-threshold-fewer-changes",
+            claim: "A robot with a lower threshold changes task less often",
+            source: "Sec. V.A",
+            paper: "\"A robot with lower thresholds has higher tendency to perform a specific task without task change (specializes at one task) and this leads to less frequent task changes for the individual robots\"",
+            unit: "each repeat's mean task changes of the robots whose final theta is above the median over those at or below it, mean ± sd across repeats",
+            test: Test::AtLeast { bound: 1.05 },
+            how: R(&["baseline"], |x| low_threshold_fewer_changes(r(x, "baseline"))),
+            reading: Some("the threshold is the robot's storing threshold (the only one, Sec. IV-B) at the last step; 'less frequent' = the low half's changes at least 5 % below the high half's (the 'fewer' rule)"),
+            evidence: Swarm,
+            depends_on: None,
+        },
+        Spec {
+            id: "fig4-wandering-almost-constant",
+            claim: "The total number of wandering steps is almost constant across the runs of Fig. 4",
+            source: "Sec. V.A (Fig. 4)",
+            paper: "\"The total number of wandering steps is almost constant and the energy required for performing foraging tasks is mainly dependent on the number of foraged objects and the number of task changes\"",
+            unit: "wandering steps per robot-step over the whole run (runs.csv), largest over smallest of baseline, double-both, double-robots",
+            test: Test::Relative { expected: 1.0, tol: 0.10 },
+            how: R(&["baseline", "double-both", "double-robots"], wandering_constant),
+            reading: Some("'among results' of Fig. 4, per robot (an individual robot's energy, as [12] counts it), since swarms of 100 wander twice as many robot-steps as 50; wandering = active, unladen, in the task's pick-up ring with no item in sight (MODEL.md, 'Activity'); 'almost constant' = the 'the same' rule"),
+            evidence: Swarm,
+            depends_on: None,
+        },
+        Spec {
+            id: "fig10-low-threshold-harvesters-switch",
+            claim: "After the kidnapping, the harvesters with low thresholds are the ones that switch to storing",
+            source: "Fig. 10, Sec. V.E",
+            paper: "\"the robots with low thresholds switch their current task to the storing task\"",
+            unit: "mean theta at the event of the harvesters that switch to storing within 100 steps after it over that of the harvesters that do not, pooled over repeats",
+            test: Test::AtMost { bound: 0.95 },
+            how: R(&["kidnap-1000"], |x| low_thresholds_switch(r(x, "kidnap-1000"))),
+            reading: Some("'low' relative to the other harvesters, at the event (the thresholds recorded at step 1000); 'soon after' = 100 steps (5 % of the run); 'lower' = at least 5 % below (the 'lower' rule)"),
             evidence: Swarm,
             depends_on: None,
         },

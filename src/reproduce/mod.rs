@@ -33,6 +33,7 @@ use crate::figures::{self, Drawn, FigureOut, MACRO_FIGURES, PAPER_FIGURES};
 use crate::output::{resumable_folder, Staged};
 use crate::records::claims::{self as claims_json, CLAIMS};
 use crate::records::run::{write_folder, RunFolder, RunTables};
+use crate::records::thresholds::Thresholds;
 use crate::runs::{with_steps, RunData, Runs};
 use crate::scenario::check;
 use agent_sim::CheckedScenario;
@@ -50,8 +51,11 @@ pub const QUICK_REPEATS: u32 = 3;
 /// repeats of 600 steps, event steps scaled by 600 / 2000) and `repeats`
 /// applied.
 pub fn plan(repeats: Option<u32>, quick: bool) -> Result<Vec<CheckedScenario>> {
+    // The paper's experiments and Section VI's strategy without
+    // partitioning (its conclusion's comparison); not the chains.
     agent_sim::presets::all()
         .into_iter()
+        .chain(agent_sim::presets::strategies())
         .map(|p| {
             let mut s = p.scenario;
             if quick {
@@ -122,18 +126,29 @@ impl Outcome {
 /// [`run`] can skip finished ones.)
 pub fn run_one(params: &CheckedScenario, staged: &Staged) -> Result<RunData> {
     let name = &params.scenario().name;
-    let (tables, wall) = simulate(params)?;
+    let (tables, thresholds, wall) = simulate(params)?;
     let dir = staged.subdir(&format!("runs/{name}"))?;
     write_folder(&dir, params, &tables, wall)?;
-    fresh_run(params, tables)
+    if let Some(t) = &thresholds {
+        t.write(&dir)?;
+    }
+    Ok(fresh_run(params, tables)?.with_thresholds(thresholds))
 }
 
-/// All repeats of `params`, with the wall time they took.
-fn simulate(params: &CheckedScenario) -> Result<(RunTables, f64)> {
+/// The period of `thresholds.csv` in every run of a reproduce: 20 rows
+/// per robot and repeat for 2000 steps plus the start, about 0.3 MB for the
+/// baseline's 50 robots and 20 repeats (`forager simulate
+/// --record-thresholds 100`), fine enough for the thresholds' spread over
+/// time and the final threshold of each robot.
+pub const THRESHOLD_EVERY: u64 = 100;
+
+/// All repeats of `params` with their thresholds, and the wall time they took.
+fn simulate(params: &CheckedScenario) -> Result<(RunTables, Option<Thresholds>, f64)> {
     let start = Instant::now();
-    let records =
-        agent_sim::run_all(params, false).with_context(|| format!("running {}", params.scenario().name))?;
-    Ok((RunTables::from_records(&records), start.elapsed().as_secs_f64()))
+    let records = agent_sim::run_all_recording(params, false, Some(THRESHOLD_EVERY))
+        .with_context(|| format!("running {}", params.scenario().name))?;
+    let wall = start.elapsed().as_secs_f64();
+    Ok((RunTables::from_records(&records), Thresholds::from_records(&records, params.tasks()), wall))
 }
 
 fn fresh_run(params: &CheckedScenario, tables: RunTables) -> Result<RunData> {
@@ -158,6 +173,9 @@ pub fn build_report(runs: &Runs, which: Figures, progress: &dyn Progress) -> Res
     use rayon::prelude::*;
     progress.stage("figures");
     let mut drawn = figures::paper_figures(runs)?;
+    let thresholds = figures::threshold_figures(runs)?;
+    drawn.figures.extend(thresholds.figures);
+    drawn.skipped.extend(thresholds.skipped);
     progress.stage("macro model and fits");
     let macro_out = macro_part::run(runs)?;
     drawn.figures.extend(macro_out.figures);
@@ -386,10 +404,13 @@ impl Job<'_> {
                 return Ok((run, true));
             }
             let staged = Staged::nested(&dir)?;
-            let (tables, wall) = simulate(params)?;
+            let (tables, thresholds, wall) = simulate(params)?;
             write_folder(staged.path(), params, &tables, wall)?;
+            if let Some(t) = &thresholds {
+                t.write(staged.path())?;
+            }
             staged.commit()?;
-            Ok((fresh_run(params, tables)?, false))
+            Ok((fresh_run(params, tables)?.with_thresholds(thresholds), false))
         })?;
         let reused = done.iter().filter(|d| d.1).count();
         let runs = by_name(done.into_iter().map(|(run, _)| run).collect());
@@ -423,6 +444,9 @@ pub fn reproduce_names() -> Vec<String> {
     let mut names: Vec<String> = ["runs", CLAIMS, "claims.md", "index.html"].map(String::from).to_vec();
     let ids = PAPER_FIGURES.iter().map(|f| f.0).chain(MACRO_FIGURES);
     names.extend(ids.map(|id| format!("{id}.svg")));
+    for run in figures::THRESHOLD_RUNS {
+        names.extend([format!("thresholds-{run}.svg"), format!("specialisation-{run}.svg")]);
+    }
     names
 }
 
@@ -430,6 +454,10 @@ pub fn reproduce_names() -> Vec<String> {
 /// [`RunFolder::read`] (None: run it again): its `scenario.toml` is the one
 /// planned and it holds every planned repeat.
 fn complete_run(dir: &Path, params: &CheckedScenario) -> Option<RunData> {
+    // A reproduce run records its thresholds: a folder without them is redone.
+    if !dir.join(crate::records::thresholds::THRESHOLDS).exists() {
+        return None;
+    }
     let folder = RunFolder::read(dir).ok()?;
     let s = params.scenario();
     if folder.scenario_toml != s.to_toml_string() || folder.tables.repeats.len() != s.run.repeats as usize {
@@ -496,7 +524,7 @@ mod tests {
     #[test]
     fn quick_plan_scales_events_and_keeps_every_preset() {
         let p = plan(None, true).unwrap();
-        assert_eq!(p.len(), agent_sim::presets::all().len());
+        assert_eq!(p.len(), agent_sim::presets::all().len() + agent_sim::presets::strategies().len());
         for s in &p {
             assert_eq!(s.scenario().run.steps, QUICK_STEPS);
             assert_eq!(s.scenario().run.repeats, QUICK_REPEATS);

@@ -31,7 +31,8 @@ fn a_chain_run_writes_the_contract_by_task_and_cache() {
     let runs = read(&dir, "c", "runs.csv");
     assert_eq!(
         runs.lines().next().unwrap(),
-        "repeat,step,n_harvesting,n_relay_1,n_storing,cache_1_objects,cache_2_objects,task_changes,nest_deliveries"
+        "repeat,step,n_harvesting,n_relay_1,n_storing,cache_1_objects,cache_2_objects,task_changes,nest_deliveries,\
+         wandering_steps,avoidance_turns"
     );
     assert!(runs.lines().nth(1).unwrap().starts_with("0,0,100,0,0,0,0,0,0"), "{runs:.200}");
     // Task indices 0..M-1, outer to inner; every change between neighbours.

@@ -69,9 +69,16 @@ fn reproduce_quick_page_shows_every_figure_and_every_claim_has_a_verdict() {
         assert!(svg.contains("<text"), "{f} has no text elements");
     }
     // The scenario of every run is on the page, and every run folder is complete.
-    for p in PRESETS {
+    for p in PRESETS.iter().chain(&STRATEGIES) {
         assert!(html.contains(&format!("<h3>{p}</h3>")), "scenario {p} missing from the page");
-        for f in ["scenario.toml", "timeseries.csv", "runs.csv", "transitions.csv", "summary.json"] {
+        for f in [
+            "scenario.toml",
+            "timeseries.csv",
+            "runs.csv",
+            "transitions.csv",
+            "summary.json",
+            "thresholds.csv",
+        ] {
             assert!(dir.join("runs").join(p).join(f).is_file(), "runs/{p}/{f} missing");
         }
     }
@@ -79,10 +86,11 @@ fn reproduce_quick_page_shows_every_figure_and_every_claim_has_a_verdict() {
     let claims: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(dir.join("claims.json")).unwrap()).unwrap();
     let rows = claims["claims"].as_array().unwrap();
-    // The rows are the library's table, in order (issue 16: 70 rows).
+    // The rows are the library's table, in order (issue 16: 70 rows, then
+    // 7 read off the thresholds, activity and no-partition).
     let in_file: Vec<&str> = rows.iter().map(|r| r["id"].as_str().unwrap()).collect();
     assert_eq!(in_file, ids());
-    assert_eq!(ids().len(), 70);
+    assert_eq!(ids().len(), 77);
     for r in rows {
         let v = r["verdict"].as_str().unwrap();
         assert!(["holds", "does_not_hold", "not_measured"].contains(&v), "verdict {v} in {r}");
@@ -133,12 +141,12 @@ fn reproduce_resume_reuses_runs_and_ends_as_a_fresh_run() {
         assert!(o.status.success(), "{}", stderr(&o));
         stderr(&o)
     };
-    assert!(resume().contains("0 runs reused, 10 run"));
+    assert!(resume().contains("0 runs reused, 11 run"));
     // Lose a run and a figure, spoil a table: only the run is redone.
     std::fs::remove_dir_all(Path::new(&resumed).join("runs/baseline")).unwrap();
     std::fs::remove_file(Path::new(&resumed).join("fig3.svg")).unwrap();
     std::fs::write(Path::new(&resumed).join("claims.md"), "spoilt").unwrap();
-    assert!(resume().contains("9 runs reused, 1 run"));
+    assert!(resume().contains("10 runs reused, 1 run"));
     let (a, b) = (tree(Path::new(&fresh)), tree(Path::new(&resumed)));
     assert_eq!(a.keys().collect::<Vec<_>>(), b.keys().collect::<Vec<_>>());
     for (name, bytes) in &a {
@@ -146,7 +154,7 @@ fn reproduce_resume_reuses_runs_and_ends_as_a_fresh_run() {
     }
     // A run of another plan (--repeats 2) is not reused.
     let o = run(&["reproduce", "--quick", "--repeats", "2", "--resume", "--out", &resumed]);
-    assert!(o.status.success() && stderr(&o).contains("0 runs reused, 10 run"), "{}", stderr(&o));
+    assert!(o.status.success() && stderr(&o).contains("0 runs reused, 11 run"), "{}", stderr(&o));
     // Not a reproduce folder: refused, untouched.
     let sim = tmp.join("sim");
     assert!(run(&["simulate", "--preset", "baseline", "--steps", "5", "--repeats", "1", "--out", &sim])
@@ -164,7 +172,7 @@ fn report_from_the_run_folders_draws_the_same_figures() {
     quick(&out, "0");
     let runs = Path::new(&out).join("runs");
     let mut args = vec!["report".to_string()];
-    for p in PRESETS {
+    for p in PRESETS.iter().chain(&STRATEGIES) {
         args.push("--from".into());
         args.push(runs.join(p).to_string_lossy().into_owned());
     }
@@ -181,15 +189,17 @@ fn report_from_the_run_folders_draws_the_same_figures() {
     for f in svgs(a) {
         assert!(std::fs::read(a.join(&f)).unwrap() == std::fs::read(b.join(&f)).unwrap(), "{f} differs");
     }
-    for p in PRESETS {
-        for kind in RUN_FIGURES {
+    for p in PRESETS.iter().chain(&STRATEGIES) {
+        // A run without task changes has no rates to fit: no macro model drawn over it.
+        let fitted = |kind: &&&str| !(STRATEGIES.contains(p) && **kind == "micro-vs-macro");
+        for kind in RUN_FIGURES.iter().filter(fitted) {
             assert!(
                 each_run.contains(&format!("run-{p}-{kind}.svg")),
                 "run-{p}-{kind}.svg missing: {each_run:?}"
             );
         }
     }
-    assert_eq!(each_run.len(), PRESETS.len() * RUN_FIGURES.len());
+    assert_eq!(each_run.len(), (PRESETS.len() + STRATEGIES.len()) * RUN_FIGURES.len() - STRATEGIES.len());
     // The baseline's own V(t) and micro-vs-macro are the macro part's figures of it.
     assert_eq!(
         std::fs::read(b.join("run-baseline-lyapunov.svg")).unwrap(),

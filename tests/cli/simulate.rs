@@ -78,7 +78,9 @@ fn baseline_with_the_papers_twenty_repeats_writes_the_contract() {
     assert_eq!(lines.count(), 2001);
     let runs = read(&dir, "base", "runs.csv");
     assert!(
-        runs.starts_with("repeat,step,n_harvesting,n_storing,cache_objects,task_changes,nest_deliveries\n")
+        runs.starts_with(
+            "repeat,step,n_harvesting,n_storing,cache_objects,task_changes,nest_deliveries,wandering_steps,avoidance_turns\n"
+        )
     );
     assert_eq!(runs.lines().count(), 1 + 20 * 2001);
     // Every row: robots conserved (no events in the baseline).
@@ -173,4 +175,44 @@ fn fixed_seed_output_is_pinned() {
         let want = std::fs::read_to_string(&path).expect("golden file (UPDATE_GOLDEN=1 writes it)");
         assert!(got == want, "{f} differs from {}", path.display());
     }
+}
+
+#[test]
+fn record_thresholds_writes_the_same_bytes_for_any_jobs_and_changes_no_other_file() {
+    let dir = TempDir::new("thresholds");
+    for (sub, jobs, record) in [("a", "1", true), ("b", "2", true), ("c", "1", false)] {
+        let mut args =
+            vec!["simulate", "--preset", "baseline", "--repeats", "2", "--steps", "120", "--jobs", jobs];
+        if record {
+            args.extend(["--record-thresholds", "50"]);
+        }
+        let out = dir.join(sub);
+        args.extend(["--out", &out]);
+        let o = run(&args);
+        assert!(o.status.success(), "{}", stderr(&o));
+    }
+    let t = read(&dir, "a", "thresholds.csv");
+    assert_eq!(t, read(&dir, "b", "thresholds.csv"));
+    assert!(t.starts_with("repeat,step,robot,task,theta\n0,0,0,harvesting,1\n"), "{}", &t[..80]);
+    // Steps 0, 50, 100 and the last, 120; 50 robots; 2 repeats.
+    assert_eq!(t.lines().count(), 1 + 2 * 4 * 50);
+    assert!(!std::path::Path::new(&dir.join("c/thresholds.csv")).exists());
+    for f in ["scenario.toml", "timeseries.csv", "runs.csv", "transitions.csv"] {
+        assert_eq!(read(&dir, "a", f), read(&dir, "c", f), "{f} differs with --record-thresholds");
+    }
+    // A K that would record too much is refused before anything is written.
+    let o = run(&[
+        "simulate",
+        "--preset",
+        "baseline",
+        "--record-thresholds",
+        "1",
+        "--steps",
+        "100000",
+        "--out",
+        &dir.join("d"),
+    ]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(stderr(&o).contains("--record-thresholds 1"), "{}", stderr(&o));
+    assert!(!std::path::Path::new(&dir.join("d")).exists());
 }
