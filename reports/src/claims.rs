@@ -381,28 +381,38 @@ impl ClaimsTable {
         let mut out = String::from("# Claims: the paper against forager\n\n");
         out.push_str(&format!("{h} hold, {d} do not hold, {n} not measured.\n\n"));
         let rows = self.rows();
-        let mut groups: Vec<(Option<Evidence>, Vec<&[String; 10]>)> = Vec::new();
+        for (g, (title, group)) in self.by_evidence().into_iter().enumerate() {
+            if let Some(title) = title {
+                out.push_str(&format!("{}## {title}\n\n", if g > 0 { "\n" } else { "" }));
+            }
+            out.push_str(&format!("| {} |\n", COLUMNS.join(" | ")));
+            out.push_str(&format!("|{}\n", "---|".repeat(COLUMNS.len())));
+            for i in group {
+                let cells: Vec<String> = rows[i].iter().map(|c| md_cell(c)).collect();
+                out.push_str(&format!("| {} |\n", cells.join(" | ")));
+            }
+        }
+        out
+    }
+
+    /// The rows grouped by [`Evidence`] kind (swarm, macro, theorem, then
+    /// rows that state none), each group's row indices in table order, with
+    /// the group's heading; no headings (one group) when no row states its
+    /// evidence. `claims.md` and the page show these groups.
+    pub fn by_evidence(&self) -> Vec<(Option<&'static str>, Vec<usize>)> {
+        let mut groups = Vec::new();
         for kind in Evidence::ALL.map(Some).into_iter().chain([None]) {
-            let of_kind: Vec<&[String; 10]> =
-                self.claims.iter().zip(&rows).filter(|(c, _)| c.evidence == kind).map(|(_, r)| r).collect();
+            let of_kind: Vec<usize> =
+                (0..self.claims.len()).filter(|&i| self.claims[i].evidence == kind).collect();
             if !of_kind.is_empty() {
                 groups.push((kind, of_kind));
             }
         }
         let headed = groups.iter().any(|(kind, _)| kind.is_some());
-        for (g, (kind, group)) in groups.into_iter().enumerate() {
-            if headed {
-                let title = kind.map_or("Evidence not stated", |k| k.heading());
-                out.push_str(&format!("{}## {title}\n\n", if g > 0 { "\n" } else { "" }));
-            }
-            out.push_str(&format!("| {} |\n", COLUMNS.join(" | ")));
-            out.push_str(&format!("|{}\n", "---|".repeat(COLUMNS.len())));
-            for row in group {
-                let cells: Vec<String> = row.iter().map(|c| md_cell(c)).collect();
-                out.push_str(&format!("| {} |\n", cells.join(" | ")));
-            }
-        }
-        out
+        groups
+            .into_iter()
+            .map(|(kind, rows)| (headed.then(|| kind.map_or("Evidence not stated", |k| k.heading())), rows))
+            .collect()
     }
 
     /// `claims.json`, pretty-printed.

@@ -117,16 +117,32 @@ pub fn tally_html(table: &ClaimsTable) -> String {
     )
 }
 
-/// The claims as an HTML `<table>`: the verdict cell in the colour of its
-/// verdict, the "measured on" cell marked when the run is not the preset
-/// of its name.
+/// The claims as HTML, one `<table>` per evidence kind under its `<h3>`
+/// heading ([`ClaimsTable::by_evidence`]): the verdict cell in the colour
+/// of its verdict, the "measured on" cell marked when the run is not the
+/// preset of its name.
 pub fn claims_html(table: &ClaimsTable) -> String {
+    let rows = table.rows();
+    let mut out = String::new();
+    for (title, group) in table.by_evidence() {
+        if let Some(title) = title {
+            let _ = writeln!(out, "<h3>{}</h3>", escape(title));
+        }
+        let of_group: Vec<(&crate::claims::Claim, &[String; 10])> =
+            group.iter().map(|&i| (&table.claims[i], &rows[i])).collect();
+        out.push_str(&claims_table_html(&of_group));
+    }
+    out
+}
+
+/// One `<table>` of claims, in the order given.
+fn claims_table_html(claims: &[(&crate::claims::Claim, &[String; 10])]) -> String {
     let mut out = String::from("<table>\n<tr>");
     for c in COLUMNS {
         let _ = write!(out, "<th>{}</th>", escape(c));
     }
     out.push_str("</tr>\n");
-    for (claim, row) in table.claims.iter().zip(table.rows()) {
+    for &(claim, row) in claims {
         out.push_str("<tr>");
         for (i, cell) in row.iter().enumerate() {
             let class = match i {
