@@ -545,6 +545,11 @@ mod tests {
         for n in ["runs", "claims.json", "claims.md", "index.html", "fig2.svg", "fig10.svg", "lyapunov.svg"] {
             assert!(names.contains(&n.to_string()), "{n}");
         }
-        assert_eq!(names.len(), 4 + PAPER_FIGURES.len() + MACRO_FIGURES.len());
+        assert!(names.contains(&"thresholds-baseline.svg".to_string()));
+        assert!(names.contains(&"specialisation-baseline.svg".to_string()));
+        assert_eq!(
+            names.len(),
+            4 + PAPER_FIGURES.len() + MACRO_FIGURES.len() + 2 * figures::THRESHOLD_RUNS.len()
+        );
     }
 }
