@@ -19,9 +19,9 @@ pub const MAX_STEPS: u64 = 100_000_000;
 /// Largest number of repeats accepted in one run.
 pub const MAX_REPEATS: u32 = 100_000;
 /// Largest number of recorded steps, `run.repeats x (run.steps + 1)`. Every
-/// recorded step is a row in memory (a `StepStats`, 104 bytes: counts for
+/// recorded step is a row in memory (a `StepStats`, 120 bytes: counts for
 /// up to `MAX_TASKS` tasks) and in `runs.csv` (about 30 bytes), so the bound
-/// keeps a whole run's records near 2.5 GiB.
+/// keeps a whole run's records near 2.8 GiB.
 pub const MAX_RECORDED_STEPS: u64 = 20_000_000;
 /// Largest amount of work accepted, `swarm.robots x run.steps x
 /// run.repeats` robot-steps: at the paper's size a robot-step takes tens of
@@ -334,6 +334,17 @@ pub struct Swarm {
     /// Largest random turn per step of a wandering robot, in rad (not given
     /// by the paper; see MODEL.md).
     pub wander_turn: f64,
+    /// Task partitioning (the paper's method, default true). False is the
+    /// first strategy of Section VI: every robot carries its item from the
+    /// harvest ring straight to the nest, "carrying food by itself", with no
+    /// cache and no task changes (the `no-partition` preset). Written to
+    /// scenario.toml only when false.
+    #[serde(skip_serializing_if = "is_true")]
+    pub partition: bool,
+}
+
+fn is_true(b: &bool) -> bool {
+    *b
 }
 
 impl Default for Swarm {
@@ -352,6 +363,7 @@ impl Default for Swarm {
             bearing_noise_scale_deg: DEFAULT_BEARING_NOISE_SCALE_DEG,
             drop_rule: DropRule::OnEntry,
             wander_turn: 0.5,
+            partition: true,
         }
     }
 }

@@ -18,6 +18,7 @@ pub fn known_keys() -> Vec<String> {
     // Written only off their defaults.
     s.swarm.speed_reading = crate::params::SpeedReading::Max;
     s.swarm.bearing_noise_scale_deg = 0.0;
+    s.swarm.partition = false;
     let table: toml::Table = toml::Table::try_from(&s).expect("the default scenario serialises");
     for (section, v) in &table {
         match v {

@@ -63,6 +63,29 @@ pub trait Observer {
 /// The observer that observes nothing.
 impl Observer for () {}
 
+impl<O: Observer + ?Sized> Observer for &mut O {
+    fn on_start(&mut self, p: &CheckedScenario, s: &SwarmState) {
+        (**self).on_start(p, s);
+    }
+    fn on_step(&mut self, p: &CheckedScenario, s: &SwarmState, c: &[TaskChange]) {
+        (**self).on_step(p, s, c);
+    }
+}
+
+/// An optional observer: observes when it is there.
+impl<O: Observer> Observer for Option<O> {
+    fn on_start(&mut self, p: &CheckedScenario, s: &SwarmState) {
+        if let Some(o) = self {
+            o.on_start(p, s);
+        }
+    }
+    fn on_step(&mut self, p: &CheckedScenario, s: &SwarmState, c: &[TaskChange]) {
+        if let Some(o) = self {
+            o.on_step(p, s, c);
+        }
+    }
+}
+
 impl<A: Observer, B: Observer> Observer for (A, B) {
     fn on_start(&mut self, p: &CheckedScenario, s: &SwarmState) {
         self.0.on_start(p, s);
@@ -137,11 +160,24 @@ struct Plan {
     decisions: [Option<Choice>; 2],
     /// Whether the robot was active (not pausing) this step.
     active: bool,
+    /// Counted, never read by the model: the robot wandered (unladen in its
+    /// pick-up ring, no item in sight) and the IR scan turned it away.
+    wandering: bool,
+    avoided: bool,
 }
 
 impl Default for Plan {
     fn default() -> Self {
-        Self { x: 0.0, y: 0.0, dir: (1.0, 0.0), action: Action::None, decisions: [None; 2], active: false }
+        Self {
+            x: 0.0,
+            y: 0.0,
+            dir: (1.0, 0.0),
+            action: Action::None,
+            decisions: [None; 2],
+            active: false,
+            wandering: false,
+            avoided: false,
+        }
     }
 }
 
@@ -175,6 +211,8 @@ struct Consts {
     bearing_noise: f64,
     wander: f64,
     drop_rule: DropRule,
+    /// `swarm.partition`: false, every robot delivers its own item.
+    partition: bool,
 }
 
 impl Consts {
@@ -216,6 +254,7 @@ impl Consts {
             bearing_noise: s.swarm.noise * (FRAC_PI_2 * (s.swarm.bearing_noise_scale_deg / 90.0)),
             wander: s.swarm.wander_turn,
             drop_rule: s.swarm.drop_rule,
+            partition: s.swarm.partition,
         }
     }
 
@@ -480,7 +519,15 @@ impl Stepper {
         self.changes.clear();
         self.claimed.iter_mut().for_each(|x| *x = false);
         let step = state.step + 1;
-        let SwarmState { robots: r, items, task_changes, nest_deliveries, .. } = state;
+        let SwarmState {
+            robots: r,
+            items,
+            task_changes,
+            nest_deliveries,
+            wandering_steps,
+            avoidance_turns,
+            ..
+        } = state;
         for (i, plan) in self.plans.iter().enumerate() {
             if !r.alive[i] {
                 continue;
@@ -489,6 +536,8 @@ impl Stepper {
                 r.pause[i] = r.pause[i].saturating_sub(1);
                 continue;
             }
+            *wandering_steps += u64::from(plan.wandering);
+            *avoidance_turns += u64::from(plan.avoided);
             r.x[i] = plan.x;
             r.y[i] = plan.y;
             r.dir_x[i] = plan.dir.0;
@@ -603,7 +652,7 @@ impl View<'_> {
         let stage = r.task[i].stage(m);
         let pick = c.pick_ring(stage);
         let laden = r.carrying[i] != NONE;
-        let stay = |action| Plan { x, y, dir: h, action, decisions: [None; 2], active: true };
+        let stay = |action| Plan { x, y, dir: h, action, active: true, ..Plan::default() };
         let speed = c.speeds[stage];
         let outward = || dir_of(x, y);
         let inward = || {
@@ -619,7 +668,10 @@ impl View<'_> {
         } else {
             None
         };
-        if laden && stage == m - 1 && ring == 0 {
+        // Without partitioning every task's carrier is the last: it carries
+        // straight to the nest, never drops in a cache nor decides.
+        let delivers = stage == m - 1 || !c.partition;
+        if laden && delivers && ring == 0 {
             return stay(Action::Deliver).decided(periodic, None);
         }
         if let Some(Choice { to: Some(_), .. }) = periodic {
@@ -627,7 +679,7 @@ impl View<'_> {
             // drops its item there (outside the nest).
             return stay(Action::None).decided(periodic, None);
         }
-        if laden && stage + 1 < m {
+        if laden && !delivers {
             // Carrying to the drop ring (cache stage + 1, ring pick - 1).
             if ring < pick && rad <= r.drop_radius[i] + 1e-12 {
                 let dropped = self.decide(i, stage + 1, false, &mut rng);
@@ -723,7 +775,7 @@ impl View<'_> {
                 heading = rotate(back, FRAC_PI_2 * sym(rng));
             }
         }
-        heading = self.avoid(i, heading, rng);
+        let (heading, avoided) = self.avoid(i, heading, rng);
         // Differential drive with wheel speeds off by up to noise (Section
         // IV-B); the wheel base is the robot's diameter. The robot moves
         // along its heading turned by half the step's turn (the midpoint
@@ -763,16 +815,16 @@ impl View<'_> {
             nd = (-(c2 * nd.0 + s2 * nd.1), -(s2 * nd.0 - c2 * nd.1));
         }
         let action = if arrived { Action::Drop } else { Action::None };
-        Plan { x: nx, y: ny, dir: nd, action, decisions: [None; 2], active: true }
+        Plan { x: nx, y: ny, dir: nd, action, decisions: [None; 2], active: true, wandering, avoided }
     }
 
     /// Eight IR sensors over the front 180 deg see robots and the wall within
     /// `ir_range` of the robot's edge; the robot turns away from the side
-    /// that sees more (Section IV-B).
-    fn avoid(&self, i: usize, heading: Dir, rng: &mut Pcg64Mcg) -> Dir {
+    /// that sees more (Section IV-B). True when it turned (an avoidance turn).
+    fn avoid(&self, i: usize, heading: Dir, rng: &mut Pcg64Mcg) -> (Dir, bool) {
         let c = self.c;
         if c.ir_range <= 0.0 {
-            return heading;
+            return (heading, false);
         }
         let r = &self.s.robots;
         let (x, y) = (r.x[i], r.y[i]);
@@ -815,7 +867,7 @@ impl View<'_> {
             sense(x, y, rad, gap_wall, sym(rng));
         }
         if !any {
-            return heading;
+            return (heading, false);
         }
         // Sensors 0..3 look right (negative bearings), 4..7 left; front
         // sensors weigh more.
@@ -826,12 +878,12 @@ impl View<'_> {
             total += a;
         }
         if total == 0.0 {
-            return heading;
+            return (heading, false);
         }
         if push.abs() < 1e-9 {
             push = if rng.random::<bool>() { 1.0 } else { -1.0 };
         }
-        rotate(heading, FRAC_PI_2 * push.clamp(-1.0, 1.0))
+        (rotate(heading, FRAC_PI_2 * push.clamp(-1.0, 1.0)), true)
     }
 
     /// The camera's view of cache ring `k` (Section IV-B): d items lying in

@@ -31,7 +31,8 @@ fn a_chain_run_writes_the_contract_by_task_and_cache() {
     let runs = read(&dir, "c", "runs.csv");
     assert_eq!(
         runs.lines().next().unwrap(),
-        "repeat,step,n_harvesting,n_relay_1,n_storing,cache_1_objects,cache_2_objects,task_changes,nest_deliveries"
+        "repeat,step,n_harvesting,n_relay_1,n_storing,cache_1_objects,cache_2_objects,task_changes,nest_deliveries,\
+         wandering_steps,avoidance_turns"
     );
     assert!(runs.lines().nth(1).unwrap().starts_with("0,0,100,0,0,0,0,0,0"), "{runs:.200}");
     // Task indices 0..M-1, outer to inner; every change between neighbours.
@@ -89,8 +90,13 @@ fn the_chain_presets_are_listed_with_their_arena() {
     let o = run(&["presets"]);
     assert!(o.status.success(), "{}", stderr(&o));
     let names: Vec<String> = stdout(&o).lines().map(|l| l.split(' ').next().unwrap().to_string()).collect();
-    assert_eq!(names.len(), PRESETS.len() + 2);
-    assert_eq!(names[PRESETS.len()..], ["chain-3", "chain-4"], "the chains after the paper's experiments");
+    assert_eq!(names.len(), PRESETS.len() + 2 + STRATEGIES.len());
+    assert_eq!(
+        names[PRESETS.len()..PRESETS.len() + 2],
+        ["chain-3", "chain-4"],
+        "the chains after the paper's experiments"
+    );
+    assert_eq!(names[PRESETS.len() + 2..], STRATEGIES, "the strategies after the chains");
     let o = run(&["presets", "--show", "chain-4"]);
     assert!(o.status.success(), "{}", stderr(&o));
     let toml = stdout(&o);
