@@ -298,9 +298,14 @@ pub fn table(runs: &Runs, macro_findings: &MacroFindings) -> ClaimsTable {
 
 /// The claims that read a kidnapping run around its event (the levels
 /// over steps [e/2, e - 1] before it and [(e + T)/2, T] after it), not its
-/// steady window [T/2, T], which starts at the paper's event.
-const AROUND_THE_EVENT: &[&str] =
-    &["fig10-kidnap-demand-reduced", "fig10-kidnap-recovers", "fig10-kidnap-settles-at-new-level"];
+/// steady window [T/2, T], which starts at the paper's event; and the row
+/// read off the thresholds at the event and the switches just after it.
+const AROUND_THE_EVENT: &[&str] = &[
+    "fig10-kidnap-demand-reduced",
+    "fig10-kidnap-recovers",
+    "fig10-kidnap-settles-at-new-level",
+    "fig10-low-threshold-harvesters-switch",
+];
 
 /// The counts of `run` (kidnapping at step `e`) that have not settled
 /// before the windows around the event: steps 0..e - 1 before [e/2, e - 1],
