@@ -19,7 +19,9 @@
 use crate::error::{bad_input, Context, Result};
 use crate::output::{resumable_folder, Staged};
 use crate::records::run::{self, RunTables, Summary, Timeseries};
-use crate::records::sweep::{write_sweep, Point, SweepMeta, SweepRow, SweepTable, Vary};
+use crate::records::sweep::{
+    write_sweep, ChainStats, Point, PointStats, SweepMeta, SweepRow, SweepTable, TwoTaskStats, Vary,
+};
 use crate::scenario::check;
 use agent_sim::{CheckedScenario, Scenario};
 use std::collections::BTreeMap;
@@ -163,14 +165,18 @@ impl SweepPlan {
         let scenarios: Vec<CheckedScenario> =
             points.iter().map(|p| point_scenario(base, &vary, p)).collect::<Result<_>>()?;
         check_budget(&vary, Some(&scenarios))?;
-        // sweep.csv's columns (n_storing, k_hs, k_sh) are the two-task ones.
-        if let Some((p, s)) = points.iter().zip(&scenarios).find(|(_, s)| s.tasks() != 2) {
+        // One sweep.csv has one set of columns, so one number of tasks.
+        // (A single entry of a list cannot change its length, so no --vary
+        // changes M today; a refusal keeps the file whole if one ever does.)
+        let m = scenarios.first().map_or(2, CheckedScenario::tasks);
+        if let Some((p, s)) = points.iter().zip(&scenarios).find(|(_, s)| s.tasks() != m) {
             return Err(bad_input(format!(
-                "sweep point {} ({}): a chain of {} tasks; sweeps over chains (M >= 3) are not built yet, \
-                 run each set-up with forager simulate",
+                "sweep point {} ({}): {} tasks where {} has {m}; one sweep runs one number of tasks, \
+                 sweep each arena on its own",
                 p.dir,
                 describe(&vary, p),
-                s.tasks()
+                s.tasks(),
+                points[0].dir
             )));
         }
         let mine = points
@@ -230,23 +236,24 @@ pub struct SweepDone {
     pub ran: usize,
 }
 
-/// The steady-state rates k_hs and k_sh of a point (transitions over the
-/// second half divided by the robot-steps spent in the task).
-fn steady_rates(params: &CheckedScenario, tables: &RunTables) -> Result<(Option<f64>, Option<f64>)> {
+/// The steady-state rate of each edge of the chain graph of a point (for
+/// two tasks k_hs, k_sh): transitions over the second half divided by the
+/// robot-steps spent in the task.
+fn steady_rates(params: &CheckedScenario, tables: &RunTables) -> Result<Vec<Option<f64>>> {
     let obs = tables.observations()?;
     let (from, to) = macro_model::stats::steady_window(params.scenario().run.steps);
     let window = calibration::StepWindow::between_states(from as usize, to as usize);
-    let graph = calibration::TaskGraph::complete(2);
+    let graph = calibration::TaskGraph::chain(params.tasks());
     let boot = calibration::Bootstrap { replicates: 0, seed: 1 };
     let est = calibration::window_rates(&obs, &graph, window, &boot)?;
-    let get = |i, j| est.iter().find(|e| e.from == i && e.to == j).and_then(|e| e.value);
-    Ok((get(0, 1), get(1, 0)))
+    let get = |&(i, j): &(usize, usize)| est.iter().find(|e| e.from == i && e.to == j).and_then(|e| e.value);
+    Ok(graph.edges().iter().map(get).collect())
 }
 
 /// The row of `sweep.csv` for a point.
 fn row(vary: &[Vary], point: &Point, params: &CheckedScenario, tables: &RunTables) -> Result<SweepRow> {
     let summary = Summary::of(params, tables, 0.0)?;
-    let (k_hs, k_sh) = steady_rates(params, tables)?;
+    let rates = steady_rates(params, tables)?;
     let ss = &summary.steady_state;
     eprintln!(
         "sweep {} ({}): n_storing {:.2}, cache objects {:.2}",
@@ -255,17 +262,24 @@ fn row(vary: &[Vary], point: &Point, params: &CheckedScenario, tables: &RunTable
         ss.n_storing.mean,
         ss.cache_objects.mean
     );
-    Ok(SweepRow {
-        point: point.index,
-        dir: point.dir.clone(),
-        values: point.values.clone(),
-        n_storing_mean: ss.n_storing.mean,
-        n_storing_sd: ss.n_storing.sd,
-        cache_objects_mean: ss.cache_objects.mean,
-        storing_fraction_mean: ss.storing_fraction.mean,
-        k_hs,
-        k_sh,
-    })
+    let stats = match &ss.chain {
+        None => PointStats::TwoTask(TwoTaskStats {
+            n_storing_mean: ss.n_storing.mean,
+            n_storing_sd: ss.n_storing.sd,
+            cache_objects_mean: ss.cache_objects.mean,
+            storing_fraction_mean: ss.storing_fraction.mean,
+            k_hs: rates[0],
+            k_sh: rates[1],
+        }),
+        Some(c) => PointStats::Chain(ChainStats {
+            n_mean: c.n.iter().map(|v| v.mean).collect(),
+            n_sd: c.n.iter().map(|v| v.sd).collect(),
+            cache_objects_mean: c.caches.iter().map(|v| v.mean).collect(),
+            fraction_mean: c.fractions.iter().map(|v| v.mean).collect(),
+            rates,
+        }),
+    };
+    Ok(SweepRow { point: point.index, dir: point.dir.clone(), values: point.values.clone(), stats })
 }
 
 /// Runs one point, writing its simulate folder into `dir`.
@@ -310,13 +324,14 @@ pub fn run(plan: &SweepPlan, out: &Path, pool: &rayon::ThreadPool, opts: &SweepO
             })
             .collect::<Result<_>>()
     })?;
-    write_sweep(staged.path(), meta, &table(meta, rows))?;
+    write_sweep(staged.path(), meta, &table(plan, rows))?;
     staged.commit()?;
     Ok(SweepDone { reused: 0, ran: plan.mine.len() })
 }
 
-fn table(meta: &SweepMeta, rows: Vec<SweepRow>) -> SweepTable {
-    SweepTable { keys: meta.vary.iter().map(|v| v.key.clone()).collect(), rows }
+fn table(plan: &SweepPlan, rows: Vec<SweepRow>) -> SweepTable {
+    let tasks = agent_sim::task::task_names(plan.scenarios.first().map_or(2, CheckedScenario::tasks));
+    SweepTable { keys: plan.meta.vary.iter().map(|v| v.key.clone()).collect(), tasks, rows }
 }
 
 /// `resume`: one staged unit per point, then the sweep files.
@@ -370,7 +385,7 @@ fn resume(plan: &SweepPlan, out: &Path, pool: &rayon::ThreadPool, opts: &SweepOp
                 .with_context(|| format!("removing {}", p.display()))?;
         }
     }
-    write_sweep(out, meta, &table(meta, rows))?;
+    write_sweep(out, meta, &table(plan, rows))?;
     Ok(SweepDone { reused, ran })
 }
 
@@ -446,6 +461,7 @@ pub fn merge(dirs: &[PathBuf], out: &Path, allow_partial: bool) -> Result<MergeD
         }
     }
     let keys: Vec<String> = first.vary.iter().map(|v| v.key.clone()).collect();
+    let mut tasks: Option<Vec<String>> = None;
     // point index -> (row, source folder)
     let mut rows: BTreeMap<usize, (SweepRow, &PathBuf)> = BTreeMap::new();
     for d in dirs {
@@ -454,9 +470,10 @@ pub fn merge(dirs: &[PathBuf], out: &Path, allow_partial: bool) -> Result<MergeD
             return Err(bad_input(format!("{}: no sweep.csv", d.display())));
         }
         let t = SweepTable::read(&path)?;
-        if t.keys != keys {
+        if t.keys != keys || tasks.as_ref().is_some_and(|m| *m != t.tasks) {
             return Err(bad_input(format!("{}: unexpected header", path.display())));
         }
+        tasks.get_or_insert(t.tasks.clone());
         for r in t.rows {
             let index = r.point;
             if index >= first.points.len() {
@@ -492,7 +509,8 @@ pub fn merge(dirs: &[PathBuf], out: &Path, allow_partial: bool) -> Result<MergeD
     }
     let points = merged.len();
     let meta = SweepMeta { shard: None, ..first.clone() };
-    write_sweep(staged.path(), &meta, &SweepTable { keys, rows: merged })?;
+    let tasks = tasks.unwrap_or_else(|| agent_sim::task::task_names(2));
+    write_sweep(staged.path(), &meta, &SweepTable { keys, tasks, rows: merged })?;
     let out = staged.commit()?;
     Ok(MergeDone { points, missing, out })
 }

@@ -636,6 +636,12 @@ fn count(field: &str, v: u64, lo: u64, hi: u64) -> Result<u64, ConfigError> {
 }
 
 impl Scenario {
+    /// Each task's speed factor, outer to inner, whichever form gives it
+    /// (see [`CheckedScenario::speed_factors`]); unchecked.
+    pub fn task_speed_factors(&self) -> Vec<f64> {
+        speed_factors(self)
+    }
+
     /// This scenario with `robots` robots and as many food items, every
     /// arena radius grown by sqrt(robots / 50), so that the area per robot,
     /// and with it what each robot's camera sees, stays the paper's (the

@@ -6,6 +6,9 @@ use crate::params::Scenario;
 /// The chain form of the arena, which replaces its three paper keys.
 const RING_RADII: &str = "arena.ring_radii";
 
+/// The per-task speeds, which replace `swarm.storing_speed_factor`.
+const TASK_SPEEDS: &str = "swarm.task_speed_factors";
+
 /// The arena's three keys of the paper's form.
 const PAPER_ARENA_KEYS: [&str; 3] = ["nest_radius", "cache_outer_radius", "harvest_outer_radius"];
 
@@ -277,11 +280,21 @@ impl Scenario {
 
     /// Applies one `section.key=value` override. The value is read as a TOML
     /// value (`5`, `0.5`, `true`, `"text"`); a bare word is taken as a string.
+    ///
+    /// `section.key.N=value` sets entry N (from 0) of a list value, the
+    /// others kept: `arena.ring_radii.3=9` on `[1, 3, 5, 7]` gives
+    /// `[1, 3, 5, 9]`. The list is the effective one, whichever form the
+    /// scenario uses: the paper's arena is `[nest, cache, harvest]`, and
+    /// without `swarm.task_speed_factors` the speeds are 1 but storing's
+    /// `storing_speed_factor` (which the list then replaces).
     pub fn with_set(&self, assignment: &str) -> Result<Scenario, Error> {
         let (path, raw) = assignment
             .split_once('=')
             .ok_or_else(|| ConfigError::new(&echo(assignment), "a --set must look like section.key=value"))?;
         let path = path.trim();
+        if let Some((list, index)) = indexed(path) {
+            return self.with_entry(path, list, index, raw.trim());
+        }
         let (section, key) = path.split_once('.').ok_or_else(|| {
             ConfigError::new(&echo(path), "a --set path must be section.key (e.g. swarm.robots)")
         })?;
@@ -311,6 +324,58 @@ impl Scenario {
                 path,
                 format!("bad value `{}`: {}", echo(raw), capped(flatten(e.message()))),
             ))
+        })
+    }
+}
+
+/// `section.key.N` as (`section.key`, N); `None` for any other path.
+fn indexed(path: &str) -> Option<(&str, &str)> {
+    let (list, index) = path.rsplit_once('.')?;
+    (list.contains('.') && !index.is_empty() && index.bytes().all(|b| b.is_ascii_digit()))
+        .then_some((list, index))
+}
+
+impl Scenario {
+    /// The effective list value of `key`, if it is a list key.
+    fn list_value(&self, key: &str) -> Option<Vec<f64>> {
+        match key {
+            RING_RADII => Some(self.arena.ring_radii()),
+            TASK_SPEEDS => Some(self.task_speed_factors()),
+            _ => None,
+        }
+    }
+
+    /// `key.index=raw`: one entry of a list value (see [`Scenario::with_set`]).
+    fn with_entry(&self, path: &str, key: &str, index: &str, raw: &str) -> Result<Scenario, Error> {
+        let shown = echo(path);
+        let Some(mut list) = self.list_value(key) else {
+            let what =
+                if known_keys().iter().any(|k| k == key) { "is not a list" } else { "is not a known key" };
+            return Err(ConfigError::new(
+                &shown,
+                format!("{key} {what}; an entry .N can be set only of {RING_RADII} and {TASK_SPEEDS}"),
+            )
+            .into());
+        };
+        let n = list.len();
+        let i = index.parse::<usize>().ok().filter(|&i| i < n).ok_or_else(|| {
+            ConfigError::new(
+                &shown,
+                format!("entry {index} is out of range: {key} has {n} entries here, 0..={}", n - 1),
+            )
+        })?;
+        list[i] = raw.parse::<f64>().map_err(|_| {
+            ConfigError::new(&shown, format!("bad value `{}`: a number is expected", echo(raw)))
+        })?;
+        let text = list.iter().map(|v| format!("{v:?}")).collect::<Vec<_>>().join(", ");
+        let mut s = self.clone();
+        if key == TASK_SPEEDS {
+            // The list now gives storing's speed too.
+            s.swarm.storing_speed_factor = 1.0;
+        }
+        s.with_set(&format!("{key}=[{text}]")).map_err(|e| match e {
+            Error::Config(c) => Error::Config(ConfigError::new(&shown, c.message)),
+            other => other,
         })
     }
 }
@@ -383,6 +448,40 @@ mod tests {
         let err = Scenario::default().with_set("swarm.robots=-3").unwrap_err().to_string();
         assert!(err.starts_with("swarm.robots"), "{err}");
         assert!(Scenario::default().with_set("swarm.robots").is_err());
+    }
+
+    #[test]
+    fn one_entry_of_a_list_is_set_by_its_index() {
+        let chain = Scenario::default().with_set("arena.ring_radii=[1, 3, 5, 7]").unwrap();
+        let s = chain.with_set("arena.ring_radii.3=9").unwrap();
+        assert_eq!(s.arena.ring_radii(), [1.0, 3.0, 5.0, 9.0]);
+        // The paper's arena is [nest, cache, harvest] and keeps its form.
+        let s = Scenario::default().with_set("arena.ring_radii.1=2.5").unwrap();
+        assert_eq!((s.arena.cache_outer_radius, s.arena.is_chain()), (2.5, false));
+        assert_eq!(s, Scenario::default().with_set("arena.cache_outer_radius=2.5").unwrap());
+        // Without the list the speeds are 1 but storing's factor, which the
+        // list then carries.
+        let s = Scenario::default().with_set("swarm.storing_speed_factor=0.5").unwrap();
+        let s = s.with_set("swarm.task_speed_factors.0=2").unwrap();
+        assert_eq!(s.swarm.task_speed_factors, Some(vec![2.0, 0.5]));
+        assert_eq!((s.swarm.storing_speed_factor, s.task_speed_factors()), (1.0, vec![2.0, 0.5]));
+        let s = chain.with_set("swarm.task_speed_factors.1=0.5").unwrap();
+        assert_eq!(s.swarm.task_speed_factors, Some(vec![1.0, 0.5, 1.0]));
+        let err = |s: &Scenario, a: &str| s.with_set(a).unwrap_err().to_string();
+        let e = err(&chain, "arena.ring_radii.4=9");
+        assert_eq!(
+            e,
+            "arena.ring_radii.4: entry 4 is out of range: arena.ring_radii has 4 entries here, 0..=3"
+        );
+        let e = err(&chain, "swarm.robots.1=3");
+        assert!(e.starts_with("swarm.robots.1: swarm.robots is not a list;"), "{e}");
+        let e = err(&chain, "swarm.robotz.1=3");
+        assert!(e.starts_with("swarm.robotz.1: swarm.robotz is not a known key;"), "{e}");
+        let e = err(&chain, "arena.ring_radii.2=x");
+        assert!(e.starts_with("arena.ring_radii.2: bad value `x`"), "{e}");
+        let e = err(&chain, "arena.ring_radii.2=8");
+        assert!(e.starts_with("arena.ring_radii.2: ") && e.contains("strictly increasing"), "{e}");
+        assert!(!e.contains('\n'));
     }
 
     #[test]

@@ -5,7 +5,7 @@ use super::{classify, CalibrateOptions, Source};
 use crate::error::{bad_input, Error, Result};
 use crate::records::run::RUNS;
 use crate::records::surface::SurfaceModel;
-use crate::records::sweep::{SweepRow, SweepTable, TABLE};
+use crate::records::sweep::{PointStats, SweepRow, SweepTable, TABLE};
 use agent_sim::Scenario;
 use calibration::surface::{CACHE_RADIUS_KEY, HARVEST_RADIUS_KEY, ROBOTS_KEY};
 use calibration::{
@@ -28,6 +28,21 @@ fn set_up_values(scenario: &Scenario) -> [(&'static str, f64); 6] {
         ("swarm.speed", s.speed),
         ("swarm.storing_speed_factor", s.storing_speed_factor),
     ]
+}
+
+/// The paper's key that an entry of a two-task list names (`arena.ring_radii.1`
+/// is `arena.cache_outer_radius`), so that a surface swept either way has
+/// the same parameter, trend (Fig. 7-8, Eq 24) and Appendix A; any other key
+/// as it is.
+fn two_task_key(key: &str) -> String {
+    match key {
+        "arena.ring_radii.0" => "arena.nest_radius",
+        "arena.ring_radii.1" => CACHE_RADIUS_KEY,
+        "arena.ring_radii.2" => HARVEST_RADIUS_KEY,
+        "swarm.task_speed_factors.1" => "swarm.storing_speed_factor",
+        other => other,
+    }
+    .to_string()
 }
 
 /// A point's own simulate folder, if it is there (`DIR/<dir>` or
@@ -75,6 +90,13 @@ pub fn calibrate_surface(dir: &Path, opts: &CalibrateOptions) -> Result<SurfaceM
     }
     let at = csv_path.display();
     let table = SweepTable::read(&csv_path)?;
+    if table.tasks.len() != 2 {
+        return Err(bad_input(format!(
+            "{at}: a sweep of a chain of {} tasks; the rate surface is written for two tasks (k_hs, k_sh, \
+             Eq 24's n_storing), fit each point with forager calibrate --from instead",
+            table.tasks.len()
+        )));
+    }
     if table.rows.is_empty() {
         return Err(bad_input(format!("{at}: no point")));
     }
@@ -87,6 +109,7 @@ pub fn calibrate_surface(dir: &Path, opts: &CalibrateOptions) -> Result<SurfaceM
     let mut points = Vec::new();
     let mut first_scenario: Option<Scenario> = None;
     for row in &table.rows {
+        let PointStats::TwoTask(two) = &row.stats else { unreachable!("a two-task table has two-task rows") };
         let values: Vec<f64> =
             table.keys.iter().zip(&row.values).map(|(k, v)| number(row, k, v)).collect::<Result<_>>()?;
         let rates = if from_folders {
@@ -99,23 +122,24 @@ pub fn calibrate_surface(dir: &Path, opts: &CalibrateOptions) -> Result<SurfaceM
                 None => number(row, column, ""),
             };
             vec![
-                PointRate { from: 0, to: 1, value: rate("k_hs", row.k_hs)?, weight: 1.0 },
-                PointRate { from: 1, to: 0, value: rate("k_sh", row.k_sh)?, weight: 1.0 },
+                PointRate { from: 0, to: 1, value: rate("k_hs", two.k_hs)?, weight: 1.0 },
+                PointRate { from: 1, to: 0, value: rate("k_sh", two.k_sh)?, weight: 1.0 },
             ]
         };
-        points.push(SweepPoint { values, rates, storing_fraction: Some(row.storing_fraction_mean) });
+        points.push(SweepPoint { values, rates, storing_fraction: Some(two.storing_fraction_mean) });
     }
     let fixed: BTreeMap<String, f64> = first_scenario
         .iter()
         .flat_map(set_up_values)
-        .filter(|(key, _)| !table.keys.iter().any(|k| k == key))
+        .filter(|(key, _)| !table.keys.iter().any(|k| two_task_key(k) == *key))
         .map(|(key, v)| (key.to_string(), v))
         .collect();
+    let keys: Vec<String> = table.keys.iter().map(|k| two_task_key(k)).collect();
     let tasks = vec!["harvesting".to_string(), "storing".to_string()];
     let mut surface_opts = SurfaceOptions::default();
     surface_opts.monotone = opts.monotone;
-    let surface = fit_surface(&tasks, &table.keys, &points, fixed, &surface_opts)
-        .map_err(|e| classify(e, "surface fit"))?;
+    let surface =
+        fit_surface(&tasks, &keys, &points, fixed, &surface_opts).map_err(|e| classify(e, "surface fit"))?;
     let rates_from = if from_folders {
         "point sub-folders (steady-state count estimates)"
     } else {
@@ -128,7 +152,8 @@ pub fn calibrate_surface(dir: &Path, opts: &CalibrateOptions) -> Result<SurfaceM
 /// not set takes the centre of its swept range). An unknown key or a bad
 /// value is bad input.
 pub fn predict(model: &SurfaceModel, set: &[(String, f64)]) -> Result<Prediction> {
-    model.surface.predict(set).map_err(|e| match e {
+    let set: Vec<(String, f64)> = set.iter().map(|(k, v)| (two_task_key(k), *v)).collect();
+    model.surface.predict(&set).map_err(|e| match e {
         CalibrationError::UnknownParameter { .. } | CalibrationError::InvalidOption { .. } => {
             bad_input(format!("--set: {e}"))
         }

@@ -238,3 +238,67 @@ fn report_on_a_chain_draws_its_figures_and_judges_its_claims() {
         assert_eq!(c["scenarios"], serde_json::json!(["chain-3"]));
     }
 }
+
+/// `forager sweep` over a chain's geometry and per-task speeds, one list
+/// entry at a time: sweep.csv has every task, cache and chain edge, each row
+/// the point's own summary; `--set` of an entry is `--set` of the whole list;
+/// the two-task rate surface refuses a chain sweep.
+#[test]
+fn a_chain_sweep_over_the_wall_and_a_relay_speed_names_every_task_cache_and_edge() {
+    let dir = TempDir::new("chain-sweep");
+    let out = dir.join("sweep");
+    let o = run(&[
+        "sweep",
+        "--preset",
+        "chain-3",
+        "--vary",
+        "arena.ring_radii.3=7,9",
+        "--vary",
+        "swarm.task_speed_factors.1=1,2",
+        "--repeats",
+        "2",
+        "--steps",
+        "200",
+        "--out",
+        &out,
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let csv = read(&dir, "sweep", "sweep.csv");
+    let mut lines = csv.lines();
+    assert_eq!(
+        lines.next().unwrap(),
+        "point,dir,arena.ring_radii.3,swarm.task_speed_factors.1,n_harvesting_mean,n_harvesting_sd,\
+         n_relay_1_mean,n_relay_1_sd,n_storing_mean,n_storing_sd,cache_1_objects_mean,cache_2_objects_mean,\
+         harvesting_fraction_mean,relay_1_fraction_mean,storing_fraction_mean,k_hr,k_rh,k_rs,k_sr"
+    );
+    let rows: Vec<Vec<&str>> = lines.map(|l| l.split(',').collect()).collect();
+    assert_eq!(rows.len(), 4);
+    for (row, (wall, speed)) in rows.iter().zip([("7", "1"), ("7", "2"), ("9", "1"), ("9", "2")]) {
+        assert_eq!((row[2], row[3]), (wall, speed));
+        let sub = format!("sweep/points/{}", row[1]);
+        let scenario = read(&dir, &sub, "scenario.toml");
+        assert!(scenario.contains(&format!("ring_radii = [1.0, 3.0, 5.0, {wall}.0]")), "{scenario}");
+        assert!(scenario.contains(&format!("task_speed_factors = [1.0, {speed}.0, 1.0]")), "{scenario}");
+        let summary: serde_json::Value = serde_json::from_str(&read(&dir, &sub, "summary.json")).unwrap();
+        let ss = &summary["steady_state"];
+        for (col, key) in [(4, "n_harvesting"), (6, "n_relay_1"), (8, "n_storing"), (10, "cache_1_objects")] {
+            assert_eq!(row[col].parse::<f64>().unwrap(), ss[key]["mean"].as_f64().unwrap(), "{key}");
+        }
+        let fractions: f64 = row[12..15].iter().map(|f| f.parse::<f64>().unwrap()).sum();
+        assert!((fractions - 1.0).abs() < 1e-9, "{row:?}");
+        assert!(row[15..].iter().all(|k| k.parse::<f64>().unwrap() > 0.0), "{row:?}");
+    }
+    let o = run(&["calibrate", "--surface", "--from", &out, "--out", &dir.join("surface.json")]);
+    assert_bad_input(&o, "a sweep of a chain of 3 tasks; the rate surface is written for two tasks");
+    assert!(!dir.path().join("surface.json").exists());
+    // --set of one entry is --set of the list it makes.
+    simulate(&dir, "entry", &["--set", "arena.ring_radii.3=9", "--set", "swarm.task_speed_factors.1=2"]);
+    simulate(
+        &dir,
+        "list",
+        &["--set", "arena.ring_radii=[1, 3, 5, 9]", "--set", "swarm.task_speed_factors=[1, 2, 1]"],
+    );
+    for f in ["scenario.toml", "runs.csv", "transitions.csv"] {
+        assert_eq!(read(&dir, "entry", f), read(&dir, "list", f), "{f}");
+    }
+}

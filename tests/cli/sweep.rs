@@ -155,8 +155,21 @@ fn sweep_and_merge_reject_bad_input() {
             &["sweep", "--preset", "baseline", "--vary", "swarm.robots=10", "--shard", "slurm"],
             "SLURM_ARRAY_TASK_ID",
         ),
-        // Chains have no sweep.csv yet: refused up front, not failed half-way.
-        (&["sweep", "--preset", "chain-3", "--vary", "swarm.robots=90,100"], "not built yet"),
+        // One entry of a list: out of range, or of a key that is no list.
+        (
+            &["sweep", "--preset", "chain-3", "--vary", "arena.ring_radii.4=9,11"],
+            "arena.ring_radii.4: entry 4 is out of range: arena.ring_radii has 4 entries here, 0..=3",
+        ),
+        (
+            &["sweep", "--preset", "baseline", "--vary", "swarm.robots.1=3,4"],
+            "swarm.robots.1: swarm.robots is not a list",
+        ),
+        (
+            &["sweep", "--preset", "chain-3", "--vary", "swarm.task_speed_factors.3=2"],
+            "swarm.task_speed_factors.3",
+        ),
+        (&["simulate", "--preset", "chain-3", "--set", "arena.ring_radii.9=9"], "arena.ring_radii.9"),
+        (&["simulate", "--preset", "chain-3", "--set", "arena.ring_radii.2=8"], "arena.ring_radii.2"),
     ];
     for (args, needle) in cases {
         let mut a = args.to_vec();
@@ -224,4 +237,48 @@ fn emit_slurm_writes_the_two_batch_scripts() {
     let merge = std::fs::read_to_string(Path::new(&job).join("merge.sbatch")).unwrap();
     assert!(merge.contains("shards/1") && merge.contains("shards/3") && merge.contains("merged"), "{merge}");
     assert!(!Path::new(&job).join("shards/1/sweep.json").exists());
+}
+
+/// An entry of a two-task list is the paper key it names: a sweep over
+/// `arena.ring_radii.2` runs the points of one over
+/// `arena.harvest_outer_radius`, and its surface predicts the same at
+/// `--set arena.ring_radii.2=6` as the other's at the paper key.
+#[test]
+fn a_list_entry_of_the_paper_arena_sweeps_and_predicts_as_its_paper_key() {
+    let dir = TempDir::new("sweep-entry");
+    let sweep_and_predict = |name: &str, key: &str| {
+        let out = dir.join(name);
+        let vary = format!("{key}=5,7");
+        let o = run(&[
+            "sweep",
+            "--preset",
+            "baseline",
+            "--vary",
+            &vary,
+            "--repeats",
+            "2",
+            "--steps",
+            "200",
+            "--out",
+            &out,
+        ]);
+        assert!(o.status.success(), "{}", stderr(&o));
+        let model = dir.join(&format!("{name}.json"));
+        let o = run(&["calibrate", "--surface", "--from", &out, "--out", &model]);
+        assert!(o.status.success(), "{}", stderr(&o));
+        let set = format!("{key}=6");
+        let o = run(&["predict", "--model", &model, "--set", &set]);
+        assert!(o.status.success(), "{}", stderr(&o));
+        let points: Vec<_> = tree(&out).into_iter().filter(|(f, _)| f.starts_with("points/")).collect();
+        (points, std::fs::read_to_string(Path::new(&out).join("sweep.csv")).unwrap(), stdout(&o))
+    };
+    let (paper, paper_csv, paper_predict) = sweep_and_predict("paper", "arena.harvest_outer_radius");
+    let (entry, entry_csv, entry_predict) = sweep_and_predict("entry", "arena.ring_radii.2");
+    assert!(paper.iter().any(|(f, _)| f.ends_with("p001/timeseries.csv")));
+    let unnamed = |t: Vec<(String, String)>| -> Vec<(String, String)> {
+        t.into_iter().map(|(f, text)| (f, text.replace("baseline-p00", "point-"))).collect()
+    };
+    assert_eq!(unnamed(paper), unnamed(entry));
+    assert_eq!(paper_csv.replace("arena.harvest_outer_radius", "arena.ring_radii.2"), entry_csv);
+    assert_eq!(paper_predict, entry_predict);
 }
