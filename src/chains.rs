@@ -38,6 +38,15 @@ pub const CHAIN_CLAIMS: [&str; 6] = [
     "changes-steep-then-gentle",
 ];
 
+/// The kinds of figure every chain gets, files `<stem>-<kind>.svg` in page
+/// order ([`chain_report`]).
+pub const CHAIN_FIGURES: [&str; 3] = ["counts", "lyapunov", "arena"];
+
+/// The file stem of a chain's figures in `report` and `reproduce`: `run-<name>`.
+pub fn figure_stem(name: &str) -> String {
+    format!("run-{}", crate::figures::file_stem(name))
+}
+
 /// A chain's run as `forager simulate` wrote it.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ChainRun {
@@ -67,6 +76,12 @@ impl ChainRun {
             scenario_toml: folder.scenario_toml,
             tables: folder.tables,
         })
+    }
+
+    /// The run of `params` (a chain) in memory.
+    pub fn from_run(params: &agent_sim::CheckedScenario, tables: RunTables) -> Self {
+        let s = params.scenario();
+        ChainRun { name: s.name.clone(), scenario: s.clone(), scenario_toml: s.to_toml_string(), tables }
     }
 
     /// Reads the simulate folder `dir`.

@@ -80,7 +80,10 @@ pub fn exec(args: Args) -> Result<()> {
     if let Some(readings) = readings {
         let start = Instant::now();
         let bar = crate::cmd::common::progress_bar(readings.len() as u64, "readings");
-        let table = forager::readings::run(&plan, &readings, &pool, Some(&done.report.claims), &|r| {
+        // The registry compares the paper's rows on the paper's presets.
+        let paper: Vec<_> = plan.iter().filter(|p| p.tasks() == 2).cloned().collect();
+        let claims = done.report.paper_claims();
+        let table = forager::readings::run(&paper, &readings, &pool, Some(&claims), &|r| {
             bar.set_message(r.name.clone());
             bar.inc(1);
         });

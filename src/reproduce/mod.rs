@@ -8,6 +8,7 @@
 //! ```text
 //! DIR/runs/<preset>/   the `forager simulate` output of each preset
 //! DIR/fig2.svg ... DIR/fig10.svg, DIR/micro-vs-macro.svg, DIR/lyapunov.svg, DIR/rates-sweep.svg
+//! DIR/run-chain-3-{counts,lyapunov,arena}.svg, DIR/run-chain-4-*.svg   the chains' figures
 //! DIR/claims.json, DIR/claims.md, DIR/index.html
 //! ```
 //!
@@ -27,6 +28,7 @@
 
 pub mod macro_part;
 
+use crate::chains::{chain_report, figure_stem, ChainRun, CHAIN_FIGURES};
 use crate::claims::{self, MacroFindings};
 use crate::error::{bad_input, Context, Result};
 use crate::figures::{self, Drawn, FigureOut, MACRO_FIGURES, PAPER_FIGURES};
@@ -46,12 +48,14 @@ pub const QUICK_STEPS: u64 = 600;
 /// Repeats of a `--quick` run.
 pub const QUICK_REPEATS: u32 = 3;
 
-/// The scenarios to run: every preset, with `quick` (a smoke run: 3
-/// repeats of 600 steps, event steps scaled by 600 / 2000) and `repeats`
-/// applied.
+/// The scenarios to run: every preset of the paper, then the chains
+/// (`chain-3`, `chain-4`: issue 12), with `quick` (a smoke run: 3 repeats
+/// of 600 steps, event steps scaled by 600 / 2000; the chains shortened
+/// alike) and `repeats` applied.
 pub fn plan(repeats: Option<u32>, quick: bool) -> Result<Vec<CheckedScenario>> {
     agent_sim::presets::all()
         .into_iter()
+        .chain(agent_sim::presets::chains())
         .map(|p| {
             let mut s = p.scenario;
             if quick {
@@ -87,8 +91,51 @@ pub struct Report {
     pub drawn: Drawn,
     /// The macro part's findings the claims read.
     pub findings: MacroFindings,
-    /// The claims table.
+    /// The claims table: the paper's rows, then each chain's
+    /// ([`crate::chains::CHAIN_CLAIMS`]).
     pub claims: ClaimsTable,
+    /// How many rows at the end of `claims` are the chains'.
+    pub chain_rows: usize,
+}
+
+impl Report {
+    /// The claims table without the chains' rows: the paper's rows, which
+    /// the readings registry compares.
+    pub fn paper_claims(&self) -> ClaimsTable {
+        let n = self.claims.claims.len() - self.chain_rows;
+        ClaimsTable { claims: self.claims.claims[..n].to_vec() }
+    }
+
+    /// Adds the figures and claims rows of each of `chains`, in order.
+    pub fn add_chains(&mut self, chains: &[ChainRun]) -> Result<()> {
+        use rayon::prelude::*;
+        let each: Vec<_> =
+            chains.par_iter().map(|c| chain_report(c, &figure_stem(&c.name))).collect::<Result<_>>()?;
+        for c in each {
+            self.chain_rows += c.claims.len();
+            self.drawn.figures.extend(c.figures);
+            self.claims.claims.extend(c.claims);
+        }
+        Ok(())
+    }
+}
+
+/// The page's sentence naming the chains run, if any.
+fn chains_intro(chains: &[ChainRun]) -> Option<String> {
+    let text: Vec<String> = chains
+        .iter()
+        .map(|c| {
+            format!(
+                "{} ({} tasks, {} repeats x {} steps, seed {})",
+                c.name,
+                c.tasks().len(),
+                c.repeats(),
+                c.steps(),
+                c.scenario.run.seed
+            )
+        })
+        .collect();
+    (!chains.is_empty()).then(|| format!("Chains: {}.", text.join(", ")))
 }
 
 /// What [`run`] or [`report`] did.
@@ -116,11 +163,21 @@ impl Outcome {
     }
 }
 
+/// A run of the plan in memory: two tasks (the paper's figures and claims
+/// read it) or a chain ([`crate::chains`]).
+#[derive(Debug)]
+pub enum PlanRun {
+    /// A two-task run.
+    Two(RunData),
+    /// A chain of M >= 3 tasks.
+    Chain(ChainRun),
+}
+
 /// One preset: simulate it and write `runs/<name>/` of `staged` (created
 /// under the staging lock, so that Ctrl-C cannot race the folder's
 /// creation); the run in memory. (One function per run, so that a resumed
 /// [`run`] can skip finished ones.)
-pub fn run_one(params: &CheckedScenario, staged: &Staged) -> Result<RunData> {
+pub fn run_one(params: &CheckedScenario, staged: &Staged) -> Result<PlanRun> {
     let name = &params.scenario().name;
     let (tables, wall) = simulate(params)?;
     let dir = staged.subdir(&format!("runs/{name}"))?;
@@ -136,9 +193,12 @@ fn simulate(params: &CheckedScenario) -> Result<(RunTables, f64)> {
     Ok((RunTables::from_records(&records), start.elapsed().as_secs_f64()))
 }
 
-fn fresh_run(params: &CheckedScenario, tables: RunTables) -> Result<RunData> {
+fn fresh_run(params: &CheckedScenario, tables: RunTables) -> Result<PlanRun> {
+    if params.tasks() > 2 {
+        return Ok(PlanRun::Chain(ChainRun::from_run(params, tables)));
+    }
     let s = params.scenario();
-    RunData::new(s.name.clone(), s.clone(), s.to_toml_string(), tables)
+    RunData::new(s.name.clone(), s.clone(), s.to_toml_string(), tables).map(PlanRun::Two)
 }
 
 /// Which figures a report draws.
@@ -173,7 +233,7 @@ pub fn build_report(runs: &Runs, which: Figures, progress: &dyn Progress) -> Res
         }
     }
     let claims = claims::table(runs, &macro_out.findings);
-    Ok(Report { drawn, findings: macro_out.findings, claims })
+    Ok(Report { drawn, findings: macro_out.findings, claims, chain_rows: 0 })
 }
 
 /// The figures of one run, whatever its scenario, in page order: its
@@ -189,7 +249,13 @@ pub fn run_figures(run: &RunData, stem: &str) -> Result<Drawn> {
 
 /// Writes the figures, `claims.json`, `claims.md` and `index.html` into
 /// `dir`, the page opening with `intro`.
-pub fn write_report(dir: &Path, report: &Report, runs: &Runs, intro: Vec<String>) -> Result<()> {
+pub fn write_report(
+    dir: &Path,
+    report: &Report,
+    runs: &Runs,
+    chains: &[ChainRun],
+    intro: Vec<String>,
+) -> Result<()> {
     let write = |name: &str, text: &str| {
         std::fs::write(dir.join(name), text).with_context(|| format!("writing {name}"))
     };
@@ -217,6 +283,11 @@ pub fn write_report(dir: &Path, report: &Report, runs: &Runs, intro: Vec<String>
                 text: r.scenario_toml.clone(),
                 note: note.map(|n| format!("This run {n}.")),
             })
+            .chain(chains.iter().map(|c| ScenarioText {
+                name: c.name.clone(),
+                text: c.scenario_toml.clone(),
+                note: None,
+            }))
             .collect(),
     };
     write("index.html", &page.to_html()?)
@@ -286,9 +357,16 @@ pub fn intro(runs: &Runs, which: Figures, quick: bool, skipped: &[String]) -> Ve
     p
 }
 
-/// By name, from `done` (in plan order).
-fn by_name(done: Vec<RunData>) -> Runs {
-    done.into_iter().map(|run| (run.name.clone(), run)).collect()
+/// The two-task runs by name and the chains (in plan order), from `done`.
+fn by_name(done: Vec<PlanRun>) -> (Runs, Vec<ChainRun>) {
+    let (mut runs, mut chains) = (Runs::new(), Vec::new());
+    for run in done {
+        match run {
+            PlanRun::Two(run) => drop(runs.insert(run.name.clone(), run)),
+            PlanRun::Chain(chain) => chains.push(chain),
+        }
+    }
+    (runs, chains)
 }
 
 /// How [`run`] runs its plan.
@@ -357,21 +435,28 @@ impl Job<'_> {
         })
     }
 
-    /// The report of `runs`, written into `dir`.
-    fn report(&self, runs: &Runs, dir: &Path) -> Result<Report> {
-        let report = self.pool.install(|| build_report(runs, Figures::Paper, self.progress))?;
+    /// The report of `runs` and `chains`, written into `dir`.
+    fn report(&self, runs: &Runs, chains: &[ChainRun], dir: &Path) -> Result<Report> {
+        let report = self.pool.install(|| -> Result<Report> {
+            let mut report = build_report(runs, Figures::Paper, self.progress)?;
+            self.progress.stage("chains");
+            report.add_chains(chains)?;
+            Ok(report)
+        })?;
         self.progress.step();
-        write_report(dir, &report, runs, intro(runs, Figures::Paper, self.quick, &report.drawn.skipped))?;
+        let mut intro = intro(runs, Figures::Paper, self.quick, &report.drawn.skipped);
+        intro.extend(chains_intro(chains));
+        write_report(dir, &report, runs, chains, intro)?;
         Ok(report)
     }
 
     fn fresh(&self) -> Result<Outcome> {
         let staged = Staged::new(self.out)?;
         staged.subdir("runs")?;
-        let runs = by_name(self.each_run(|params| run_one(params, &staged))?);
-        let report = self.report(&runs, staged.path())?;
+        let (runs, chains) = by_name(self.each_run(|params| run_one(params, &staged))?);
+        let report = self.report(&runs, &chains, staged.path())?;
         let out = staged.commit()?;
-        Ok(Outcome { out, runs: runs.len(), reused: 0, report })
+        Ok(Outcome { out, runs: runs.len() + chains.len(), reused: 0, report })
     }
 
     fn resume(&self) -> Result<Outcome> {
@@ -380,7 +465,7 @@ impl Job<'_> {
         resumable_folder(out, &allowed.iter().map(String::as_str).collect::<Vec<_>>(), "a reproduce")?;
         let runs_dir = out.join("runs");
         std::fs::create_dir_all(&runs_dir).with_context(|| format!("creating {}", runs_dir.display()))?;
-        let done = self.each_run(|params| -> Result<(RunData, bool)> {
+        let done = self.each_run(|params| -> Result<(PlanRun, bool)> {
             let dir = runs_dir.join(&params.scenario().name);
             if let Some(run) = complete_run(&dir, params) {
                 return Ok((run, true));
@@ -392,12 +477,14 @@ impl Job<'_> {
             Ok((fresh_run(params, tables)?, false))
         })?;
         let reused = done.iter().filter(|d| d.1).count();
-        let runs = by_name(done.into_iter().map(|(run, _)| run).collect());
-        remove_other_runs(&runs_dir, &runs)?;
+        let (runs, chains) = by_name(done.into_iter().map(|(run, _)| run).collect());
+        let names: Vec<&str> =
+            runs.keys().map(String::as_str).chain(chains.iter().map(|c| c.name.as_str())).collect();
+        remove_other_runs(&runs_dir, &names)?;
         // The report is written whole beside the runs, then each file renamed
         // into place: an interrupt leaves every file old or new, never torn.
         let staged = Staged::nested(&out.join(".report"))?;
-        let report = self.report(&runs, staged.path())?;
+        let report = self.report(&runs, &chains, staged.path())?;
         let mut written = Vec::new();
         for entry in std::fs::read_dir(staged.path())? {
             let entry = entry?;
@@ -414,7 +501,7 @@ impl Job<'_> {
                 std::fs::remove_file(&p).with_context(|| format!("removing {}", p.display()))?;
             }
         }
-        Ok(Outcome { out: out.to_path_buf(), runs: runs.len(), reused, report })
+        Ok(Outcome { out: out.to_path_buf(), runs: runs.len() + chains.len(), reused, report })
     }
 }
 
@@ -423,28 +510,35 @@ pub fn reproduce_names() -> Vec<String> {
     let mut names: Vec<String> = ["runs", CLAIMS, "claims.md", "index.html"].map(String::from).to_vec();
     let ids = PAPER_FIGURES.iter().map(|f| f.0).chain(MACRO_FIGURES);
     names.extend(ids.map(|id| format!("{id}.svg")));
+    for chain in agent_sim::presets::chains() {
+        let stem = figure_stem(chain.name);
+        names.extend(CHAIN_FIGURES.iter().map(|kind| format!("{stem}-{kind}.svg")));
+    }
     names
 }
 
 /// A complete run folder of `params`, read back through
 /// [`RunFolder::read`] (None: run it again): its `scenario.toml` is the one
 /// planned and it holds every planned repeat.
-fn complete_run(dir: &Path, params: &CheckedScenario) -> Option<RunData> {
+fn complete_run(dir: &Path, params: &CheckedScenario) -> Option<PlanRun> {
     let folder = RunFolder::read(dir).ok()?;
     let s = params.scenario();
     if folder.scenario_toml != s.to_toml_string() || folder.tables.repeats.len() != s.run.repeats as usize {
         return None;
     }
-    RunData::from_folder(folder).ok()
+    if params.tasks() > 2 {
+        return ChainRun::from_folder(folder).ok().map(PlanRun::Chain);
+    }
+    RunData::from_folder(folder).ok().map(PlanRun::Two)
 }
 
-/// Removes what `runs_dir` holds besides `runs` (and dot files): run
-/// folders of another plan would make the folder a mix.
-fn remove_other_runs(runs_dir: &Path, runs: &Runs) -> Result<()> {
+/// Removes what `runs_dir` holds besides the runs `names` (and dot files):
+/// run folders of another plan would make the folder a mix.
+fn remove_other_runs(runs_dir: &Path, names: &[&str]) -> Result<()> {
     for entry in std::fs::read_dir(runs_dir)? {
         let entry = entry?;
         let name = entry.file_name().to_string_lossy().into_owned();
-        if !name.starts_with('.') && !runs.contains_key(&name) {
+        if !name.starts_with('.') && !names.contains(&name.as_str()) {
             let p = entry.path();
             if p.is_dir() { std::fs::remove_dir_all(&p) } else { std::fs::remove_file(&p) }
                 .with_context(|| format!("removing {}", p.display()))?;
@@ -496,29 +590,11 @@ pub fn report(from: &[PathBuf], out: &Path) -> Result<Outcome> {
             )));
         }
         names.push(chain.name.clone());
-        let stem = format!("run-{}", crate::figures::file_stem(&chain.name));
-        let c = crate::chains::chain_report(chain, &stem)?;
-        report.drawn.figures.extend(c.figures);
-        report.claims.claims.extend(c.claims);
     }
+    report.add_chains(&chains)?;
     let mut intro = intro(&runs, Figures::PaperAndEachRun, false, &report.drawn.skipped);
-    if !chains.is_empty() {
-        let text: Vec<String> = chains
-            .iter()
-            .map(|c| {
-                format!(
-                    "{} ({} tasks, {} repeats x {} steps, seed {})",
-                    c.name,
-                    c.tasks().len(),
-                    c.repeats(),
-                    c.steps(),
-                    c.scenario.run.seed
-                )
-            })
-            .collect();
-        intro.push(format!("Chains: {}.", text.join(", ")));
-    }
-    write_report(staged.path(), &report, &runs, intro)?;
+    intro.extend(chains_intro(&chains));
+    write_report(staged.path(), &report, &runs, &chains, intro)?;
     let out = staged.commit()?;
     Ok(Outcome { out, runs: runs.len() + chains.len(), reused: 0, report })
 }
@@ -544,7 +620,7 @@ mod tests {
     #[test]
     fn quick_plan_scales_events_and_keeps_every_preset() {
         let p = plan(None, true).unwrap();
-        assert_eq!(p.len(), agent_sim::presets::all().len());
+        assert_eq!(p.len(), agent_sim::presets::all().len() + agent_sim::presets::chains().len());
         for s in &p {
             assert_eq!(s.scenario().run.steps, QUICK_STEPS);
             assert_eq!(s.scenario().run.repeats, QUICK_REPEATS);
@@ -552,7 +628,10 @@ mod tests {
         let k = p.iter().find(|s| s.scenario().name == "kidnap-1000").unwrap();
         assert_eq!(k.scenario().events[0].step, 300);
         let full = plan(Some(7), false).unwrap();
-        assert!(full.iter().all(|s| s.scenario().run.steps == 2000 && s.scenario().run.repeats == 7));
+        let steps = |name: &str| agent_sim::presets::get(name).unwrap().scenario.run.steps;
+        assert!(full.iter().all(|s| s.scenario().run.steps == steps(&s.scenario().name)));
+        assert!(full.iter().all(|s| s.scenario().run.repeats == 7));
+        assert_eq!(full.iter().filter(|s| s.tasks() > 2).count(), 2);
         assert_eq!(
             full.iter().find(|s| s.scenario().name == "kidnap-1000").unwrap().scenario().events[0].step,
             1000
@@ -565,6 +644,7 @@ mod tests {
         for n in ["runs", "claims.json", "claims.md", "index.html", "fig2.svg", "fig10.svg", "lyapunov.svg"] {
             assert!(names.contains(&n.to_string()), "{n}");
         }
-        assert_eq!(names.len(), 4 + PAPER_FIGURES.len() + MACRO_FIGURES.len());
+        assert!(names.contains(&"run-chain-4-lyapunov.svg".to_string()));
+        assert_eq!(names.len(), 4 + PAPER_FIGURES.len() + MACRO_FIGURES.len() + 2 * CHAIN_FIGURES.len());
     }
 }

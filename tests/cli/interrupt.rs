@@ -205,7 +205,7 @@ fn an_interrupted_reproduce_resume_keeps_its_finished_runs() {
     assert_eq!(o.status.code(), Some(130), "stderr: {}", stderr(&o));
     let left = entries_with_prefix(&runs, "");
     assert!(left.iter().all(|n| !n.starts_with('.')), "staging left behind: {left:?}");
-    assert!(!left.is_empty() && left.len() < 10, "{left:?}");
+    assert!(!left.is_empty() && left.len() < 12, "{left:?}");
     assert!(!Path::new(&out).join("index.html").exists());
     let o = run(&args);
     assert!(o.status.success(), "{}", stderr(&o));

@@ -79,10 +79,24 @@ fn reproduce_quick_page_shows_every_figure_and_every_claim_has_a_verdict() {
     let claims: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(dir.join("claims.json")).unwrap()).unwrap();
     let rows = claims["claims"].as_array().unwrap();
-    // The rows are the library's table, in order (issue 16: 70 rows).
+    // The rows are the library's table, in order (issue 16: 70 rows), then
+    // each chain's six (issue 12), with their figures and scenarios.
     let in_file: Vec<&str> = rows.iter().map(|r| r["id"].as_str().unwrap()).collect();
-    assert_eq!(in_file, ids());
+    assert_eq!(in_file[..70], ids());
     assert_eq!(ids().len(), 70);
+    let chain_rows: Vec<String> = ["chain-3", "chain-4"]
+        .iter()
+        .flat_map(|c| forager::chains::CHAIN_CLAIMS.iter().map(move |id| format!("{c}-{id}")))
+        .collect();
+    assert_eq!(in_file[70..], chain_rows);
+    for c in ["chain-3", "chain-4"] {
+        for kind in forager::chains::CHAIN_FIGURES {
+            assert!(figures.contains(&format!("run-{c}-{kind}.svg")), "run-{c}-{kind}.svg missing");
+        }
+        assert!(html.contains(&format!("<h3>{c}</h3>")), "scenario {c} missing from the page");
+        assert!(dir.join("runs").join(c).join("runs.csv").is_file(), "runs/{c} missing");
+    }
+    assert!(html.contains("(of 82 claims)"), "the chains' rows are not in the page's table");
     for r in rows {
         let v = r["verdict"].as_str().unwrap();
         assert!(["holds", "does_not_hold", "not_measured"].contains(&v), "verdict {v} in {r}");
@@ -102,7 +116,7 @@ fn reproduce_quick_page_shows_every_figure_and_every_claim_has_a_verdict() {
         assert_ne!(r["verdict"], "not_measured", "{r}");
     }
     let md = std::fs::read_to_string(dir.join("claims.md")).unwrap();
-    for id in ids() {
+    for id in ids().iter().map(|id| id.to_string()).chain(chain_rows) {
         assert!(md.contains(&format!("| {id} |")), "{id} missing from claims.md");
     }
 }
@@ -133,12 +147,14 @@ fn reproduce_resume_reuses_runs_and_ends_as_a_fresh_run() {
         assert!(o.status.success(), "{}", stderr(&o));
         stderr(&o)
     };
-    assert!(resume().contains("0 runs reused, 10 run"));
-    // Lose a run and a figure, spoil a table: only the run is redone.
+    assert!(resume().contains("0 runs reused, 12 run"));
+    // Lose a run, a chain and figures, spoil a table: only the runs are redone.
     std::fs::remove_dir_all(Path::new(&resumed).join("runs/baseline")).unwrap();
+    std::fs::remove_dir_all(Path::new(&resumed).join("runs/chain-3")).unwrap();
     std::fs::remove_file(Path::new(&resumed).join("fig3.svg")).unwrap();
+    std::fs::remove_file(Path::new(&resumed).join("run-chain-4-counts.svg")).unwrap();
     std::fs::write(Path::new(&resumed).join("claims.md"), "spoilt").unwrap();
-    assert!(resume().contains("9 runs reused, 1 run"));
+    assert!(resume().contains("10 runs reused, 2 run"));
     let (a, b) = (tree(Path::new(&fresh)), tree(Path::new(&resumed)));
     assert_eq!(a.keys().collect::<Vec<_>>(), b.keys().collect::<Vec<_>>());
     for (name, bytes) in &a {
@@ -146,7 +162,7 @@ fn reproduce_resume_reuses_runs_and_ends_as_a_fresh_run() {
     }
     // A run of another plan (--repeats 2) is not reused.
     let o = run(&["reproduce", "--quick", "--repeats", "2", "--resume", "--out", &resumed]);
-    assert!(o.status.success() && stderr(&o).contains("0 runs reused, 10 run"), "{}", stderr(&o));
+    assert!(o.status.success() && stderr(&o).contains("0 runs reused, 12 run"), "{}", stderr(&o));
     // Not a reproduce folder: refused, untouched.
     let sim = tmp.join("sim");
     assert!(run(&["simulate", "--preset", "baseline", "--steps", "5", "--repeats", "1", "--out", &sim])
@@ -164,7 +180,7 @@ fn report_from_the_run_folders_draws_the_same_figures() {
     quick(&out, "0");
     let runs = Path::new(&out).join("runs");
     let mut args = vec!["report".to_string()];
-    for p in PRESETS {
+    for p in PRESETS.iter().chain(&["chain-3", "chain-4"]) {
         args.push("--from".into());
         args.push(runs.join(p).to_string_lossy().into_owned());
     }
@@ -173,10 +189,11 @@ fn report_from_the_run_folders_draws_the_same_figures() {
     let o = run(&args.iter().map(String::as_str).collect::<Vec<_>>());
     assert!(o.status.success(), "{}", stderr(&o));
     let (a, b) = (Path::new(&out), Path::new(&rep));
-    // report draws reproduce's figures, byte for byte, and the figures of
-    // each run folder besides (run-<name>-*.svg; reproduce draws none).
+    // report draws reproduce's figures (the chains' too), byte for byte, and
+    // the figures of each two-task run folder besides (run-<name>-*.svg;
+    // reproduce draws none).
     let (paper, each_run): (Vec<String>, Vec<String>) =
-        svgs(b).into_iter().partition(|f| !f.starts_with("run-"));
+        svgs(b).into_iter().partition(|f| !f.starts_with("run-") || f.starts_with("run-chain-"));
     assert_eq!(svgs(a), paper);
     for f in svgs(a) {
         assert!(std::fs::read(a.join(&f)).unwrap() == std::fs::read(b.join(&f)).unwrap(), "{f} differs");
