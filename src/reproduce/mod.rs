@@ -8,6 +8,7 @@
 //! ```text
 //! DIR/runs/<preset>/   the `forager simulate` output of each preset
 //! DIR/fig2.svg ... DIR/fig10.svg, DIR/micro-vs-macro.svg, DIR/lyapunov.svg, DIR/rates-sweep.svg
+//! DIR/run-chain-3-{counts,lyapunov,arena}.svg, DIR/run-chain-4-*.svg   the chains' figures
 //! DIR/claims.json, DIR/claims.md, DIR/index.html
 //! ```
 //!
@@ -27,6 +28,7 @@
 
 pub mod macro_part;
 
+use crate::chains::{chain_report, figure_stem, ChainRun, CHAIN_FIGURES};
 use crate::claims::{self, MacroFindings};
 use crate::error::{bad_input, Context, Result};
 use crate::figures::{self, Drawn, FigureOut, MACRO_FIGURES, PAPER_FIGURES};
@@ -47,15 +49,17 @@ pub const QUICK_STEPS: u64 = 600;
 /// Repeats of a `--quick` run.
 pub const QUICK_REPEATS: u32 = 3;
 
-/// The scenarios to run: every preset, with `quick` (a smoke run: 3
-/// repeats of 600 steps, event steps scaled by 600 / 2000) and `repeats`
-/// applied.
+/// The scenarios to run: every preset of the paper, then the chains
+/// (`chain-3`, `chain-4`: issue 12), with `quick` (a smoke run: 3 repeats
+/// of 600 steps, event steps scaled by 600 / 2000; the chains shortened
+/// alike) and `repeats` applied.
 pub fn plan(repeats: Option<u32>, quick: bool) -> Result<Vec<CheckedScenario>> {
     // The paper's experiments and Section VI's strategy without
     // partitioning (its conclusion's comparison); not the chains.
     agent_sim::presets::all()
         .into_iter()
         .chain(agent_sim::presets::strategies())
+        .chain(agent_sim::presets::chains())
         .map(|p| {
             let mut s = p.scenario;
             if quick {
@@ -91,11 +95,54 @@ pub struct Report {
     pub drawn: Drawn,
     /// The macro part's findings the claims read.
     pub findings: MacroFindings,
-    /// The claims table.
+    /// The claims table: the paper's rows, then each chain's
+    /// ([`crate::chains::CHAIN_CLAIMS`]).
     pub claims: ClaimsTable,
     /// The page as written (`None` until [`write_report`]); a later
     /// section (the readings) is added to it and the page written again.
     pub page: Option<ReportPage>,
+    /// How many rows at the end of `claims` are the chains'.
+    pub chain_rows: usize,
+}
+
+impl Report {
+    /// The claims table without the chains' rows: the paper's rows, which
+    /// the readings registry compares.
+    pub fn paper_claims(&self) -> ClaimsTable {
+        let n = self.claims.claims.len() - self.chain_rows;
+        ClaimsTable { claims: self.claims.claims[..n].to_vec() }
+    }
+
+    /// Adds the figures and claims rows of each of `chains`, in order.
+    pub fn add_chains(&mut self, chains: &[ChainRun]) -> Result<()> {
+        use rayon::prelude::*;
+        let each: Vec<_> =
+            chains.par_iter().map(|c| chain_report(c, &figure_stem(&c.name))).collect::<Result<_>>()?;
+        for c in each {
+            self.chain_rows += c.claims.len();
+            self.drawn.figures.extend(c.figures);
+            self.claims.claims.extend(c.claims);
+        }
+        Ok(())
+    }
+}
+
+/// The page's sentence naming the chains run, if any.
+fn chains_intro(chains: &[ChainRun]) -> Option<String> {
+    let text: Vec<String> = chains
+        .iter()
+        .map(|c| {
+            format!(
+                "{} ({} tasks, {} repeats x {} steps, seed {})",
+                c.name,
+                c.tasks().len(),
+                c.repeats(),
+                c.steps(),
+                c.scenario.run.seed
+            )
+        })
+        .collect();
+    (!chains.is_empty()).then(|| format!("Chains: {}.", text.join(", ")))
 }
 
 /// What [`run`] or [`report`] did.
@@ -119,11 +166,32 @@ impl Outcome {
     }
 }
 
+/// A run of the plan in memory: two tasks (the paper's figures and claims
+/// read it) or a chain ([`crate::chains`]).
+#[derive(Debug)]
+pub enum PlanRun {
+    /// A two-task run.
+    Two(RunData),
+    /// A chain of M >= 3 tasks.
+    Chain(ChainRun),
+}
+
+impl PlanRun {
+    /// A two-task run with its recorded thresholds (the threshold figures
+    /// read them); a chain's are in its folder only.
+    fn with_thresholds(self, thresholds: Option<Thresholds>) -> Self {
+        match self {
+            PlanRun::Two(run) => PlanRun::Two(run.with_thresholds(thresholds)),
+            chain => chain,
+        }
+    }
+}
+
 /// One preset: simulate it and write `runs/<name>/` of `staged` (created
 /// under the staging lock, so that Ctrl-C cannot race the folder's
 /// creation); the run in memory. (One function per run, so that a resumed
 /// [`run`] can skip finished ones.)
-pub fn run_one(params: &CheckedScenario, staged: &Staged) -> Result<RunData> {
+pub fn run_one(params: &CheckedScenario, staged: &Staged) -> Result<PlanRun> {
     let name = &params.scenario().name;
     let (tables, thresholds, wall) = simulate(params)?;
     let dir = staged.subdir(&format!("runs/{name}"))?;
@@ -150,9 +218,12 @@ fn simulate(params: &CheckedScenario) -> Result<(RunTables, Option<Thresholds>, 
     Ok((RunTables::from_records(&records), Thresholds::from_records(&records, params.tasks()), wall))
 }
 
-fn fresh_run(params: &CheckedScenario, tables: RunTables) -> Result<RunData> {
+fn fresh_run(params: &CheckedScenario, tables: RunTables) -> Result<PlanRun> {
+    if params.tasks() > 2 {
+        return Ok(PlanRun::Chain(ChainRun::from_run(params, tables)));
+    }
     let s = params.scenario();
-    RunData::new(s.name.clone(), s.clone(), s.to_toml_string(), tables)
+    RunData::new(s.name.clone(), s.clone(), s.to_toml_string(), tables).map(PlanRun::Two)
 }
 
 /// Which figures a report draws.
@@ -190,7 +261,7 @@ pub fn build_report(runs: &Runs, which: Figures, progress: &dyn Progress) -> Res
         }
     }
     let claims = claims::table(runs, &macro_out.findings);
-    Ok(Report { drawn, findings: macro_out.findings, claims, page: None })
+    Ok(Report { drawn, findings: macro_out.findings, claims, page: None, chain_rows: 0 })
 }
 
 /// The figures of one run, whatever its scenario, in page order: its
@@ -206,7 +277,13 @@ pub fn run_figures(run: &RunData, stem: &str) -> Result<Drawn> {
 
 /// Writes the figures, `claims.json`, `claims.md` and `index.html` into
 /// `dir`, the page opening with `intro`; the page is kept in `report`.
-pub fn write_report(dir: &Path, report: &mut Report, runs: &Runs, intro: Vec<String>) -> Result<()> {
+pub fn write_report(
+    dir: &Path,
+    report: &mut Report,
+    runs: &Runs,
+    chains: &[ChainRun],
+    intro: Vec<String>,
+) -> Result<()> {
     let write = |name: &str, text: &str| {
         std::fs::write(dir.join(name), text).with_context(|| format!("writing {name}"))
     };
@@ -234,6 +311,11 @@ pub fn write_report(dir: &Path, report: &mut Report, runs: &Runs, intro: Vec<Str
                 text: r.scenario_toml.clone(),
                 note: note.map(|n| format!("This run {n}.")),
             })
+            .chain(chains.iter().map(|c| ScenarioText {
+                name: c.name.clone(),
+                text: c.scenario_toml.clone(),
+                note: None,
+            }))
             .collect(),
         readings: None,
     };
@@ -306,9 +388,16 @@ pub fn intro(runs: &Runs, which: Figures, quick: bool, skipped: &[String]) -> Ve
     p
 }
 
-/// By name, from `done` (in plan order).
-fn by_name(done: Vec<RunData>) -> Runs {
-    done.into_iter().map(|run| (run.name.clone(), run)).collect()
+/// The two-task runs by name and the chains (in plan order), from `done`.
+fn by_name(done: Vec<PlanRun>) -> (Runs, Vec<ChainRun>) {
+    let (mut runs, mut chains) = (Runs::new(), Vec::new());
+    for run in done {
+        match run {
+            PlanRun::Two(run) => drop(runs.insert(run.name.clone(), run)),
+            PlanRun::Chain(chain) => chains.push(chain),
+        }
+    }
+    (runs, chains)
 }
 
 /// How [`run`] runs its plan.
@@ -377,22 +466,28 @@ impl Job<'_> {
         })
     }
 
-    /// The report of `runs`, written into `dir`.
-    fn report(&self, runs: &Runs, dir: &Path) -> Result<Report> {
-        let mut report = self.pool.install(|| build_report(runs, Figures::Paper, self.progress))?;
+    /// The report of `runs` and `chains`, written into `dir`.
+    fn report(&self, runs: &Runs, chains: &[ChainRun], dir: &Path) -> Result<Report> {
+        let mut report = self.pool.install(|| -> Result<Report> {
+            let mut report = build_report(runs, Figures::Paper, self.progress)?;
+            self.progress.stage("chains");
+            report.add_chains(chains)?;
+            Ok(report)
+        })?;
         self.progress.step();
-        let intro = intro(runs, Figures::Paper, self.quick, &report.drawn.skipped);
-        write_report(dir, &mut report, runs, intro)?;
+        let mut intro = intro(runs, Figures::Paper, self.quick, &report.drawn.skipped);
+        intro.extend(chains_intro(chains));
+        write_report(dir, &mut report, runs, chains, intro)?;
         Ok(report)
     }
 
     fn fresh(&self) -> Result<Outcome> {
         let staged = Staged::new(self.out)?;
         staged.subdir("runs")?;
-        let runs = by_name(self.each_run(|params| run_one(params, &staged))?);
-        let report = self.report(&runs, staged.path())?;
+        let (runs, chains) = by_name(self.each_run(|params| run_one(params, &staged))?);
+        let report = self.report(&runs, &chains, staged.path())?;
         let out = staged.commit()?;
-        Ok(Outcome { out, runs: runs.len(), reused: 0, report })
+        Ok(Outcome { out, runs: runs.len() + chains.len(), reused: 0, report })
     }
 
     fn resume(&self) -> Result<Outcome> {
@@ -401,7 +496,7 @@ impl Job<'_> {
         resumable_folder(out, &allowed.iter().map(String::as_str).collect::<Vec<_>>(), "a reproduce")?;
         let runs_dir = out.join("runs");
         std::fs::create_dir_all(&runs_dir).with_context(|| format!("creating {}", runs_dir.display()))?;
-        let done = self.each_run(|params| -> Result<(RunData, bool)> {
+        let done = self.each_run(|params| -> Result<(PlanRun, bool)> {
             let dir = runs_dir.join(&params.scenario().name);
             if let Some(run) = complete_run(&dir, params) {
                 return Ok((run, true));
@@ -416,12 +511,14 @@ impl Job<'_> {
             Ok((fresh_run(params, tables)?.with_thresholds(thresholds), false))
         })?;
         let reused = done.iter().filter(|d| d.1).count();
-        let runs = by_name(done.into_iter().map(|(run, _)| run).collect());
-        remove_other_runs(&runs_dir, &runs)?;
+        let (runs, chains) = by_name(done.into_iter().map(|(run, _)| run).collect());
+        let names: Vec<&str> =
+            runs.keys().map(String::as_str).chain(chains.iter().map(|c| c.name.as_str())).collect();
+        remove_other_runs(&runs_dir, &names)?;
         // The report is written whole beside the runs, then each file renamed
         // into place: an interrupt leaves every file old or new, never torn.
         let staged = Staged::nested(&out.join(".report"))?;
-        let report = self.report(&runs, staged.path())?;
+        let report = self.report(&runs, &chains, staged.path())?;
         let mut written = Vec::new();
         for entry in std::fs::read_dir(staged.path())? {
             let entry = entry?;
@@ -438,7 +535,7 @@ impl Job<'_> {
                 std::fs::remove_file(&p).with_context(|| format!("removing {}", p.display()))?;
             }
         }
-        Ok(Outcome { out: out.to_path_buf(), runs: runs.len(), reused, report })
+        Ok(Outcome { out: out.to_path_buf(), runs: runs.len() + chains.len(), reused, report })
     }
 }
 
@@ -450,13 +547,17 @@ pub fn reproduce_names() -> Vec<String> {
     for run in figures::THRESHOLD_RUNS {
         names.extend([format!("thresholds-{run}.svg"), format!("specialisation-{run}.svg")]);
     }
+    for chain in agent_sim::presets::chains() {
+        let stem = figure_stem(chain.name);
+        names.extend(CHAIN_FIGURES.iter().map(|kind| format!("{stem}-{kind}.svg")));
+    }
     names
 }
 
 /// A complete run folder of `params`, read back through
 /// [`RunFolder::read`] (None: run it again): its `scenario.toml` is the one
 /// planned and it holds every planned repeat.
-fn complete_run(dir: &Path, params: &CheckedScenario) -> Option<RunData> {
+fn complete_run(dir: &Path, params: &CheckedScenario) -> Option<PlanRun> {
     // A reproduce run records its thresholds: a folder without them is redone.
     if !dir.join(crate::records::thresholds::THRESHOLDS).exists() {
         return None;
@@ -466,16 +567,19 @@ fn complete_run(dir: &Path, params: &CheckedScenario) -> Option<RunData> {
     if folder.scenario_toml != s.to_toml_string() || folder.tables.repeats.len() != s.run.repeats as usize {
         return None;
     }
-    RunData::from_folder(folder).ok()
+    if params.tasks() > 2 {
+        return ChainRun::from_folder(folder).ok().map(PlanRun::Chain);
+    }
+    RunData::from_folder(folder).ok().map(PlanRun::Two)
 }
 
-/// Removes what `runs_dir` holds besides `runs` (and dot files): run
-/// folders of another plan would make the folder a mix.
-fn remove_other_runs(runs_dir: &Path, runs: &Runs) -> Result<()> {
+/// Removes what `runs_dir` holds besides the runs `names` (and dot files):
+/// run folders of another plan would make the folder a mix.
+fn remove_other_runs(runs_dir: &Path, names: &[&str]) -> Result<()> {
     for entry in std::fs::read_dir(runs_dir)? {
         let entry = entry?;
         let name = entry.file_name().to_string_lossy().into_owned();
-        if !name.starts_with('.') && !runs.contains_key(&name) {
+        if !name.starts_with('.') && !names.contains(&name.as_str()) {
             let p = entry.path();
             if p.is_dir() { std::fs::remove_dir_all(&p) } else { std::fs::remove_file(&p) }
                 .with_context(|| format!("removing {}", p.display()))?;
@@ -527,29 +631,11 @@ pub fn report(from: &[PathBuf], out: &Path) -> Result<Outcome> {
             )));
         }
         names.push(chain.name.clone());
-        let stem = format!("run-{}", crate::figures::file_stem(&chain.name));
-        let c = crate::chains::chain_report(chain, &stem)?;
-        report.drawn.figures.extend(c.figures);
-        report.claims.claims.extend(c.claims);
     }
+    report.add_chains(&chains)?;
     let mut intro = intro(&runs, Figures::PaperAndEachRun, false, &report.drawn.skipped);
-    if !chains.is_empty() {
-        let text: Vec<String> = chains
-            .iter()
-            .map(|c| {
-                format!(
-                    "{} ({} tasks, {} repeats x {} steps, seed {})",
-                    c.name,
-                    c.tasks().len(),
-                    c.repeats(),
-                    c.steps(),
-                    c.scenario.run.seed
-                )
-            })
-            .collect();
-        intro.push(format!("Chains: {}.", text.join(", ")));
-    }
-    write_report(staged.path(), &mut report, &runs, intro)?;
+    intro.extend(chains_intro(&chains));
+    write_report(staged.path(), &mut report, &runs, &chains, intro)?;
     let out = staged.commit()?;
     Ok(Outcome { out, runs: runs.len() + chains.len(), reused: 0, report })
 }
@@ -575,7 +661,12 @@ mod tests {
     #[test]
     fn quick_plan_scales_events_and_keeps_every_preset() {
         let p = plan(None, true).unwrap();
-        assert_eq!(p.len(), agent_sim::presets::all().len() + agent_sim::presets::strategies().len());
+        assert_eq!(
+            p.len(),
+            agent_sim::presets::all().len()
+                + agent_sim::presets::strategies().len()
+                + agent_sim::presets::chains().len()
+        );
         for s in &p {
             assert_eq!(s.scenario().run.steps, QUICK_STEPS);
             assert_eq!(s.scenario().run.repeats, QUICK_REPEATS);
@@ -583,7 +674,10 @@ mod tests {
         let k = p.iter().find(|s| s.scenario().name == "kidnap-1000").unwrap();
         assert_eq!(k.scenario().events[0].step, 300);
         let full = plan(Some(7), false).unwrap();
-        assert!(full.iter().all(|s| s.scenario().run.steps == 2000 && s.scenario().run.repeats == 7));
+        let steps = |name: &str| agent_sim::presets::get(name).unwrap().scenario.run.steps;
+        assert!(full.iter().all(|s| s.scenario().run.steps == steps(&s.scenario().name)));
+        assert!(full.iter().all(|s| s.scenario().run.repeats == 7));
+        assert_eq!(full.iter().filter(|s| s.tasks() > 2).count(), 2);
         assert_eq!(
             full.iter().find(|s| s.scenario().name == "kidnap-1000").unwrap().scenario().events[0].step,
             1000
@@ -601,6 +695,8 @@ mod tests {
         assert_eq!(
             names.len(),
             4 + PAPER_FIGURES.len() + MACRO_FIGURES.len() + 2 * figures::THRESHOLD_RUNS.len()
+                + 2 * CHAIN_FIGURES.len()
         );
+        assert!(names.contains(&"run-chain-4-lyapunov.svg".to_string()));
     }
 }
