@@ -104,7 +104,9 @@ pub struct Eq10Term {
 }
 
 /// The terms of Eq 10 over the edges of K's graph. Their sum equals $\dot V$
-/// only when Eq 7 (detailed balance with $\bar x$) holds; Eq 11 asks each
+/// when Eq 7 (detailed balance with $\bar x$) holds or $\bar x$ is K's
+/// equilibrium ($K \bar x = 0$, Eq 7 or not: MODEL.md §6 gives the
+/// algebra); off both it can differ; Eq 11 asks each
 /// term to be negative, which is sufficient but, for M >= 3, not what
 /// happens (see MODEL.md §3: the sum is
 /// $-\sum_{i<j} k_{ij}\bar x_i (x_i/\bar x_i - x_j/\bar x_j)^2$ while single
