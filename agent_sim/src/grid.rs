@@ -8,16 +8,22 @@ pub struct Grid {
     inv_cell: f64,
     half_extent: f64,
     dim: usize,
-    /// `start[c]..start[c+1]` indexes `ids` for cell c.
+    /// `start[c]..start[c+1]` indexes `ids` and `pos` for cell c (two more
+    /// entries than cells: the counting sort's cursors, see [`Grid::finish`]).
     start: Vec<u32>,
     ids: Vec<u32>,
     /// Positions in cell order, beside `ids`, so a query reads them contiguously.
-    xs: Vec<f64>,
-    ys: Vec<f64>,
-    staged: Vec<(u32, u32)>,
-    staged_x: Vec<f64>,
-    staged_y: Vec<f64>,
-    fill: Vec<u32>,
+    pos: Vec<[f64; 2]>,
+    staged: Vec<Staged>,
+}
+
+/// A point pushed since the last [`Grid::clear`], with its cell.
+#[derive(Debug, Clone, Copy)]
+struct Staged {
+    cell: u32,
+    id: u32,
+    x: f64,
+    y: f64,
 }
 
 impl Grid {
@@ -29,14 +35,10 @@ impl Grid {
             inv_cell: 1.0 / cell,
             half_extent,
             dim,
-            start: vec![0; dim * dim + 1],
+            start: vec![0; dim * dim + 2],
             ids: Vec::new(),
-            xs: Vec::new(),
-            ys: Vec::new(),
+            pos: Vec::new(),
             staged: Vec::new(),
-            staged_x: Vec::new(),
-            staged_y: Vec::new(),
-            fill: vec![0; dim * dim + 1],
         }
     }
 
@@ -57,7 +59,9 @@ impl Grid {
         // for every coordinate that can land in a cell. Through i32: the
         // saturating f64 -> u64 conversion cost 8% of a step (callgrind), the
         // i32 one is a single instruction and a clamp; the grid's side is far
-        // below i32::MAX cells (validation caps the cell count).
+        // below i32::MAX cells (validation caps the cell count). (Clamping
+        // the float first with `f64::clamp` cost 40% more: it checks its
+        // bounds on every call.)
         let c = ((v + self.half_extent) * self.inv_cell) as i32;
         (c.max(0) as usize).min(self.dim - 1)
     }
@@ -65,41 +69,53 @@ impl Grid {
     /// Empties the grid before a rebuild.
     pub fn clear(&mut self) {
         self.staged.clear();
-        self.staged_x.clear();
-        self.staged_y.clear();
     }
 
     /// Stages point `id` at (x, y); call [`Grid::finish`] after the last one.
     #[inline]
     pub fn push(&mut self, id: u32, x: f64, y: f64) {
-        let c = self.coord(y) * self.dim + self.coord(x);
-        self.staged.push((c as u32, id));
-        self.staged_x.push(x);
-        self.staged_y.push(y);
+        let cell = (self.coord(y) * self.dim + self.coord(x)) as u32;
+        self.staged.push(Staged { cell, id, x, y });
     }
 
     /// Sorts the staged points into their cells (stable: ids keep their
     /// push order within a cell).
+    ///
+    /// A counting sort with the cell starts as its own cursors: cell c's
+    /// count goes to `start[c + 2]`, the prefix sum makes `start[c + 1]` the
+    /// first slot of cell c, and placing the points advances it to the
+    /// first slot of cell c + 1. No second cursor array, no allocation once
+    /// the buffers have grown.
     pub fn finish(&mut self) {
-        self.start.iter_mut().for_each(|s| *s = 0);
-        for &(c, _) in &self.staged {
-            self.start[c as usize + 1] += 1;
+        let start = &mut self.start[..];
+        start.fill(0);
+        for s in &self.staged {
+            start[s.cell as usize + 2] += 1;
         }
-        for c in 0..self.dim * self.dim {
-            self.start[c + 1] += self.start[c];
+        let mut acc = 0;
+        for v in &mut start[2..] {
+            acc += *v;
+            *v = acc;
         }
         let n = self.staged.len();
         self.ids.resize(n, 0);
-        self.xs.resize(n, 0.0);
-        self.ys.resize(n, 0.0);
-        self.fill.copy_from_slice(&self.start);
-        for (k, &(c, id)) in self.staged.iter().enumerate() {
-            let slot = self.fill[c as usize] as usize;
-            self.fill[c as usize] += 1;
-            self.ids[slot] = id;
-            self.xs[slot] = self.staged_x[k];
-            self.ys[slot] = self.staged_y[k];
+        self.pos.resize(n, [0.0; 2]);
+        for s in &self.staged {
+            let cursor = &mut start[s.cell as usize + 1];
+            let slot = *cursor as usize;
+            *cursor += 1;
+            self.ids[slot] = s.id;
+            self.pos[slot] = [s.x, s.y];
         }
+    }
+
+    /// The points of cells `x0..=x1` of row `cy`: the slot of the first,
+    /// their ids and their positions.
+    #[inline(always)]
+    fn run(&self, cy: usize, x0: usize, x1: usize) -> (usize, &[u32], &[[f64; 2]]) {
+        let row = cy * self.dim;
+        let (a, b) = (self.start[row + x0] as usize, self.start[row + x1 + 1] as usize);
+        (a, &self.ids[a..b], &self.pos[a..b])
     }
 
     /// Calls `f(id, dx, dy, dist2)` for every point within `radius` of
@@ -110,15 +126,13 @@ impl Grid {
         let (x0, x1) = (self.coord(x - radius), self.coord(x + radius));
         let (y0, y1) = (self.coord(y - radius), self.coord(y + radius));
         for cy in y0..=y1 {
-            let row = cy * self.dim;
-            let a = self.start[row + x0] as usize;
-            let b = self.start[row + x1 + 1] as usize;
-            for k in a..b {
-                let dx = self.xs[k] - x;
-                let dy = self.ys[k] - y;
+            let (_, ids, pos) = self.run(cy, x0, x1);
+            for (&id, p) in ids.iter().zip(pos) {
+                let dx = p[0] - x;
+                let dy = p[1] - y;
                 let d2 = dx * dx + dy * dy;
                 if d2 <= r2 {
-                    f(self.ids[k], dx, dy, d2);
+                    f(id, dx, dy, d2);
                 }
             }
         }
@@ -161,8 +175,8 @@ impl Grid {
             self.scan_nearest(x, y, square, &mut best);
         }
         (best.2 != usize::MAX).then(|| {
-            let k = best.2;
-            (self.ids[k], self.xs[k] - x, self.ys[k] - y, best.0.sqrt())
+            let [px, py] = self.pos[best.2];
+            (self.ids[best.2], px - x, py - y, best.0.sqrt())
         })
     }
 
@@ -176,15 +190,13 @@ impl Grid {
         best: &mut (f64, u32, usize),
     ) {
         for gy in y0..=y1 {
-            let row = gy * self.dim;
-            let (a, b) = (self.start[row + x0] as usize, self.start[row + x1 + 1] as usize);
-            for k in a..b {
-                let dx = self.xs[k] - x;
-                let dy = self.ys[k] - y;
+            let (a, ids, pos) = self.run(gy, x0, x1);
+            for (k, (&id, p)) in ids.iter().zip(pos).enumerate() {
+                let dx = p[0] - x;
+                let dy = p[1] - y;
                 let d2 = dx * dx + dy * dy;
-                let id = self.ids[k];
                 if d2 < best.0 || (d2 == best.0 && id < best.1) {
-                    *best = (d2, id, k);
+                    *best = (d2, id, a + k);
                 }
             }
         }
