@@ -305,6 +305,9 @@ pub struct Stepper {
     changes: Vec<TaskChange>,
     claimed: Vec<bool>,
     parallel_min: usize,
+    /// Whether `in_ring` and `of_stage` are counted (known-target only;
+    /// otherwise they stay 0 and are never read).
+    count_workers: bool,
 }
 
 /// What the plan phase reads: the previous state, the grids, the constants.
@@ -376,6 +379,7 @@ impl Stepper {
             changes: Vec::with_capacity(s.swarm.robots as usize),
             claimed: vec![false; s.swarm.objects as usize],
             parallel_min: PARALLEL_MIN_ROBOTS,
+            count_workers: s.policy.kind == PolicyKind::KnownTarget,
         }
     }
 
@@ -395,7 +399,8 @@ impl Stepper {
         for i in 0..r.len() {
             if r.alive[i] {
                 self.robots_grid.push(i as u32, r.x[i], r.y[i]);
-                if r.task[i] != Task::HARVESTING {
+                // Only known-target reads these counts (`observe`).
+                if self.count_workers && r.task[i] != Task::HARVESTING {
                     let stage = r.task[i].stage(c.m);
                     self.of_stage[stage] += 1;
                     if c.ring(norm(r.x[i], r.y[i])) == c.pick_ring(stage) {
