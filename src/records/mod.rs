@@ -51,8 +51,70 @@ pub fn read_whole_csv(path: &Path) -> Result<String> {
     Ok(text)
 }
 
+/// Appends `v` to `out` in the text of `{}`, through itoa (the CSV writers
+/// format millions of counts; `write!` cost most of their time).
+#[inline]
+pub fn push_int<I: itoa::Integer>(out: &mut String, v: I) {
+    out.push_str(itoa::Buffer::new().format(v));
+}
+
+/// Appends `v` to `out` in the text of `{}`: an integral value below 2^53
+/// (not -0, which `{}` writes as `-0`) through [`push_int`], which gives the
+/// same digits (`{}` writes an integral f64 without a point or exponent),
+/// every other value through `{}` itself. No shortest-digits crate: ryu
+/// writes `1e-7` and `3.0` where `{}` writes `0.0000001` and `3`.
+#[inline]
+pub fn push_f64(out: &mut String, v: f64) {
+    const EXACT: f64 = 9_007_199_254_740_992.0; // 2^53
+    if v.fract() == 0.0 && v.abs() < EXACT && !(v == 0.0 && v.is_sign_negative()) {
+        push_int(out, v as i64);
+    } else {
+        use std::fmt::Write as _;
+        let _ = write!(out, "{v}");
+    }
+}
+
 /// A CSV reader over `text` that lets ragged rows through, so the row
 /// checks can say which line is short.
 pub fn csv_over(text: &str) -> csv::Reader<&[u8]> {
     csv::ReaderBuilder::new().flexible(true).from_reader(text.as_bytes())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn push_int_and_push_f64_write_the_text_of_display() {
+        let ints: [i64; 6] = [0, 7, -12, 1999, i64::MAX, i64::MIN];
+        for v in ints {
+            let mut out = String::new();
+            push_int(&mut out, v);
+            assert_eq!(out, v.to_string());
+        }
+        let floats = [
+            0.0,
+            -0.0,
+            1.0,
+            -3.0,
+            18.75,
+            0.5,
+            1e-7,
+            1e15,
+            4_503_599_627_370_497.0,
+            9_007_199_254_740_991.0,
+            9_007_199_254_740_992.0,
+            1e300,
+            2.0f64.sqrt(),
+            f64::NAN,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+            f64::MIN_POSITIVE,
+        ];
+        for v in floats {
+            let mut out = String::new();
+            push_f64(&mut out, v);
+            assert_eq!(out, v.to_string(), "{v:?}");
+        }
+    }
 }

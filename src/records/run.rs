@@ -15,12 +15,12 @@
 //! [`RunFolder`] reads the whole folder; a command that needs only some of
 //! the files calls those readers alone.
 
+use super::{push_f64, push_int};
 use crate::error::{bad_input, Context, Result};
 use agent_sim::{CheckedScenario, RepeatRecord, Scenario};
 use macro_model::stats::{across, steady_window, MeanSd, Stat};
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
-use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
 /// `scenario.toml`: the fully resolved scenario.
@@ -159,11 +159,18 @@ impl RunTables {
         let mut out = self.runs_header() + "\n";
         for r in &self.repeats {
             for c in &r.counts {
-                let _ = write!(out, "{},{}", r.repeat, c.step);
-                for v in c.n.iter().chain(&c.caches) {
-                    let _ = write!(out, ",{v}");
+                push_int(&mut out, r.repeat);
+                out.push(',');
+                push_int(&mut out, c.step);
+                for &v in c.n.iter().chain(&c.caches) {
+                    out.push(',');
+                    push_int(&mut out, v);
                 }
-                let _ = writeln!(out, ",{},{}", c.task_changes, c.nest_deliveries);
+                out.push(',');
+                push_int(&mut out, c.task_changes);
+                out.push(',');
+                push_int(&mut out, c.nest_deliveries);
+                out.push('\n');
             }
         }
         out
@@ -174,7 +181,16 @@ impl RunTables {
         let mut out = String::from("repeat,step,robot,from,to\n");
         for r in &self.repeats {
             for c in &r.changes {
-                let _ = writeln!(out, "{},{},{},{},{}", r.repeat, c.step, c.robot, c.from, c.to);
+                push_int(&mut out, r.repeat);
+                out.push(',');
+                push_int(&mut out, c.step);
+                out.push(',');
+                push_int(&mut out, c.robot);
+                out.push(',');
+                push_int(&mut out, c.from);
+                out.push(',');
+                push_int(&mut out, c.to);
+                out.push('\n');
             }
         }
         out
@@ -455,11 +471,18 @@ impl Timeseries {
     pub fn to_csv(&self) -> String {
         let mut out = Self::header(&self.tasks) + "\n";
         for r in &self.rows {
-            let _ = write!(out, "{}", r.step);
+            push_int(&mut out, r.step);
             for v in r.n.iter().chain(&r.caches) {
-                let _ = write!(out, ",{},{}", v.mean, v.sd);
+                out.push(',');
+                push_f64(&mut out, v.mean);
+                out.push(',');
+                push_f64(&mut out, v.sd);
             }
-            let _ = writeln!(out, ",{},{}", r.task_changes_mean, r.nest_deliveries_mean);
+            out.push(',');
+            push_f64(&mut out, r.task_changes_mean);
+            out.push(',');
+            push_f64(&mut out, r.nest_deliveries_mean);
+            out.push('\n');
         }
         out
     }
