@@ -58,6 +58,18 @@ pub fn push_int<I: itoa::Integer>(out: &mut String, v: I) {
     out.push_str(itoa::Buffer::new().format(v));
 }
 
+/// Appends one CSV row of counts to `out`: the fields joined by commas, in
+/// the text of `{}`, and a newline.
+pub fn push_count_row(out: &mut String, fields: impl IntoIterator<Item = u64>) {
+    for (k, v) in fields.into_iter().enumerate() {
+        if k > 0 {
+            out.push(',');
+        }
+        push_int(out, v);
+    }
+    out.push('\n');
+}
+
 /// Appends `v` to `out` in the text of `{}`: an integral value below 2^53
 /// (not -0, which `{}` writes as `-0`) through [`push_int`], which gives the
 /// same digits (`{}` writes an integral f64 without a point or exponent),

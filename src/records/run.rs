@@ -15,7 +15,7 @@
 //! [`RunFolder`] reads the whole folder; a command that needs only some of
 //! the files calls those readers alone.
 
-use super::{push_f64, push_int};
+use super::{push_count_row, push_f64, push_int};
 use crate::error::{bad_input, Context, Result};
 use agent_sim::{CheckedScenario, RepeatRecord, Scenario};
 use macro_model::stats::{across, steady_window, MeanSd, Stat};
@@ -159,18 +159,9 @@ impl RunTables {
         let mut out = self.runs_header() + "\n";
         for r in &self.repeats {
             for c in &r.counts {
-                push_int(&mut out, r.repeat);
-                out.push(',');
-                push_int(&mut out, c.step);
-                for &v in c.n.iter().chain(&c.caches) {
-                    out.push(',');
-                    push_int(&mut out, v);
-                }
-                out.push(',');
-                push_int(&mut out, c.task_changes);
-                out.push(',');
-                push_int(&mut out, c.nest_deliveries);
-                out.push('\n');
+                let counts = c.n.iter().chain(&c.caches).map(|&v| u64::from(v));
+                let tail = [c.task_changes, c.nest_deliveries];
+                push_count_row(&mut out, [u64::from(r.repeat), c.step].into_iter().chain(counts).chain(tail));
             }
         }
         out
@@ -181,16 +172,8 @@ impl RunTables {
         let mut out = String::from("repeat,step,robot,from,to\n");
         for r in &self.repeats {
             for c in &r.changes {
-                push_int(&mut out, r.repeat);
-                out.push(',');
-                push_int(&mut out, c.step);
-                out.push(',');
-                push_int(&mut out, c.robot);
-                out.push(',');
-                push_int(&mut out, c.from);
-                out.push(',');
-                push_int(&mut out, c.to);
-                out.push('\n');
+                let row = [u64::from(r.repeat), c.step, u64::from(c.robot), c.from as u64, c.to as u64];
+                push_count_row(&mut out, row);
             }
         }
         out
