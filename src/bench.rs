@@ -4,7 +4,7 @@
 
 use crate::error::{bad_input, Result};
 use crate::scenario::{check, pool};
-use agent_sim::{presets, CheckedScenario, Scenario, Stepper, SwarmState};
+use agent_sim::{presets, CheckedScenario, PhaseTimes, Scenario, Stepper, SwarmState};
 use serde::Serialize;
 use std::time::Instant;
 
@@ -44,9 +44,36 @@ pub struct Report {
     pub ns_per_robot_step: f64,
     /// Peak resident set size (Linux VmHWM), if known.
     pub peak_rss_bytes: Option<u64>,
+    /// One repeat (and --preset): `ns_per_robot_step` split by the phases
+    /// of a step, from the clock read at each phase boundary.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub ns_per_robot_step_by_phase: Option<PhaseNs>,
     /// With --paper: each preset's size and the thread time its repeats took.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub presets: Option<Vec<PresetTime>>,
+}
+
+/// Wall nanoseconds per robot-step in each phase of a step
+/// ([`agent_sim::PhaseTimes`]); they sum to about `ns_per_robot_step` (the
+/// rest is the benchmark loop and the clock itself).
+#[derive(Debug, Clone, Copy, Serialize)]
+pub struct PhaseNs {
+    /// Rebuilding the grids.
+    pub grids: f64,
+    /// The plan phase (plan, avoid, observe).
+    pub step: f64,
+    /// Applying the plans and events.
+    pub apply: f64,
+    /// The observer: the no-op one here (one repeat is not recorded), so
+    /// this is the clock's own cost.
+    pub recording: f64,
+}
+
+impl PhaseNs {
+    fn of(t: PhaseTimes, robot_steps: f64) -> Self {
+        let ns = |d: std::time::Duration| d.as_secs_f64() * 1e9 / robot_steps;
+        Self { grids: ns(t.grids), step: ns(t.step), apply: ns(t.apply), recording: ns(t.recording) }
+    }
 }
 
 /// One preset of `bench --paper`.
@@ -115,6 +142,7 @@ fn time_one_repeat(params: &CheckedScenario, args: &BenchOptions, what: String) 
         let mut state = SwarmState::new(params, &mut rng);
         let mut stepper = Stepper::new(params);
         stepper.step(params, &mut state, &mut rng, &mut ());
+        let mut stepper = stepper.with_phase_clock();
         let start = Instant::now();
         for _ in 0..args.steps {
             stepper.step(params, &mut state, &mut rng, &mut ());
@@ -132,6 +160,7 @@ fn time_one_repeat(params: &CheckedScenario, args: &BenchOptions, what: String) 
             robot_steps_per_second: rs / wall,
             ns_per_robot_step: wall * 1e9 / rs,
             peak_rss_bytes: peak_rss_bytes(),
+            ns_per_robot_step_by_phase: stepper.phase_times().map(|t| PhaseNs::of(t, rs)),
             presets: None,
         })
     })
@@ -188,6 +217,7 @@ pub fn paper_set(args: &BenchOptions) -> Result<Report> {
         robot_steps_per_second: rs / wall,
         ns_per_robot_step: wall * 1e9 / rs,
         peak_rss_bytes: peak_rss_bytes(),
+        ns_per_robot_step_by_phase: None,
         presets: Some(
             all.iter()
                 .zip(&thread_seconds)

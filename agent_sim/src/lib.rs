@@ -57,5 +57,5 @@ pub use run::{repeat_rng, run_all, run_repeat, InvariantChecker, Recorder, Repea
 pub use scenario_text::{closest_key, known_keys};
 pub use snapshot::Snapshot;
 pub use state::{StepStats, SwarmState};
-pub use step::{Observer, Stepper, TaskChange};
+pub use step::{Observer, PhaseTimes, Stepper, TaskChange};
 pub use task::{task_names, Task, MAX_TASKS};

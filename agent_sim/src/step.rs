@@ -35,6 +35,7 @@ use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 use std::f64::consts::FRAC_PI_2;
 use std::num::NonZeroU8;
+use std::time::{Duration, Instant};
 
 /// A task change, as written to `transitions.csv`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
@@ -71,6 +72,32 @@ impl<A: Observer, B: Observer> Observer for (A, B) {
     fn on_step(&mut self, p: &CheckedScenario, s: &SwarmState, c: &[TaskChange]) {
         self.0.on_step(p, s, c);
         self.1.on_step(p, s, c);
+    }
+}
+
+/// Wall time spent in each phase of [`Stepper::step`], summed over the steps
+/// since [`Stepper::with_phase_clock`]: for benchmarks (`forager bench`),
+/// read by the clock at the existing phase boundaries, once per phase.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct PhaseTimes {
+    /// Rebuilding the robot and item grids and the known-target counts.
+    pub grids: Duration,
+    /// The plan phase: every robot's decisions, obstacle avoidance and
+    /// camera observations.
+    pub step: Duration,
+    /// Applying the plans in robot order, then the step's events.
+    pub apply: Duration,
+    /// The observer (recording the step).
+    pub recording: Duration,
+}
+
+impl PhaseTimes {
+    /// Adds one step's phases, from the clock read at each boundary.
+    fn add(&mut self, [t0, t1, t2, t3, t4]: [Instant; 5]) {
+        self.grids += t1 - t0;
+        self.step += t2 - t1;
+        self.apply += t3 - t2;
+        self.recording += t4 - t3;
     }
 }
 
@@ -305,6 +332,8 @@ pub struct Stepper {
     changes: Vec<TaskChange>,
     claimed: Vec<bool>,
     parallel_min: usize,
+    /// The phase times, when a benchmark asked for them.
+    clock: Option<PhaseTimes>,
     /// Whether `in_ring` and `of_stage` are counted (known-target only;
     /// otherwise they stay 0 and are never read).
     count_workers: bool,
@@ -380,7 +409,21 @@ impl Stepper {
             claimed: vec![false; s.swarm.objects as usize],
             parallel_min: PARALLEL_MIN_ROBOTS,
             count_workers: s.policy.kind == PolicyKind::KnownTarget,
+            clock: None,
         }
+    }
+
+    /// Times each phase of every step from now on (benchmarks; a few clock
+    /// reads per step, no effect on results): see [`Stepper::phase_times`].
+    pub fn with_phase_clock(mut self) -> Self {
+        self.clock = Some(PhaseTimes::default());
+        self
+    }
+
+    /// The phase times summed since [`Stepper::with_phase_clock`] (None
+    /// without it).
+    pub fn phase_times(&self) -> Option<PhaseTimes> {
+        self.clock
     }
 
     /// Forces the plan phase to run in parallel from `n` robots on (tests
@@ -435,7 +478,11 @@ impl Stepper {
         rng: &mut R,
         observer: &mut O,
     ) {
+        let timed = self.clock.is_some();
+        let tick = || timed.then(Instant::now);
+        let t0 = tick();
         self.rebuild_grids(state);
+        let t1 = tick();
         let key: u64 = rng.random();
         {
             let view = View {
@@ -464,10 +511,15 @@ impl Stepper {
                 plans.iter_mut().enumerate().for_each(|(i, plan)| *plan = view.plan(i));
             }
         }
+        let t2 = tick();
         self.apply(params, state, rng);
         state.step += 1;
         apply_events(params, state);
+        let t3 = tick();
         observer.on_step(params, state, &self.changes);
+        if let (Some(times), Some(t0), Some(t1), Some(t2), Some(t3)) = (&mut self.clock, t0, t1, t2, t3) {
+            times.add([t0, t1, t2, t3, Instant::now()]);
+        }
     }
 
     fn apply<R: Rng + ?Sized>(&mut self, params: &CheckedScenario, state: &mut SwarmState, rng: &mut R) {

@@ -27,12 +27,22 @@ fn one_run_reports_the_contract_keys() {
     assert!((v["ns_per_robot_step"].as_f64().unwrap() - wall * 1e9 / 4000.0).abs() < 1e-6 * wall * 1e9);
     assert!(v["peak_rss_bytes"].is_null() || v["peak_rss_bytes"].as_u64().unwrap() > 0);
     assert!(v.get("presets").is_none());
+    // The phases of a step, each a share of the whole.
+    let phases = v["ns_per_robot_step_by_phase"].as_object().expect("a phase split");
+    let mut keys: Vec<&str> = phases.keys().map(String::as_str).collect();
+    keys.sort_unstable();
+    assert_eq!(keys, ["apply", "grids", "recording", "step"], "{v}");
+    let ns = |k: &str| phases[k].as_f64().unwrap();
+    assert!(["apply", "grids", "recording"].iter().all(|&k| ns(k) >= 0.0) && ns("step") > 0.0, "{v}");
+    let sum: f64 = keys.iter().map(|&k| ns(k)).sum();
+    assert!(sum <= v["ns_per_robot_step"].as_f64().unwrap(), "{v}");
 }
 
 #[test]
 fn the_paper_set_reports_every_preset() {
     let v = bench(&["--paper", "--jobs", "2"]);
     let presets = v["presets"].as_array().unwrap();
+    assert!(v.get("ns_per_robot_step_by_phase").is_none(), "{v}");
     let names: Vec<&str> = presets.iter().map(|p| p["name"].as_str().unwrap()).collect();
     assert_eq!(names.len(), 10);
     assert!(names.contains(&"baseline") && names.contains(&"kidnap-1000"));
