@@ -15,12 +15,12 @@
 //! [`RunFolder`] reads the whole folder; a command that needs only some of
 //! the files calls those readers alone.
 
+use super::{push_count_row, push_f64, push_int};
 use crate::error::{bad_input, Context, Result};
 use agent_sim::{CheckedScenario, RepeatRecord, Scenario};
 use macro_model::stats::{across, settling, steady_window, MeanSd, Stat, SETTLING_RULE};
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
-use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
 /// `scenario.toml`: the fully resolved scenario.
@@ -194,15 +194,13 @@ impl RunTables {
         let mut out = self.runs_header() + "\n";
         for r in &self.repeats {
             for c in &r.counts {
-                let _ = write!(out, "{},{}", r.repeat, c.step);
-                for v in c.n.iter().chain(&c.caches) {
-                    let _ = write!(out, ",{v}");
-                }
-                let _ = write!(out, ",{},{}", c.task_changes, c.nest_deliveries);
-                if let Some(a) = c.activity {
-                    let _ = write!(out, ",{},{}", a.wandering_steps, a.avoidance_turns);
-                }
-                out.push('\n');
+                let counts = c.n.iter().chain(&c.caches).map(|&v| u64::from(v));
+                let tail = [c.task_changes, c.nest_deliveries];
+                let activity = c.activity.map(|a| [a.wandering_steps, a.avoidance_turns]).into_iter().flatten();
+                push_count_row(
+                    &mut out,
+                    [u64::from(r.repeat), c.step].into_iter().chain(counts).chain(tail).chain(activity),
+                );
             }
         }
         out
@@ -213,7 +211,8 @@ impl RunTables {
         let mut out = String::from("repeat,step,robot,from,to\n");
         for r in &self.repeats {
             for c in &r.changes {
-                let _ = writeln!(out, "{},{},{},{},{}", r.repeat, c.step, c.robot, c.from, c.to);
+                let row = [u64::from(r.repeat), c.step, u64::from(c.robot), c.from as u64, c.to as u64];
+                push_count_row(&mut out, row);
             }
         }
         out
@@ -484,11 +483,18 @@ impl Timeseries {
     pub fn to_csv(&self) -> String {
         let mut out = Self::header(&self.tasks) + "\n";
         for r in &self.rows {
-            let _ = write!(out, "{}", r.step);
+            push_int(&mut out, r.step);
             for v in r.n.iter().chain(&r.caches) {
-                let _ = write!(out, ",{},{}", v.mean, v.sd);
+                out.push(',');
+                push_f64(&mut out, v.mean);
+                out.push(',');
+                push_f64(&mut out, v.sd);
             }
-            let _ = writeln!(out, ",{},{}", r.task_changes_mean, r.nest_deliveries_mean);
+            out.push(',');
+            push_f64(&mut out, r.task_changes_mean);
+            out.push(',');
+            push_f64(&mut out, r.nest_deliveries_mean);
+            out.push('\n');
         }
         out
     }
