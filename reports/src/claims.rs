@@ -139,6 +139,15 @@ pub enum Test {
 }
 
 impl Test {
+    /// The value a [`Test::Relative`] or [`Test::Absolute`] test expects
+    /// (the paper's stated value); `None` for a bound.
+    pub fn expected(&self) -> Option<f64> {
+        match *self {
+            Test::Relative { expected, .. } | Test::Absolute { expected, .. } => Some(expected),
+            Test::AtMost { .. } | Test::AtLeast { .. } | Test::Between { .. } => None,
+        }
+    }
+
     /// Whether `measured` passes; `None` or a non-finite value is
     /// [`Verdict::NotMeasured`].
     pub fn judge(&self, measured: Option<f64>) -> Verdict {

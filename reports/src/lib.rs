@@ -49,6 +49,7 @@ pub mod number;
 pub mod page;
 pub mod panels;
 pub mod paper_figs;
+pub mod reading_figs;
 pub mod run_figs;
 pub mod sweep;
 pub mod synthetic;

@@ -92,6 +92,9 @@ pub struct ReadingsSection {
     pub rows: Vec<ReadingsRow>,
     /// Relative paths of the files the section shows (readings.md, readings.json).
     pub files: Vec<String>,
+    /// Figures of quantities under each reading, shown after the table.
+    #[serde(default)]
+    pub figures: Vec<PageFigure>,
 }
 
 /// One claim under every reading.
@@ -143,6 +146,9 @@ fn readings_html(out: &mut String, r: &ReadingsSection) -> Result<()> {
         out.push_str("</tr>\n");
     }
     out.push_str("</table>\n");
+    for f in &r.figures {
+        figure_html(out, f)?;
+    }
     Ok(())
 }
 

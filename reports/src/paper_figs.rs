@@ -91,7 +91,9 @@ impl Quantity {
         }
     }
 
-    fn y_axis(self) -> YAxis {
+    /// The y axis the quantity is drawn on: fractions on [0, 1], counts
+    /// from zero.
+    pub fn y_axis(self) -> YAxis {
         match self {
             Quantity::FractionHarvesting | Quantity::FractionStoring => YAxis::Fixed { min: 0.0, max: 1.0 },
             _ => YAxis::Linear { include_zero: true },

@@ -273,8 +273,10 @@ fn the_readings_section_shows_every_reading_and_links_its_files_only_when_given(
             },
         ],
         files: vec!["readings.md".into(), "readings.json".into()],
+        figures: vec![],
     };
     let html = ReportPage { readings: Some(section.clone()), ..plain.clone() }.to_html().unwrap();
+    assert!(!html.contains("<figure"), "{html}");
     assert!(html.contains("<li><a href=\"#readings\">"), "{html}");
     assert!(html.contains("<h2 id=\"readings\">Claims under every reading</h2>"));
     assert!(
@@ -282,6 +284,21 @@ fn the_readings_section_shows_every_reading_and_links_its_files_only_when_given(
     );
     assert!(html.contains("<th>swarm.drop_rule=uniform-path</th>"));
     assert!(html.contains("<td>b</td><td>depends on the reading</td><td class=\"holds\">holds (18.7)</td><td class=\"does_not_hold\">does not hold (14.4)</td>"));
+    // Its figures follow the table, each an image beside the page.
+    let fig = |path: &str| PageFigure {
+        id: "readings-fig3a-drop_rule".into(),
+        caption: "n_s under each drop rule".into(),
+        embed: Embed::File(path.into()),
+        group: String::new(),
+    };
+    let with_fig = ReadingsSection { figures: vec![fig("readings-fig3a-drop_rule.svg")], ..section.clone() };
+    let html = ReportPage { readings: Some(with_fig), ..plain.clone() }.to_html().unwrap();
+    let (table, figure) =
+        (html.find("<th>claim</th><th>robust</th>").unwrap(), html.find("<figure").unwrap());
+    assert!(table < figure, "{html}");
+    assert!(html.contains("<img src=\"readings-fig3a-drop_rule.svg\" alt=\"n_s under each drop rule\"/>"));
+    let bad_fig = ReadingsSection { figures: vec![fig("/abs/x.svg")], ..section.clone() };
+    assert!(ReportPage { readings: Some(bad_fig), ..plain.clone() }.to_html().is_err());
     let bad = ReadingsSection { files: vec!["/abs/readings.md".into()], ..section };
     assert!(ReportPage { readings: Some(bad), ..plain }.to_html().is_err());
 }

@@ -80,13 +80,16 @@ pub fn exec(args: Args) -> Result<()> {
     if let Some(readings) = readings {
         let start = Instant::now();
         let bar = crate::cmd::common::progress_bar(readings.len() as u64, "readings");
-        let table = forager::readings::run(&plan, &readings, &pool, Some(&done.report.claims), &|r| {
+        let runs_dir = done.out.join("runs");
+        let reproduced = forager::readings::Reproduced { claims: &done.report.claims, runs_dir: &runs_dir };
+        let readings_run = forager::readings::run(&plan, &readings, &pool, Some(reproduced), &|r| {
             bar.set_message(r.name.clone());
             bar.inc(1);
         });
         bar.finish_and_clear();
-        let table = table?;
-        forager::readings::write(&done.out, &table, done.report.page.as_ref())?;
+        let readings_run = readings_run?;
+        forager::readings::write(&done.out, &readings_run, done.report.page.as_ref())?;
+        let table = &readings_run.table;
         let robust = table.claims.iter().filter(|c| c.robust).count();
         eprintln!(
             "readings: {robust} of {} claims robust under {} readings; {:.1} s -> {}",
@@ -97,6 +100,14 @@ pub fn exec(args: Args) -> Result<()> {
         );
         for (id, differ) in table.fragile() {
             eprintln!("  {id}: depends on {}", differ.join(", "));
+        }
+        for f in &readings_run.figures {
+            let ends: Vec<String> = f
+                .ends
+                .iter()
+                .map(|e| format!("{}, {} {}", e.panel, e.reading, reports::number::sig4(e.value)))
+                .collect();
+            eprintln!("  {} at the last step: {}", f.figure.file(), ends.join("; "));
         }
     }
     Ok(())

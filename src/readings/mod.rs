@@ -12,6 +12,12 @@
 //! `readings.json` ([`ReadingsTable`], one writer and one reader) is the
 //! contract: `{"readings": [{"name", "option", "value"}...], "claims":
 //! [{"id", "robust", "by_reading": [{"reading", "measured", "verdict"}...]}...]}`.
+//!
+//! [`figures`] draws Fig. 3(a) and the storing fraction of Fig. 8 with one
+//! line per reading of the drop rule (`readings-fig3a-drop_rule.svg`,
+//! `readings-fig8-drop_rule.svg`, beside readings.md).
+
+pub mod figures;
 
 use crate::claims;
 use crate::error::{bad_input, Context, Result};
@@ -19,9 +25,10 @@ use crate::records::run::RunTables;
 use crate::reproduce::macro_part;
 use crate::runs::{RunData, Runs};
 use agent_sim::CheckedScenario;
-use reports::claims::Verdict;
+use figures::{Curves, ReadingFigure};
+use reports::claims::{ClaimsTable, Verdict};
 use reports::number::sig4;
-use reports::page::{ReadingsRow, ReadingsSection, ReportPage};
+use reports::page::{Embed, PageFigure, ReadingsRow, ReadingsSection, ReportPage};
 use serde::{Deserialize, Serialize};
 use std::fmt::Write as _;
 use std::path::Path;
@@ -166,14 +173,49 @@ pub struct ReadingsTable {
     pub claims: Vec<ClaimReadings>,
 }
 
-/// Writes `readings.json` and `readings.md` into `dir`, each atomically,
-/// and, given the `page` a reproduce wrote there, `index.html` again with
-/// the readings section ([`ReadingsTable::page_section`]).
-pub fn write(dir: &Path, table: &ReadingsTable, page: Option<&ReportPage>) -> Result<()> {
-    crate::output::write_file_atomic(&dir.join(READINGS_JSON), table.to_json()?.as_bytes())?;
-    crate::output::write_file_atomic(&dir.join(READINGS_MD), table.to_markdown().as_bytes())?;
+/// What [`run`] gives: the table and the figures of the drawn options.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ReadingsRun {
+    /// `readings.json`.
+    pub table: ReadingsTable,
+    /// The figures ([`figures::draw`]), none when no drawn option ran.
+    pub figures: Vec<ReadingFigure>,
+}
+
+impl ReadingsRun {
+    /// `readings.md`: the table ([`ReadingsTable::to_markdown`]), then the
+    /// figures with the values their lines end on.
+    pub fn to_markdown(&self) -> String {
+        self.table.to_markdown() + &figures::markdown(&self.figures)
+    }
+
+    /// The page's section: the table's, with the figures after it.
+    pub fn page_section(&self) -> ReadingsSection {
+        let figures = self
+            .figures
+            .iter()
+            .map(|f| PageFigure {
+                id: f.figure.id.clone(),
+                caption: f.figure.caption.clone(),
+                embed: Embed::File(f.figure.file()),
+                group: String::new(),
+            })
+            .collect();
+        ReadingsSection { figures, ..self.table.page_section() }
+    }
+}
+
+/// Writes the figures, `readings.json` and `readings.md` into `dir`, each
+/// atomically, and, given the `page` a reproduce wrote there, `index.html`
+/// again with the readings section ([`ReadingsRun::page_section`]).
+pub fn write(dir: &Path, done: &ReadingsRun, page: Option<&ReportPage>) -> Result<()> {
+    for f in &done.figures {
+        crate::output::write_file_atomic(&dir.join(f.figure.file()), f.figure.svg.as_bytes())?;
+    }
+    crate::output::write_file_atomic(&dir.join(READINGS_JSON), done.table.to_json()?.as_bytes())?;
+    crate::output::write_file_atomic(&dir.join(READINGS_MD), done.to_markdown().as_bytes())?;
     if let Some(page) = page {
-        let page = ReportPage { readings: Some(table.page_section()), ..page.clone() };
+        let page = ReportPage { readings: Some(done.page_section()), ..page.clone() };
         crate::output::write_file_atomic(&dir.join("index.html"), page.to_html()?.as_bytes())?;
     }
     Ok(())
@@ -239,6 +281,7 @@ impl ReadingsTable {
                 })
                 .collect(),
             files: vec![READINGS_MD.into(), READINGS_JSON.into()],
+            figures: Vec::new(),
         }
     }
 
@@ -280,8 +323,13 @@ fn with_reading(plan: &[CheckedScenario], reading: &Reading) -> Result<Vec<Check
         .collect()
 }
 
-/// The claims table of `plan` under one reading, all in memory.
-fn claims_under(plan: &[CheckedScenario], pool: &rayon::ThreadPool) -> Result<reports::claims::ClaimsTable> {
+/// The claims table of `plan` under one reading, all in memory, and, when
+/// `keep_curves`, the mean curves the figures draw; the runs are dropped.
+fn claims_under(
+    plan: &[CheckedScenario],
+    pool: &rayon::ThreadPool,
+    keep_curves: bool,
+) -> Result<(ClaimsTable, Option<Curves>)> {
     use rayon::prelude::*;
     let runs: Vec<RunData> = pool.install(|| {
         plan.par_iter()
@@ -294,32 +342,50 @@ fn claims_under(plan: &[CheckedScenario], pool: &rayon::ThreadPool) -> Result<re
             .collect::<Result<_>>()
     })?;
     let runs: Runs = runs.into_iter().map(|r| (r.name.clone(), r)).collect();
+    let curves = keep_curves.then(|| Curves::of(&runs)).transpose()?;
     let macro_out = pool.install(|| macro_part::run(&runs))?;
-    Ok(claims::table(&runs, &macro_out.findings))
+    Ok((claims::table(&runs, &macro_out.findings), curves))
+}
+
+/// A reproduce just made: its claims table and its `runs/` folder (the
+/// default reading is not run twice; its curves are read back from there).
+#[derive(Debug, Clone, Copy)]
+pub struct Reproduced<'a> {
+    /// The claims table of the plan at the default readings.
+    pub claims: &'a ClaimsTable,
+    /// The reproduce's `runs/` folder.
+    pub runs_dir: &'a Path,
 }
 
 /// Runs `plan` under every reading of `readings` (default first) and
-/// judges every claim under each; `on_reading` is told after each.
+/// judges every claim under each; `on_reading` is told after each. Of the
+/// readings [`figures::is_drawn`] names, the mean curves are kept and drawn.
 ///
-/// `default`, when given, is the claims table of `plan` itself (a reproduce
-/// just made it), so the default reading is not run twice.
+/// `default`, when given, is the reproduce of `plan` itself, so the default
+/// reading is not run twice.
 pub fn run(
     plan: &[CheckedScenario],
     readings: &[Reading],
     pool: &rayon::ThreadPool,
-    default: Option<&reports::claims::ClaimsTable>,
+    default: Option<Reproduced<'_>>,
     on_reading: &(dyn Fn(&Reading) + Sync),
-) -> Result<ReadingsTable> {
+) -> Result<ReadingsRun> {
     let mut tables = Vec::with_capacity(readings.len());
+    let mut curves = Vec::with_capacity(readings.len());
     for r in readings {
-        let table = match default {
-            Some(t) if r.option.is_empty() => t.clone(),
-            _ => claims_under(&with_reading(plan, r)?, pool)
+        let keep = figures::is_drawn(r, readings);
+        let (table, c) = match default {
+            Some(d) if r.option.is_empty() => {
+                (d.claims.clone(), keep.then(|| Curves::read(d.runs_dir)).transpose()?)
+            }
+            _ => claims_under(&with_reading(plan, r)?, pool, keep)
                 .with_context(|| format!("the claims under reading {}", r.name))?,
         };
         tables.push(table);
+        curves.push(c);
         on_reading(r);
     }
+    let figures = figures::draw(readings, &curves)?;
     let claims = tables[0]
         .claims
         .iter()
@@ -338,7 +404,7 @@ pub fn run(
             ClaimReadings { id: c.id.clone(), robust, by_reading }
         })
         .collect();
-    Ok(ReadingsTable { readings: readings.to_vec(), claims })
+    Ok(ReadingsRun { table: ReadingsTable { readings: readings.to_vec(), claims }, figures })
 }
 
 #[cfg(test)]
@@ -408,7 +474,12 @@ mod tests {
             .filter(|p| p.scenario().name == "baseline")
             .collect();
         let pool = crate::scenario::pool(2).unwrap();
-        let t = run(&plan, &select("drop_rule").unwrap(), &pool, None, &|_| {}).unwrap();
+        let done = run(&plan, &select("drop_rule").unwrap(), &pool, None, &|_| {}).unwrap();
+        let t = &done.table;
+        // Baseline alone: Fig. 3(a) under each drop rule is drawn, Fig. 8
+        // (the storing-speed presets) is not.
+        let ids: Vec<&str> = done.figures.iter().map(|f| f.figure.id.as_str()).collect();
+        assert_eq!(ids, ["readings-fig3a-drop_rule"]);
         assert_eq!(t.claims.len(), claims::ids().len());
         for c in &t.claims {
             assert_eq!(c.by_reading.len(), 2);
@@ -425,7 +496,7 @@ mod tests {
         std::fs::write(&path, t.to_json().unwrap()).unwrap();
         let back = ReadingsTable::read(&path).unwrap();
         std::fs::remove_dir_all(&dir).ok();
-        assert_eq!(back, t);
+        assert_eq!(&back, t);
         assert_eq!(back.to_json().unwrap(), t.to_json().unwrap());
         assert!(t.to_markdown().contains("| fig3a-storing-about-20 |"));
     }
