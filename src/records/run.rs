@@ -196,7 +196,8 @@ impl RunTables {
             for c in &r.counts {
                 let counts = c.n.iter().chain(&c.caches).map(|&v| u64::from(v));
                 let tail = [c.task_changes, c.nest_deliveries];
-                let activity = c.activity.map(|a| [a.wandering_steps, a.avoidance_turns]).into_iter().flatten();
+                let activity =
+                    c.activity.map(|a| [a.wandering_steps, a.avoidance_turns]).into_iter().flatten();
                 push_count_row(
                     &mut out,
                     [u64::from(r.repeat), c.step].into_iter().chain(counts).chain(tail).chain(activity),

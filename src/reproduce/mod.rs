@@ -694,7 +694,9 @@ mod tests {
         assert!(names.contains(&"specialisation-baseline.svg".to_string()));
         assert_eq!(
             names.len(),
-            4 + PAPER_FIGURES.len() + MACRO_FIGURES.len() + 2 * figures::THRESHOLD_RUNS.len()
+            4 + PAPER_FIGURES.len()
+                + MACRO_FIGURES.len()
+                + 2 * figures::THRESHOLD_RUNS.len()
                 + 2 * CHAIN_FIGURES.len()
         );
         assert!(names.contains(&"run-chain-4-lyapunov.svg".to_string()));
