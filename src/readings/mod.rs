@@ -21,7 +21,6 @@ pub mod figures;
 
 use crate::claims;
 use crate::error::{bad_input, Context, Result};
-use crate::records::run::RunTables;
 use crate::reproduce::macro_part;
 use crate::runs::{RunData, Runs};
 use agent_sim::CheckedScenario;
@@ -335,9 +334,12 @@ fn claims_under(
         plan.par_iter()
             .with_max_len(1)
             .map(|p| {
-                let tables = RunTables::from_records(&agent_sim::run_all(p, false)?);
+                // Recorded as reproduce records them, thresholds included (the
+                // rows read off thresholds.csv are judged under every reading).
+                let (tables, thresholds, _) = crate::reproduce::simulate(p)?;
                 let s = p.scenario();
                 RunData::new(s.name.clone(), s.clone(), s.to_toml_string(), tables)
+                    .map(|r| r.with_thresholds(thresholds))
             })
             .collect::<Result<_>>()
     })?;

@@ -210,7 +210,7 @@ pub fn run_one(params: &CheckedScenario, staged: &Staged) -> Result<PlanRun> {
 pub const THRESHOLD_EVERY: u64 = 100;
 
 /// All repeats of `params` with their thresholds, and the wall time they took.
-fn simulate(params: &CheckedScenario) -> Result<(RunTables, Option<Thresholds>, f64)> {
+pub(crate) fn simulate(params: &CheckedScenario) -> Result<(RunTables, Option<Thresholds>, f64)> {
     let start = Instant::now();
     let records = agent_sim::run_all_recording(params, false, Some(THRESHOLD_EVERY))
         .with_context(|| format!("running {}", params.scenario().name))?;

@@ -31,6 +31,13 @@ fn reproduce_readings_writes_the_contract_of_readings_json() {
         assert_eq!(by[0]["verdict"], t["verdict"]);
         assert_eq!(by[0]["measured"], t["measured"]);
         assert_eq!(c["robust"].as_bool().unwrap(), by.iter().all(|b| b["verdict"] == by[0]["verdict"]));
+        // A row the default measures is measured under every reading: each
+        // reading's runs are recorded as reproduce's (thresholds included).
+        if by[0]["verdict"] != "not_measured" {
+            for b in by {
+                assert_ne!(b["verdict"], "not_measured", "{} under {}", c["id"], b["reading"]);
+            }
+        }
     }
     assert!(std::fs::read_to_string(Path::new(&out).join("readings.md"))
         .unwrap()
