@@ -41,7 +41,7 @@ struct FigureSpec {
 const FIGURES: [FigureSpec; 2] = [
     FigureSpec {
         id: "fig3a",
-        title: "Fig. 3(a) (forager): baseline storers n_s under each reading of",
+        title: "Fig. 3(a) (forager): n_s by reading of",
         panels: &[PanelSpec {
             preset: "baseline",
             what: "baseline, 50 robots, 50 objects",
