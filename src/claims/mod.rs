@@ -272,7 +272,7 @@ pub fn table(runs: &Runs, macro_findings: &MacroFindings) -> ClaimsTable {
                 .scenarios
                 .iter()
                 .filter_map(|n| runs.get(n).map(|run| (n, run)))
-                .flat_map(|(n, run)| match run.kidnap_step().filter(|_| AROUND_THE_EVENT.contains(&s.id)) {
+                .flat_map(|(n, run)| match run.kidnap_step() {
                     Some(e) => around_the_event_unsettled(run, e as usize),
                     None => unsettled_in_window[n.as_str()].clone(),
                 })
@@ -296,19 +296,12 @@ pub fn table(runs: &Runs, macro_findings: &MacroFindings) -> ClaimsTable {
     ClaimsTable { claims }
 }
 
-/// The claims that read a kidnapping run around its event (the levels
-/// over steps [e/2, e - 1] before it and [(e + T)/2, T] after it), not its
-/// steady window [T/2, T], which starts at the paper's event; and the row
-/// read off the thresholds at the event and the switches just after it.
-const AROUND_THE_EVENT: &[&str] = &[
-    "fig10-kidnap-demand-reduced",
-    "fig10-kidnap-recovers",
-    "fig10-kidnap-settles-at-new-level",
-    "fig10-low-threshold-harvesters-switch",
-];
-
-/// The counts of `run` (kidnapping at step `e`) that have not settled
-/// before the windows around the event: steps 0..e - 1 before [e/2, e - 1],
+/// A claim on a kidnapping run reads it around its event (the levels over
+/// steps [e/2, e - 1] before it and [(e + T)/2, T] after it, or the
+/// thresholds at the event and the switches just after it), never its steady
+/// window [T/2, T], which starts at the paper's event: so its settling is
+/// checked on those windows. The counts of `run` (kidnapping at step `e`)
+/// that have not settled before the windows around the event: steps 0..e - 1 before [e/2, e - 1],
 /// steps e..=T before [(e + T)/2, T].
 fn around_the_event_unsettled(run: &crate::runs::RunData, e: usize) -> Vec<String> {
     let end = run.steps() as usize;
