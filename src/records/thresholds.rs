@@ -10,9 +10,9 @@
 //! from the outside in; theta is the threshold for the task that picks up
 //! in cache k). Rows are in repeat, step, robot, cache order.
 
+use super::{push_f64, push_int};
 use crate::error::{bad_input, Context, Result};
 use agent_sim::RepeatRecord;
-use std::fmt::Write as _;
 use std::path::Path;
 
 /// `thresholds.csv`.
@@ -99,9 +99,18 @@ impl Thresholds {
         out.push_str(Self::header(self.tasks.len()));
         out.push('\n');
         for r in &self.rows {
-            let _ = write!(out, "{},{},{},{},{}", r.repeat, r.step, r.robot, self.tasks[r.task], r.theta);
+            push_int(&mut out, r.repeat);
+            out.push(',');
+            push_int(&mut out, r.step);
+            out.push(',');
+            push_int(&mut out, r.robot);
+            out.push(',');
+            out.push_str(&self.tasks[r.task]);
+            out.push(',');
+            push_f64(&mut out, r.theta);
             if chain {
-                let _ = write!(out, ",{}", r.cache);
+                out.push(',');
+                push_int(&mut out, r.cache);
             }
             out.push('\n');
         }
