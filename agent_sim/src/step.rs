@@ -482,39 +482,22 @@ impl Stepper {
     }
 
     fn rebuild_grids(&mut self, state: &SwarmState) {
-        let c = &self.consts;
-        self.robots_grid.clear();
-        self.in_ring = [0; MAX_TASKS];
-        self.of_stage = [0; MAX_TASKS];
-        let r = &state.robots;
-        for i in 0..r.len() {
-            if r.alive[i] {
-                self.robots_grid.push(i as u32, r.x[i], r.y[i]);
-                // Only known-target reads these counts (`observe`).
-                if self.count_workers && r.task[i] != Task::HARVESTING {
-                    let stage = r.task[i].stage(c.m);
-                    self.of_stage[stage] += 1;
-                    if c.ring(norm(r.x[i], r.y[i])) == c.pick_ring(stage) {
-                        self.in_ring[stage] += 1;
-                    }
-                }
-            }
+        let parallel = state.robots.len() >= self.parallel_min;
+        let Self { consts: c, robots_grid, items, lying, in_ring, of_stage, count_workers, .. } = self;
+        let (c, count_workers) = (&*c, *count_workers);
+        // The robot grid and the item grids read disjoint state and write
+        // disjoint scratch: for large swarms they are rebuilt side by side
+        // (on two cores the serial part of a step nearly halves; the same
+        // work either way, so one thread loses nothing).
+        if parallel {
+            rayon::join(
+                || rebuild_robot_grid(c, state, robots_grid, in_ring, of_stage, count_workers),
+                || rebuild_item_grids(c, state, items, lying),
+            );
+        } else {
+            rebuild_robot_grid(c, state, robots_grid, in_ring, of_stage, count_workers);
+            rebuild_item_grids(c, state, items, lying);
         }
-        self.robots_grid.finish();
-        self.items.iter_mut().for_each(Grid::clear);
-        self.lying = [0; MAX_TASKS + 1];
-        let it = &state.items;
-        for k in 0..it.x.len() {
-            if it.carrier[k] != NONE {
-                continue;
-            }
-            let ring = c.ring(norm(it.x[k], it.y[k]));
-            if ring > 0 {
-                self.items[ring - 1].push(k as u32, it.x[k], it.y[k]);
-                self.lying[ring] += 1;
-            }
-        }
-        self.items.iter_mut().for_each(Grid::finish);
     }
 
     /// Advances `state` by one step and reports it to `observer`. Events of
@@ -645,6 +628,55 @@ impl Stepper {
             }
         }
     }
+}
+
+/// Refills the robot grid from the alive robots and, for known-target,
+/// each stage's worker counts ([`Stepper`]'s `in_ring`, `of_stage`).
+fn rebuild_robot_grid(
+    c: &Consts,
+    state: &SwarmState,
+    grid: &mut Grid,
+    in_ring: &mut [u32; MAX_TASKS],
+    of_stage: &mut [u32; MAX_TASKS],
+    count_workers: bool,
+) {
+    grid.clear();
+    *in_ring = [0; MAX_TASKS];
+    *of_stage = [0; MAX_TASKS];
+    let r = &state.robots;
+    for i in 0..r.len() {
+        if r.alive[i] {
+            grid.push(i as u32, r.x[i], r.y[i]);
+            // Only known-target reads these counts (`observe`).
+            if count_workers && r.task[i] != Task::HARVESTING {
+                let stage = r.task[i].stage(c.m);
+                of_stage[stage] += 1;
+                if c.ring(norm(r.x[i], r.y[i])) == c.pick_ring(stage) {
+                    in_ring[stage] += 1;
+                }
+            }
+        }
+    }
+    grid.finish();
+}
+
+/// Refills each ring's item grid from the lying items, and the counts of
+/// items lying in each ring.
+fn rebuild_item_grids(c: &Consts, state: &SwarmState, grids: &mut [Grid], lying: &mut [u32; MAX_TASKS + 1]) {
+    grids.iter_mut().for_each(Grid::clear);
+    *lying = [0; MAX_TASKS + 1];
+    let it = &state.items;
+    for k in 0..it.x.len() {
+        if it.carrier[k] != NONE {
+            continue;
+        }
+        let ring = c.ring(norm(it.x[k], it.y[k]));
+        if ring > 0 {
+            grids[ring - 1].push(k as u32, it.x[k], it.y[k]);
+            lying[ring] += 1;
+        }
+    }
+    grids.iter_mut().for_each(Grid::finish);
 }
 
 fn drop_item(r: &mut crate::state::Robots, items: &mut crate::state::Items, i: usize) {
