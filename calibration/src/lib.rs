@@ -13,7 +13,8 @@
 //! - [`feedback`]: rates as functions of the robots' observations (cache
 //!   objects, storing robots) with a cache balance, for the transient.
 //! - [`surface`]: each rate as a log-linear function of swept parameters,
-//!   with the paper's monotone trends as constraints; predictions.
+//!   with the paper's monotone trends as constraints (per pair of
+//!   neighbours on a chain); predictions.
 //! - [`linalg`]: equilibrium, matrix logarithm, trajectories, Appendix A.
 //!
 //! ```
@@ -53,8 +54,11 @@ pub use fit::{
     bootstrap_constant_rates, fit_constant_rates, fit_constant_rates_to_trajectory, macro_agreement,
     micro_mean_standard_error, ConstantFit, ConstantFitOptions,
 };
-pub use linalg::{appendix_a_fractions, equilibrium};
+pub use linalg::{appendix_a_fractions, chain_appendix_a_fractions, equilibrium};
 pub use nalgebra::{DMatrix, DVector};
 pub use problem::TimeModel;
 pub use qp::SolverReport;
-pub use surface::{fit_surface, PointRate, Prediction, RateSurface, SurfaceOptions, SweepPoint};
+pub use surface::{
+    fit_surface, neighbour_trends, NeighbourTrend, PointRate, Prediction, RateSurface, SurfaceOptions,
+    SweepPoint,
+};

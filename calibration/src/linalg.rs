@@ -115,6 +115,18 @@ pub fn appendix_a_fractions(r_s: f64, r_h: f64) -> Result<[f64; 2], CalibrationE
     Ok([1.0 - storing, storing])
 }
 
+/// **forager's generalisation, not the paper's:** the chained Eq. (24),
+/// $x_i = r_i / \sum_j r_j$ with $r_i$ task $i$'s work radius, for ring
+/// radii `[r0, ..., rM]` (`macro_model::appendix_a::chain_fractions`).
+/// Fractions in task order, outer to inner.
+pub fn chain_appendix_a_fractions(ring_radii: &[f64]) -> Result<Vec<f64>, CalibrationError> {
+    macro_model::appendix_a::chain_fractions(ring_radii).map_err(|e| CalibrationError::InvalidOption {
+        name: "ring radii".into(),
+        value: format!("{ring_radii:?}"),
+        allowed: format!("positive finite radii ({e})"),
+    })
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

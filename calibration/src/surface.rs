@@ -15,11 +15,19 @@
 //! a sign on $\beta_{hs,p} - \beta_{sh,p}$: one linear inequality per such
 //! parameter.
 //!
+//! A chain of $M \ge 3$ tasks (forager's, not the paper's) has one surface
+//! per chain edge. Its equilibrium is a birth-death chain's, so each pair of
+//! neighbours has $x_{i+1}/x_i = k_{i,i+1}/k_{i+1,i}$ and the trends become
+//! signs on $\beta_{i,i+1,p} - \beta_{i+1,i,p}$, one per pair whose ratio
+//! the chained Eq. (24) ($x_{i+1}/x_i = r_{i+1}/r_i$, work radii) or Fig. 8
+//! (the task that picks up at a cache, faster, has fewer robots) ties to
+//! the parameter: [`neighbour_trends`]. Two tasks keep [`storing_trend`].
+//!
 //! Rows are weighted by $1/\mathrm{var}(\log \hat k) \approx$ the number of
 //! transitions behind $\hat k$ (Poisson counts), when known.
 
 use crate::error::CalibrationError;
-use crate::linalg::{appendix_a_fractions, equilibrium};
+use crate::linalg::{appendix_a_fractions, chain_appendix_a_fractions, equilibrium};
 use crate::problem::{LinearRow, QuadraticProgram, WeightedLeastSquares};
 use crate::qp::{self, SolverReport};
 use nalgebra::DMatrix;
@@ -32,6 +40,12 @@ pub const ROBOTS_KEY: &str = "swarm.robots";
 pub const CACHE_RADIUS_KEY: &str = "arena.cache_outer_radius";
 /// Key of $r_h$ (Appendix A).
 pub const HARVEST_RADIUS_KEY: &str = "arena.harvest_outer_radius";
+/// A chain's ring radii: entry `j` of `[r0, ..., rM]` is `arena.ring_radii.j`
+/// (nest, cache rings inside out, wall).
+pub const RING_RADII_KEY: &str = "arena.ring_radii";
+/// A chain's per-task speeds: entry `t` (outer to inner) is
+/// `swarm.task_speed_factors.t`.
+pub const TASK_SPEED_FACTORS_KEY: &str = "swarm.task_speed_factors";
 
 /// How a parameter enters the surface.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
@@ -75,6 +89,57 @@ pub fn storing_trend(key: &str) -> Option<Trend> {
     }
 }
 
+/// A sign on the response of $\log(x_{inner}/x_{outer})$, neighbouring
+/// tasks of a chain, to one parameter (the slope
+/// $\beta_{outer,inner,p} - \beta_{inner,outer,p}$).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub struct NeighbourTrend {
+    /// The outer task of the pair (it drops in the cache ring between them).
+    pub outer: usize,
+    /// The inner task, `outer + 1` (it picks up there).
+    pub inner: usize,
+    /// How the inner task's share of the pair responds.
+    pub trend: Trend,
+}
+
+/// `key` as `prefix.N`, N an index.
+fn list_entry(key: &str, prefix: &str) -> Option<usize> {
+    key.strip_prefix(prefix)?.strip_prefix('.')?.parse().ok()
+}
+
+/// **forager's generalisation to a chain of `m` tasks, not the paper's.**
+/// The trends of [`storing_trend`] per cache ring, i.e. per pair of
+/// neighbouring tasks (outer `i`, inner `i + 1`), where the two-task
+/// reasoning carries over:
+/// - `arena.ring_radii.j`, `j >= 1`, is the work radius of task
+///   $t = m - j$ (the outer radius of the ring it picks up in, as the
+///   chained Eq. 24 takes it: $x_{i+1}/x_i = r_{i+1}/r_i$), so the inner
+///   share rises with it on the pair $(t-1, t)$ (as $x_s/x_h$ with $r_s$)
+///   and falls on $(t, t+1)$ (as with $r_h$). The nest radius `j = 0` is free,
+///   as for two tasks.
+/// - `swarm.task_speed_factors.t`, `t >= 1`: the task picking up at cache
+///   ring $(t-1, t)$ moves faster, so it has the smaller share there
+///   (Fig. 8, `storing_speed_factor`). The speed of the pair's outer task
+///   is free on both sides, as harvesting's is for two tasks (the paper
+///   never varies it).
+///
+/// Pairs whose chained Eq. 24 ratio does not involve the parameter get no
+/// sign. For `m = 2` this is [`storing_trend`] of the paper key the entry
+/// names (a test checks it).
+pub fn neighbour_trends(key: &str, m: usize) -> Vec<NeighbourTrend> {
+    let pair = |outer: usize, trend| NeighbourTrend { outer, inner: outer + 1, trend };
+    if let Some(j) = list_entry(key, RING_RADII_KEY).filter(|&j| (1..=m).contains(&j)) {
+        let t = m - j;
+        let inner_side = (t >= 1).then(|| pair(t - 1, Trend::Increasing));
+        let outer_side = (t + 1 < m).then(|| pair(t, Trend::Decreasing));
+        return inner_side.into_iter().chain(outer_side).collect();
+    }
+    match list_entry(key, TASK_SPEED_FACTORS_KEY) {
+        Some(t) if (1..m).contains(&t) => vec![pair(t - 1, Trend::Decreasing)],
+        _ => Vec::new(),
+    }
+}
+
 /// One edge's rate estimate at one sweep point.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct PointRate {
@@ -95,8 +160,9 @@ pub struct SweepPoint {
     pub values: Vec<f64>,
     /// Rate estimates, one per edge (the same edges at every point).
     pub rates: Vec<PointRate>,
-    /// The micro steady-state storing fraction, if known (for diagnostics).
-    pub storing_fraction: Option<f64>,
+    /// The micro steady-state fraction of each task, in task order, if
+    /// known (for the fit report).
+    pub fractions: Option<Vec<f64>>,
 }
 
 /// A swept parameter as the surface knows it.
@@ -113,8 +179,21 @@ pub struct SurfaceParameter {
     /// Value used when a prediction does not set it (centre of the range:
     /// geometric for log, arithmetic for linear).
     pub default: f64,
-    /// The sign constraint applied, if any.
+    /// The sign constraint applied, if any (two tasks).
     pub storing_trend: Option<Trend>,
+    /// The sign constraints applied on a chain, one per pair of neighbours
+    /// ([`neighbour_trends`]; absent for two tasks).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub neighbour_trends: Vec<NeighbourTrend>,
+}
+
+impl SurfaceParameter {
+    /// Every sign constraint on this parameter, as pairs of neighbours:
+    /// two tasks' [`storing_trend`](Self::storing_trend) is the pair (0, 1).
+    fn trends(&self) -> impl Iterator<Item = NeighbourTrend> + '_ {
+        let two_task = self.storing_trend.map(|trend| NeighbourTrend { outer: 0, inner: 1, trend });
+        two_task.into_iter().chain(self.neighbour_trends.iter().copied())
+    }
 }
 
 /// The fitted log-rate of one edge.
@@ -143,7 +222,16 @@ pub struct SurfaceFitReport {
     /// have one (in-sample).
     pub rms_storing_fraction_error: Option<f64>,
     /// The same with each point left out of its own fit (leave-one-out).
+    /// A chain's storing fractions are its innermost task's.
     pub loo_rms_storing_fraction_error: Option<f64>,
+    /// A chain's RMS of predicted minus micro fraction per task, in task
+    /// order (in-sample; absent for two tasks, whose harvesting error is
+    /// the storing one).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub rms_fraction_error: Option<Vec<f64>>,
+    /// The same, leave-one-out.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub loo_rms_fraction_error: Option<Vec<f64>>,
 }
 
 /// A fitted rate surface: what `model.json` holds.
@@ -172,7 +260,8 @@ pub struct RateSurface {
 #[derive(Debug, Clone, PartialEq)]
 #[non_exhaustive]
 pub struct SurfaceOptions {
-    /// Impose [`storing_trend`] as constraints (two tasks only).
+    /// Impose [`storing_trend`] (two tasks) or [`neighbour_trends`] (a
+    /// chain) as constraints.
     pub monotone: bool,
 }
 
@@ -209,6 +298,13 @@ pub fn fit_surface(
                 allowed: format!("{p} values and the edges {edges:?}"),
             });
         }
+        if let Some(x) = pt.fractions.as_ref().filter(|x| x.len() != tasks.len()) {
+            return Err(CalibrationError::InvalidOption {
+                name: format!("fractions of sweep point {n}"),
+                value: format!("{} entries", x.len()),
+                allowed: format!("one per task ({})", tasks.len()),
+            });
+        }
         for (k, v) in keys.iter().zip(&pt.values) {
             if !v.is_finite() {
                 return Err(CalibrationError::InvalidOption {
@@ -242,7 +338,23 @@ pub fn fit_surface(
             };
             let two_tasks = tasks.len() == 2 && edges.len() == 2;
             let storing_trend = if opts.monotone && two_tasks { storing_trend(key) } else { None };
-            SurfaceParameter { key: key.clone(), transform, min, max, default, storing_trend }
+            let both_ways = |t: &NeighbourTrend| {
+                edges.contains(&(t.outer, t.inner)) && edges.contains(&(t.inner, t.outer))
+            };
+            let neighbour_trends = if opts.monotone && tasks.len() > 2 {
+                neighbour_trends(key, tasks.len()).into_iter().filter(both_ways).collect()
+            } else {
+                Vec::new()
+            };
+            SurfaceParameter {
+                key: key.clone(),
+                transform,
+                min,
+                max,
+                default,
+                storing_trend,
+                neighbour_trends,
+            }
         })
         .collect();
     let all: Vec<usize> = (0..points.len()).collect();
@@ -260,6 +372,8 @@ pub fn fit_surface(
             rms_log_rate_error: 0.0,
             rms_storing_fraction_error: None,
             loo_rms_storing_fraction_error: None,
+            rms_fraction_error: None,
+            loo_rms_fraction_error: None,
         },
         solver,
     };
@@ -270,34 +384,47 @@ pub fn fit_surface(
         }
     }
     surface.fit.rms_log_rate_error = (se_log / (points.len() * edges.len()) as f64).sqrt();
-    if tasks.len() == 2 {
-        surface.fit.rms_storing_fraction_error =
-            rms_storing(points, |n| Ok(surface.storing_fraction(&points[n].values)))?;
-        if points.len() > p + 1 {
-            let loo = |n: usize| {
-                let keep: Vec<usize> = all.iter().copied().filter(|&m| m != n).collect();
-                let (rates, _, _) = solve_surface(&surface.parameters, &edges, points, &keep)?;
-                let s = RateSurface { rates, ..surface.clone() };
-                Ok(s.storing_fraction(&points[n].values))
-            };
-            surface.fit.loo_rms_storing_fraction_error = rms_storing(points, loo)?;
-        }
+    let m = tasks.len();
+    let in_sample = rms_fractions(points, m, |n| Ok(surface.fractions(&points[n].values)))?;
+    let loo = if points.len() > p + 1 {
+        let left_out = |n: usize| {
+            let keep: Vec<usize> = all.iter().copied().filter(|&i| i != n).collect();
+            let (rates, _, _) = solve_surface(&surface.parameters, &edges, points, &keep)?;
+            let s = RateSurface { rates, ..surface.clone() };
+            Ok(s.fractions(&points[n].values))
+        };
+        rms_fractions(points, m, left_out)?
+    } else {
+        None
+    };
+    // The storing fraction is the innermost task's; a chain also gets
+    // every task's (for two tasks the harvesting error is the same number).
+    surface.fit.rms_storing_fraction_error = in_sample.as_ref().map(|e| e[m - 1]);
+    surface.fit.loo_rms_storing_fraction_error = loo.as_ref().map(|e| e[m - 1]);
+    if m > 2 {
+        surface.fit.rms_fraction_error = in_sample;
+        surface.fit.loo_rms_fraction_error = loo;
     }
     Ok(surface)
 }
 
-fn rms_storing(
+/// Per task, the RMS of `predict(point)` minus the point's micro fractions
+/// over the points that have them (`None` if none has).
+fn rms_fractions(
     points: &[SweepPoint],
-    mut predict: impl FnMut(usize) -> Result<f64, CalibrationError>,
-) -> Result<Option<f64>, CalibrationError> {
-    let (mut se, mut n) = (0.0, 0usize);
+    m: usize,
+    mut predict: impl FnMut(usize) -> Result<Vec<f64>, CalibrationError>,
+) -> Result<Option<Vec<f64>>, CalibrationError> {
+    let (mut se, mut n) = (vec![0.0; m], 0usize);
     for (i, pt) in points.iter().enumerate() {
-        if let Some(obs) = pt.storing_fraction {
-            se += (predict(i)? - obs).powi(2);
+        if let Some(obs) = &pt.fractions {
+            for (se, (x, o)) in se.iter_mut().zip(predict(i)?.iter().zip(obs)) {
+                *se += (x - o).powi(2);
+            }
             n += 1;
         }
     }
-    Ok((n > 0).then(|| (se / n as f64).sqrt()))
+    Ok((n > 0).then(|| se.iter().map(|se| (se / n as f64).sqrt()).collect()))
 }
 
 fn basis(parameters: &[SurfaceParameter], values: &[f64]) -> Vec<f64> {
@@ -328,19 +455,20 @@ fn solve_surface(
     for (e, b) in blocks.iter().enumerate() {
         b.add_to(&mut qp_data, e * k);
     }
-    // Two tasks: edge (0, 1) is k_hs, edge (1, 0) is k_sh.
-    let hs = edges.iter().position(|&e| e == (0, 1));
-    let sh = edges.iter().position(|&e| e == (1, 0));
-    if let (Some(hs), Some(sh)) = (hs, sh) {
-        for (a, par) in parameters.iter().enumerate() {
-            // d log(x_s / x_h) / d g_p = beta_hs,p - beta_sh,p.
-            let sign = match par.storing_trend {
-                Some(Trend::Decreasing) => 1.0,
-                Some(Trend::Increasing) => -1.0,
-                None => continue,
+    // For neighbours (o, i) of a chain (two tasks: h, s), at equilibrium
+    // d log(x_i / x_o) / d g_p = beta_oi,p - beta_io,p.
+    let position = |edge: (usize, usize)| edges.iter().position(|&e| e == edge);
+    for (a, par) in parameters.iter().enumerate() {
+        for t in par.trends() {
+            let (Some(up), Some(down)) = (position((t.outer, t.inner)), position((t.inner, t.outer))) else {
+                continue;
+            };
+            let sign = match t.trend {
+                Trend::Decreasing => 1.0,
+                Trend::Increasing => -1.0,
             };
             qp_data.inequalities.push(LinearRow {
-                coefficients: vec![(hs * k + a + 1, sign), (sh * k + a + 1, -sign)],
+                coefficients: vec![(up * k + a + 1, sign), (down * k + a + 1, -sign)],
                 rhs: 0.0,
             });
         }
@@ -375,10 +503,19 @@ pub struct Prediction {
     pub k: Vec<Vec<f64>>,
     /// Equilibrium task fractions of K.
     pub equilibrium: Vec<f64>,
-    /// Storing robots at equilibrium (`None` if the robot count is unknown).
+    /// Robots in each task at equilibrium, in task order (`None` if the
+    /// robot count is unknown).
+    pub n: Option<Vec<f64>>,
+    /// Storing robots at equilibrium, the innermost task's (`None` if the
+    /// robot count is unknown).
     pub n_storing: Option<f64>,
-    /// Appendix A's n_storing (Eq. 24) for the same set-up, if the radii and
-    /// robot count are known.
+    /// A chain's Appendix A count per task (the chained Eq. 24,
+    /// `macro_model::appendix_a::chain_fractions` times the robots), if
+    /// every ring radius and the robot count are known; `None` for two tasks.
+    pub appendix_a_n: Option<Vec<f64>>,
+    /// Appendix A's n_storing (Eq. 24; a chain: the chained Eq. 24's
+    /// innermost count) for the same set-up, if the radii and robot count
+    /// are known.
     pub appendix_a_n_storing: Option<f64>,
 }
 
@@ -402,10 +539,11 @@ impl RateSurface {
         k
     }
 
-    /// Equilibrium storing fraction (task 1) at `values`; two tasks only
-    /// (NaN if K has no unique equilibrium).
-    pub fn storing_fraction(&self, values: &[f64]) -> f64 {
-        equilibrium(&self.k_matrix(values)).map_or(f64::NAN, |x| x[1])
+    /// Equilibrium fraction of each task at `values` (NaN everywhere if K
+    /// has no unique equilibrium).
+    pub fn fractions(&self, values: &[f64]) -> Vec<f64> {
+        equilibrium(&self.k_matrix(values))
+            .map_or_else(|_| vec![f64::NAN; self.tasks.len()], |x| x.iter().copied().collect())
     }
 
     /// Predicts rates, K, equilibrium and n_storing with `set` overriding
@@ -458,13 +596,26 @@ impl RateSurface {
         let x = equilibrium(&k)?;
         let lookup = |key: &str| used.get(key).or_else(|| self.fixed.get(key)).copied();
         let robots = lookup(ROBOTS_KEY);
-        let storing = (self.tasks.len() == 2).then(|| x[1]);
-        let appendix_a = match (lookup(CACHE_RADIUS_KEY), lookup(HARVEST_RADIUS_KEY), robots) {
-            (Some(r_s), Some(r_h), Some(n)) if self.tasks.len() == 2 => {
-                Some(appendix_a_fractions(r_s, r_h)?[1] * n)
-            }
-            _ => None,
+        let m = self.tasks.len();
+        let (appendix_a_n, appendix_a) = if m == 2 {
+            let eq24 = match (lookup(CACHE_RADIUS_KEY), lookup(HARVEST_RADIUS_KEY), robots) {
+                (Some(r_s), Some(r_h), Some(n)) => Some(appendix_a_fractions(r_s, r_h)?[1] * n),
+                _ => None,
+            };
+            (None, eq24)
+        } else {
+            let radii: Vec<Option<f64>> = (0..=m).map(|j| lookup(&format!("{RING_RADII_KEY}.{j}"))).collect();
+            require_increasing(&radii)?;
+            let counts = match (radii.iter().copied().collect::<Option<Vec<f64>>>(), robots) {
+                (Some(r), Some(n)) => {
+                    Some(chain_appendix_a_fractions(&r)?.iter().map(|x| x * n).collect::<Vec<f64>>())
+                }
+                _ => None,
+            };
+            let innermost = counts.as_ref().map(|c| c[m - 1]);
+            (counts, innermost)
         };
+        let n = robots.map(|n| x.iter().map(|x| x * n).collect::<Vec<f64>>());
         Ok(Prediction {
             values: used,
             defaulted,
@@ -472,10 +623,33 @@ impl RateSurface {
             rates: self.rates.iter().map(|r| (r.from, r.to, k[(r.to, r.from)])).collect(),
             k: (0..k.nrows()).map(|j| k.row(j).iter().copied().collect()).collect(),
             equilibrium: x.iter().copied().collect(),
-            n_storing: storing.zip(robots).map(|(s, n)| s * n),
+            n_storing: n.as_ref().map(|n| n[m - 1]),
+            n,
+            appendix_a_n,
             appendix_a_n_storing: appendix_a,
         })
     }
+}
+
+/// A chain's ring radii `[r0, ..., rM]` must increase outwards wherever
+/// two neighbouring entries are known (a prediction for an arena that
+/// cannot be built is refused, naming both entries).
+fn require_increasing(radii: &[Option<f64>]) -> Result<(), CalibrationError> {
+    for j in 1..radii.len() {
+        if let (Some(inner), Some(outer)) = (radii[j - 1], radii[j]) {
+            if outer <= inner {
+                return Err(CalibrationError::InvalidOption {
+                    name: format!("{RING_RADII_KEY}.{j}"),
+                    value: outer.to_string(),
+                    allowed: format!(
+                        "must be above {RING_RADII_KEY}.{} = {inner} (the ring radii increase outwards)",
+                        j - 1
+                    ),
+                });
+            }
+        }
+    }
+    Ok(())
 }
 
 #[cfg(test)]
@@ -500,7 +674,7 @@ mod tests {
                         PointRate { from: 0, to: 1, value: k_hs, weight: 1.0 },
                         PointRate { from: 1, to: 0, value: k_sh, weight: 1.0 },
                     ],
-                    storing_fraction: Some(r_s / (r_s + r_h)),
+                    fractions: Some(vec![r_h / (r_s + r_h), r_s / (r_s + r_h)]),
                 }
             })
             .collect()
@@ -554,7 +728,7 @@ mod tests {
                     PointRate { from: 0, to: 1, value: 0.001 * r_h, weight: 1.0 },
                     PointRate { from: 1, to: 0, value: 0.01, weight: 1.0 },
                 ],
-                storing_fraction: None,
+                fractions: None,
             })
             .collect();
         let s = fit_surface(&tasks(), &keys, &pts, BTreeMap::new(), &SurfaceOptions::default()).unwrap();
@@ -594,5 +768,208 @@ mod tests {
         );
         let back: RateSurface = serde_json::from_str(&text).unwrap();
         assert_eq!(back, s);
+    }
+
+    fn chain_tasks() -> Vec<String> {
+        vec!["harvesting".into(), "relay_1".into(), "storing".into()]
+    }
+
+    const WALL: &str = "arena.ring_radii.3";
+    const RELAY_SPEED: &str = "swarm.task_speed_factors.1";
+
+    /// Rates of a 3-task chain, log-linear in the wall radius `r` and the
+    /// relay's speed `v` with known exponents (signs as the chain's trends
+    /// allow): k_01 = 0.02 (r/7)^-1 v^-0.5, k_10 = 0.04 (r/7)^0.5 v^0.5,
+    /// k_12 = 0.03 v^0.3, k_21 = 0.03 (r/7)^0.2. At r = 7, v = 1 they are
+    /// 0.02, 0.04, 0.03, 0.03.
+    fn chain_rates(r: f64, v: f64) -> [f64; 4] {
+        let q = r / 7.0;
+        [
+            0.02 * q.powf(-1.0) * v.powf(-0.5),
+            0.04 * q.powf(0.5) * v.powf(0.5),
+            0.03 * v.powf(0.3),
+            0.03 * q.powf(0.2),
+        ]
+    }
+
+    /// A birth-death chain's equilibrium by hand: x_1 / x_0 = k_01 / k_10,
+    /// x_2 / x_1 = k_12 / k_21.
+    fn chain_equilibrium([k01, k10, k12, k21]: [f64; 4]) -> [f64; 3] {
+        let u = [1.0, k01 / k10, k01 / k10 * k12 / k21];
+        let sum: f64 = u.iter().sum();
+        u.map(|u| u / sum)
+    }
+
+    fn chain_world(grid: &[(f64, f64)]) -> Vec<SweepPoint> {
+        grid.iter()
+            .map(|&(r, v)| {
+                let k = chain_rates(r, v);
+                let edges = [(0, 1), (1, 0), (1, 2), (2, 1)];
+                SweepPoint {
+                    values: vec![r, v],
+                    rates: edges
+                        .iter()
+                        .zip(k)
+                        .map(|(&(from, to), value)| PointRate { from, to, value, weight: 1.0 })
+                        .collect(),
+                    fractions: Some(chain_equilibrium(k).to_vec()),
+                }
+            })
+            .collect()
+    }
+
+    #[test]
+    fn an_exact_log_linear_chain_world_is_recovered_and_predicts_the_hand_computed_equilibrium() {
+        let keys = vec![WALL.to_string(), RELAY_SPEED.to_string()];
+        let grid: Vec<(f64, f64)> = [6.0, 7.0, 8.0, 9.0].iter().flat_map(|&r| [(r, 1.0), (r, 2.0)]).collect();
+        let mut fixed = BTreeMap::new();
+        fixed.insert(ROBOTS_KEY.to_string(), 100.0);
+        for (j, r) in [1.0, 3.0, 5.0].iter().enumerate() {
+            fixed.insert(format!("{RING_RADII_KEY}.{j}"), *r);
+        }
+        let s = fit_surface(&chain_tasks(), &keys, &chain_world(&grid), fixed, &SurfaceOptions::default())
+            .unwrap();
+        assert_eq!(s.solver.status, "Solved");
+        assert!(s.fit.rms_log_rate_error < 1e-6, "{:?}", s.fit);
+        // Exponents of (r, v) per edge, in chain order.
+        let want = [[-1.0, -0.5], [0.5, 0.5], [0.0, 0.3], [0.2, 0.0]];
+        for (rate, want) in s.rates.iter().zip(want) {
+            for (b, w) in rate.coefficients.iter().zip(want) {
+                assert!((b - w).abs() < 1e-5, "edge ({}, {}): {b} against {w}", rate.from, rate.to);
+            }
+        }
+        // The wall is harvesting's work radius, the relay picks up in cache_1:
+        // both make the relay's share of the pair (0, 1) fall, neither
+        // touches (1, 2).
+        let decreasing_01 = vec![NeighbourTrend { outer: 0, inner: 1, trend: Trend::Decreasing }];
+        assert_eq!(s.parameters[0].neighbour_trends, decreasing_01);
+        assert_eq!(s.parameters[1].neighbour_trends, decreasing_01);
+        assert!(s.parameters.iter().all(|p| p.storing_trend.is_none()));
+        let (rms, loo) =
+            (s.fit.rms_fraction_error.clone().unwrap(), s.fit.loo_rms_fraction_error.clone().unwrap());
+        assert_eq!((rms.len(), loo.len()), (3, 3));
+        assert!(rms.iter().chain(&loo).all(|e| *e < 1e-6), "{:?}", s.fit);
+        assert_eq!(s.fit.rms_storing_fraction_error, Some(rms[2]), "the innermost task's");
+
+        let p = s.predict(&[(WALL.into(), 7.0), (RELAY_SPEED.into(), 1.0)]).unwrap();
+        // x proportional to (1, 0.02/0.04, 0.5 * 0.03/0.03) = (1, 0.5, 0.5).
+        for (x, want) in p.equilibrium.iter().zip([0.5, 0.25, 0.25]) {
+            assert!((x - want).abs() < 1e-6, "{:?}", p.equilibrium);
+        }
+        for (n, want) in p.n.as_ref().unwrap().iter().zip([50.0, 25.0, 25.0]) {
+            assert!((n - want).abs() < 1e-4, "{:?}", p.n);
+        }
+        assert_eq!(p.n_storing, Some(p.n.as_ref().unwrap()[2]));
+        // K tridiagonal: nothing between harvesting and storing.
+        assert_eq!((p.k[0][2], p.k[2][0]), (0.0, 0.0));
+        assert!((0..3).all(|i| (0..3).map(|j| p.k[j][i]).sum::<f64>().abs() < 1e-15), "columns sum to 0");
+        // The chained Eq 24 on [1, 3, 5, 7]: work radii (7, 5, 3) / 15 of 100.
+        let a = p.appendix_a_n.as_ref().unwrap();
+        for (n, want) in a.iter().zip([700.0 / 15.0, 500.0 / 15.0, 20.0]) {
+            assert!((n - want).abs() < 1e-12, "{a:?}");
+        }
+        assert_eq!(p.appendix_a_n_storing, Some(a[2]));
+
+        // An unseen set-up inside the grid: the hand-computed equilibrium.
+        let p = s.predict(&[(WALL.into(), 8.5), (RELAY_SPEED.into(), 1.5)]).unwrap();
+        for (x, want) in p.equilibrium.iter().zip(chain_equilibrium(chain_rates(8.5, 1.5))) {
+            assert!((x - want).abs() < 1e-6, "{:?}", p.equilibrium);
+        }
+        assert!(p.extrapolated.is_empty() && p.defaulted.is_empty());
+    }
+
+    #[test]
+    fn a_chain_prediction_for_an_arena_that_cannot_be_built_is_refused_naming_the_entries() {
+        let keys = vec![WALL.to_string(), RELAY_SPEED.to_string()];
+        let grid = [(6.0, 1.0), (7.0, 2.0), (9.0, 1.0)];
+        let fixed: BTreeMap<String, f64> =
+            [1.0, 3.0, 5.0].iter().enumerate().map(|(j, r)| (format!("{RING_RADII_KEY}.{j}"), *r)).collect();
+        let s = fit_surface(&chain_tasks(), &keys, &chain_world(&grid), fixed, &SurfaceOptions::default())
+            .unwrap();
+        let err = s.predict(&[(WALL.into(), 4.5)]).unwrap_err();
+        assert!(matches!(err, CalibrationError::InvalidOption { .. }), "{err}");
+        let text = err.to_string();
+        assert!(text.contains("arena.ring_radii.3") && text.contains("arena.ring_radii.2 = 5"), "{text}");
+        let p = s.predict(&[(WALL.into(), 5.5)]).unwrap();
+        assert_eq!(p.n, None, "robot count unknown");
+        assert_eq!(p.appendix_a_n, None);
+    }
+
+    #[test]
+    fn chain_trends_hold_against_contrary_data() {
+        // A relay ring's outer radius (arena.ring_radii.2 of 3 tasks) is the
+        // relay's work radius: its share must not fall against harvesting
+        // nor rise against storing. Data that does both get flattened.
+        let key = "arena.ring_radii.2".to_string();
+        let pts: Vec<SweepPoint> = [4.5f64, 5.0, 5.5, 6.0]
+            .iter()
+            .map(|&r| SweepPoint {
+                values: vec![r],
+                rates: [(0, 1, 0.02 / r), (1, 0, 0.02), (1, 2, 0.01 * r), (2, 1, 0.01)]
+                    .iter()
+                    .map(|&(from, to, value)| PointRate { from, to, value, weight: 1.0 })
+                    .collect(),
+                fractions: None,
+            })
+            .collect();
+        let slope = |s: &RateSurface, up: usize, down: usize| {
+            s.rates[up].coefficients[0] - s.rates[down].coefficients[0]
+        };
+        let s = fit_surface(
+            &chain_tasks(),
+            std::slice::from_ref(&key),
+            &pts,
+            BTreeMap::new(),
+            &SurfaceOptions::default(),
+        )
+        .unwrap();
+        assert_eq!(
+            s.parameters[0].neighbour_trends,
+            vec![
+                NeighbourTrend { outer: 0, inner: 1, trend: Trend::Increasing },
+                NeighbourTrend { outer: 1, inner: 2, trend: Trend::Decreasing },
+            ]
+        );
+        assert!(slope(&s, 0, 1) >= -1e-7, "relay against harvesting: {}", slope(&s, 0, 1));
+        assert!(slope(&s, 2, 3) <= 1e-7, "storing against relay: {}", slope(&s, 2, 3));
+        let free =
+            fit_surface(&chain_tasks(), &[key], &pts, BTreeMap::new(), &SurfaceOptions { monotone: false })
+                .unwrap();
+        assert!(free.parameters[0].neighbour_trends.is_empty());
+        assert!((slope(&free, 0, 1) + 1.0).abs() < 1e-5 && (slope(&free, 2, 3) - 1.0).abs() < 1e-5);
+    }
+
+    #[test]
+    fn neighbour_trends_of_two_tasks_are_the_paper_trends_of_the_keys_the_entries_name() {
+        let as_pair = |key: &str| {
+            storing_trend(key)
+                .map(|trend| NeighbourTrend { outer: 0, inner: 1, trend })
+                .into_iter()
+                .collect::<Vec<_>>()
+        };
+        for (entry, paper) in [
+            ("arena.ring_radii.0", "arena.nest_radius"),
+            ("arena.ring_radii.1", CACHE_RADIUS_KEY),
+            ("arena.ring_radii.2", HARVEST_RADIUS_KEY),
+            ("swarm.task_speed_factors.1", "swarm.storing_speed_factor"),
+            ("swarm.task_speed_factors.0", "swarm.speed"),
+        ] {
+            assert_eq!(neighbour_trends(entry, 2), as_pair(paper), "{entry} / {paper}");
+        }
+        // Out of range or not a list entry: no trend.
+        for key in [
+            "arena.ring_radii.4",
+            "arena.ring_radii",
+            "arena.ring_radii.x",
+            "swarm.task_speed_factors.3",
+            "swarm.robots",
+        ] {
+            assert!(neighbour_trends(key, 3).is_empty(), "{key}");
+        }
+        // Chain-4's innermost cache radius is storing's work radius.
+        assert_eq!(
+            neighbour_trends("arena.ring_radii.1", 4),
+            vec![NeighbourTrend { outer: 2, inner: 3, trend: Trend::Increasing }]
+        );
     }
 }

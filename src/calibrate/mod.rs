@@ -193,6 +193,19 @@ fn check_poolable(sources: &[Source]) -> Result<()> {
     Ok(())
 }
 
+/// Every change recorded in `obs` (the runs of `name`) is an edge of
+/// `graph`: a K with zeros off the graph could not explain one that is not.
+fn require_moves_on(obs: &Observations, graph: &TaskGraph, name: &str) -> Result<()> {
+    match obs.first_move_off(graph) {
+        None => Ok(()),
+        Some((r, s, i, j)) => Err(bad_input(format!(
+            "--from {name}: transitions.csv: a change from task {i} to task {j} (repeat {}, step {s}); \
+             robots change only between neighbouring tasks of the chain",
+            obs.repeat_ids()[r]
+        ))),
+    }
+}
+
 /// The micro mean fractions over the states of the steady window,
 /// `w.first - 1 ..= w.last`, pooled over repeats.
 fn micro_steady_fractions(obs: &Observations, w: StepWindow) -> Vec<f64> {
@@ -244,14 +257,7 @@ pub fn calibrate(sources: &[Source], opts: &CalibrateOptions) -> Result<Calibrat
     // two tasks the chain is the complete graph), so K is tridiagonal with
     // exact zeros off the chain.
     let graph = TaskGraph::chain(m);
-    if let Some((r, s, i, j)) = obs.first_move_off(&graph) {
-        return Err(bad_input(format!(
-            "--from {}: transitions.csv: a change from task {i} to task {j} (repeat {}, step {s}); \
-             robots change only between neighbouring tasks of the chain",
-            first.name,
-            obs.repeat_ids()[r]
-        )));
-    }
+    require_moves_on(&obs, &graph, &first.name)?;
     let boot = opts.bootstrap;
     let steady = opts.steady_window(first, steps)?;
 

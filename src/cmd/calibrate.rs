@@ -21,7 +21,8 @@ pub struct Args {
     #[arg(long = "from", value_name = "DIR", required = true)]
     pub from: Vec<PathBuf>,
     /// Fit each rate as a function of the swept parameters (log-rate linear
-    /// in log value) and write the surface to --out as JSON.
+    /// in log value; one per chain edge for a chain) and write the surface
+    /// to --out as JSON.
     #[arg(long)]
     pub surface: bool,
     /// Constrain K to detailed balance towards --xbar (Eq. 7: k_ij xbar_i = k_ji xbar_j).
@@ -49,7 +50,8 @@ pub struct Args {
     #[arg(long, default_value_t = 1)]
     pub seed: u64,
     /// Drop the sign constraints: Eq. (16)-(17) in the feedback fit, the
-    /// trends of Fig. 7-8 / Eq. (24) in the surface fit.
+    /// trends of Fig. 7-8 / Eq. (24) in the surface fit (per pair of
+    /// neighbouring tasks on a chain).
     #[arg(long)]
     pub no_monotone: bool,
     /// Output folder (rates.json, rates_timeseries.csv); with --surface, the model JSON file.
@@ -79,22 +81,38 @@ pub fn exec(args: Args) -> Result<()> {
     }
     let model = calibrate_surface(&args.from[0], &opts)?;
     write_file_atomic(&args.out, model.to_json()?.as_bytes())?;
-    let (s, keys) = (&model.surface, &model.surface.parameters);
-    let keys: Vec<&str> = keys.iter().map(|p| p.key.as_str()).collect();
+    eprintln!("{} -> {}", surface_headline(&model.surface), args.out.display());
+    Ok(())
+}
+
+/// The closing line of a surface fit: the storing fraction's errors for
+/// two tasks, every task's for a chain.
+fn surface_headline(s: &calibration::RateSurface) -> String {
+    let keys: Vec<&str> = s.parameters.iter().map(|p| p.key.as_str()).collect();
     let fmt = |v: Option<f64>| v.map_or("-".into(), |v| format!("{v:.4}"));
-    eprintln!(
-        "calibrate --surface: {} points, {} parameters ({}); clarabel {} in {} iterations; rms log-rate error {:.3}, storing fraction rms {} (leave-one-out {}) -> {}",
+    let errors = match (&s.fit.rms_fraction_error, &s.fit.loo_rms_fraction_error) {
+        (Some(rms), loo) => {
+            let per_task = |e: &[f64]| {
+                s.tasks.iter().zip(e).map(|(t, e)| format!("{t} {e:.4}")).collect::<Vec<_>>().join(", ")
+            };
+            let loo = loo.as_ref().map_or("-".into(), |l| per_task(l));
+            format!("fraction rms {} (leave-one-out {loo})", per_task(rms))
+        }
+        (None, _) => format!(
+            "storing fraction rms {} (leave-one-out {})",
+            fmt(s.fit.rms_storing_fraction_error),
+            fmt(s.fit.loo_rms_storing_fraction_error)
+        ),
+    };
+    format!(
+        "calibrate --surface: {} points, {} parameters ({}); clarabel {} in {} iterations; rms log-rate error {:.3}, {errors}",
         s.fit.points,
         keys.len(),
         keys.join(", "),
         s.solver.status,
         s.solver.iterations,
         s.fit.rms_log_rate_error,
-        fmt(s.fit.rms_storing_fraction_error),
-        fmt(s.fit.loo_rms_storing_fraction_error),
-        args.out.display()
-    );
-    Ok(())
+    )
 }
 
 /// The closing line of a calibration.

@@ -185,6 +185,24 @@ impl PointStats {
         }
     }
 
+    /// The steady-state rate of each chain edge, in `TaskGraph::chain`
+    /// order (two tasks: `k_hs`, `k_sh`); none without exposure.
+    pub fn steady_rates(&self) -> Vec<Option<f64>> {
+        match self {
+            PointStats::TwoTask(t) => vec![t.k_hs, t.k_sh],
+            PointStats::Chain(c) => c.rates.clone(),
+        }
+    }
+
+    /// The steady fraction of each task, outer to inner (two tasks:
+    /// `1 - storing_fraction_mean`, `storing_fraction_mean`).
+    pub fn fractions(&self) -> Vec<f64> {
+        match self {
+            PointStats::TwoTask(t) => vec![1.0 - t.storing_fraction_mean, t.storing_fraction_mean],
+            PointStats::Chain(c) => c.fraction_mean.clone(),
+        }
+    }
+
     /// The number of tasks these numbers are for.
     pub fn tasks(&self) -> usize {
         match self {

@@ -247,8 +247,7 @@ fn report_on_a_chain_draws_its_figures_and_judges_its_claims() {
 
 /// `forager sweep` over a chain's geometry and per-task speeds, one list
 /// entry at a time: sweep.csv has every task, cache and chain edge, each row
-/// the point's own summary; `--set` of an entry is `--set` of the whole list;
-/// the two-task rate surface refuses a chain sweep.
+/// the point's own summary; `--set` of an entry is `--set` of the whole list.
 #[test]
 fn a_chain_sweep_over_the_wall_and_a_relay_speed_names_every_task_cache_and_edge() {
     let dir = TempDir::new("chain-sweep");
@@ -294,9 +293,6 @@ fn a_chain_sweep_over_the_wall_and_a_relay_speed_names_every_task_cache_and_edge
         assert!((fractions - 1.0).abs() < 1e-9, "{row:?}");
         assert!(row[15..].iter().all(|k| k.parse::<f64>().unwrap() > 0.0), "{row:?}");
     }
-    let o = run(&["calibrate", "--surface", "--from", &out, "--out", &dir.join("surface.json")]);
-    assert_bad_input(&o, "a sweep of a chain of 3 tasks; the rate surface is written for two tasks");
-    assert!(!dir.path().join("surface.json").exists());
     // --set of one entry is --set of the list it makes.
     simulate(&dir, "entry", &["--set", "arena.ring_radii.3=9", "--set", "swarm.task_speed_factors.1=2"]);
     simulate(
@@ -307,4 +303,139 @@ fn a_chain_sweep_over_the_wall_and_a_relay_speed_names_every_task_cache_and_edge
     for f in ["scenario.toml", "runs.csv", "transitions.csv"] {
         assert_eq!(read(&dir, "entry", f), read(&dir, "list", f), "{f}");
     }
+}
+
+fn num(v: &serde_json::Value) -> f64 {
+    v.as_f64().unwrap_or_else(|| panic!("not a number: {v}"))
+}
+
+/// `calibrate --surface` on a chain sweep fits one surface per chain edge
+/// (trends per pair of neighbours) and `predict` gives K tridiagonal, its
+/// equilibrium, each task's count and the chained Appendix A; bad input is
+/// exit 2 with nothing written.
+#[test]
+fn a_chain_sweep_gives_a_surface_per_edge_and_predicts_every_task() {
+    let dir = TempDir::new("chain-surface");
+    let sweep = dir.join("sweep");
+    let o = run(&[
+        "sweep",
+        "--preset",
+        "chain-3",
+        "--vary",
+        "arena.ring_radii.3=6,7,9",
+        "--vary",
+        "swarm.task_speed_factors.1=1,2",
+        "--repeats",
+        "2",
+        "--steps",
+        "300",
+        "--out",
+        &sweep,
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let model = dir.join("model.json");
+    let o = run(&["calibrate", "--surface", "--from", &sweep, "--out", &model]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(stderr(&o).contains("fraction rms harvesting"), "{}", stderr(&o));
+    let text = std::fs::read_to_string(&model).unwrap();
+    let read = forager::records::surface::SurfaceModel::read(std::path::Path::new(&model)).unwrap();
+    assert_eq!(read.to_json().unwrap(), text, "model.json round trip");
+    let m: serde_json::Value = serde_json::from_str(&text).unwrap();
+    assert_eq!(m["solver"]["status"], "Solved");
+    assert_eq!(m["fit"]["points"], 6);
+    assert_eq!(m["tasks"], serde_json::json!(["harvesting", "relay_1", "storing"]));
+    assert_eq!(m["rates_from"], "point sub-folders (steady-state count estimates)");
+    let edges: Vec<(u64, u64)> = m["rates"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|r| (r["from"].as_u64().unwrap(), r["to"].as_u64().unwrap()))
+        .collect();
+    assert_eq!(edges, [(0, 1), (1, 0), (1, 2), (2, 1)]);
+    for e in ["rms_fraction_error", "loo_rms_fraction_error"] {
+        assert_eq!(m["fit"][e].as_array().unwrap().len(), 3, "{e}");
+    }
+    // The wall (harvesting's work radius) and the relay's speed may only
+    // lower the relay's share against harvesting: beta_hr - beta_rh <= 0.
+    for p in 0..2 {
+        let trends = &m["parameters"][p]["neighbour_trends"];
+        assert_eq!(trends, &serde_json::json!([{"outer": 0, "inner": 1, "trend": "decreasing"}]), "{p}");
+        let d = num(&m["rates"][0]["coefficients"][p]) - num(&m["rates"][1]["coefficients"][p]);
+        assert!(d <= 1e-7, "trend of parameter {p} violated: {d}");
+    }
+
+    let o = run(&["predict", "--model", &model, "--set", "arena.ring_radii.3=8"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let p: serde_json::Value = serde_json::from_str(&stdout(&o)).unwrap();
+    let k: Vec<Vec<f64>> =
+        p["K"].as_array().unwrap().iter().map(|r| r.as_array().unwrap().iter().map(num).collect()).collect();
+    assert_eq!((k.len(), k[0].len()), (3, 3));
+    assert_eq!((k[0][2], k[2][0]), (0.0, 0.0), "K is tridiagonal: {k:?}");
+    for i in 0..3 {
+        assert!((0..3).map(|j| k[j][i]).sum::<f64>().abs() < 1e-12, "column {i} sums to 0: {k:?}");
+    }
+    assert!([k[1][0], k[0][1], k[2][1], k[1][2]].iter().all(|&v| v > 0.0), "{k:?}");
+    let x: Vec<f64> = p["equilibrium"].as_array().unwrap().iter().map(num).collect();
+    assert!((x.iter().sum::<f64>() - 1.0).abs() < 1e-9 && x.iter().all(|&v| v > 0.0), "{x:?}");
+    let n: Vec<f64> = ["harvesting", "relay_1", "storing"].iter().map(|t| num(&p["n"][t])).collect();
+    assert!((n.iter().sum::<f64>() - 100.0).abs() < 1e-9, "n per task sums to the robots: {n:?}");
+    assert!(n.iter().zip(&x).all(|(n, x)| (n - 100.0 * x).abs() < 1e-9));
+    assert_eq!(p["n_storing"], p["n"]["storing"]);
+    // The chained Eq 24 on [1, 3, 5, 8]: work radii (8, 5, 3) / 16 of 100.
+    assert_eq!(
+        p["appendix_a"]["n"],
+        serde_json::json!({"harvesting": 50.0, "relay_1": 31.25, "storing": 18.75})
+    );
+    assert_eq!(p["appendix_a"]["n_storing"], 18.75);
+    assert_eq!(p["defaulted"], serde_json::json!(["swarm.task_speed_factors.1"]));
+    assert_eq!(p["rates"].as_array().unwrap().len(), 4);
+
+    for (set, needle) in [
+        ("arena.harvest_outer_radius=8", "arena.harvest_outer_radius"),
+        ("arena.ring_radii.2=4", "arena.ring_radii.2"),
+        ("arena.ring_radii.3=4.5", "invalid arena.ring_radii.3 = 4.5: must be above arena.ring_radii.2 = 5"),
+        ("arena.ring_radii.3=wide", "arena.ring_radii.3"),
+        ("swarm.task_speed_factors.1=0", "swarm.task_speed_factors.1"),
+    ] {
+        assert_bad_input(&run(&["predict", "--model", &model, "--set", set]), needle);
+    }
+
+    // Without the points' folders the rates are sweep.csv's, one column per
+    // edge; an empty one is refused, naming it, and nothing is written.
+    let bare = dir.path().join("bare");
+    std::fs::create_dir_all(&bare).unwrap();
+    for f in ["sweep.csv", "sweep.json"] {
+        std::fs::copy(dir.path().join("sweep").join(f), bare.join(f)).unwrap();
+    }
+    let bare = bare.to_str().unwrap().to_string();
+    let csv_model = dir.join("csv-model.json");
+    let o = run(&["calibrate", "--surface", "--from", &bare, "--out", &csv_model]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let c: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&csv_model).unwrap()).unwrap();
+    assert_eq!(c["rates_from"], "sweep.csv k_hr, k_rh, k_rs, k_sr columns");
+    let csv_path = std::path::Path::new(&bare).join("sweep.csv");
+    let csv = std::fs::read_to_string(&csv_path).unwrap();
+    let mut lines: Vec<String> = csv.lines().map(str::to_string).collect();
+    let mut cells: Vec<String> = lines[2].split(',').map(str::to_string).collect();
+    let k_rs = lines[0].split(',').position(|c| c == "k_rs").unwrap();
+    cells[k_rs].clear();
+    lines[2] = cells.join(",");
+    std::fs::write(&csv_path, lines.join("\n") + "\n").unwrap();
+    let refused = dir.join("refused.json");
+    assert_bad_input(&run(&["calibrate", "--surface", "--from", &bare, "--out", &refused]), "point 1: k_rs");
+    assert!(!std::path::Path::new(&refused).exists());
+
+    // A point whose transitions.csv holds a change off the chain.
+    let transitions = dir.path().join("sweep/points/p000/transitions.csv");
+    let t = std::fs::read_to_string(&transitions).unwrap();
+    let mut rows: Vec<String> = t.lines().map(str::to_string).collect();
+    let mut first: Vec<String> = rows[1].split(',').map(str::to_string).collect();
+    (first[3], first[4]) = ("0".into(), "2".into());
+    rows[1] = first.join(",");
+    std::fs::write(&transitions, rows.join("\n") + "\n").unwrap();
+    assert_bad_input(
+        &run(&["calibrate", "--surface", "--from", &sweep, "--out", &refused]),
+        "a change from task 0 to task 2",
+    );
+    assert!(!std::path::Path::new(&refused).exists());
 }
