@@ -60,8 +60,17 @@ pub struct Report {
 pub struct PhaseNs {
     /// Rebuilding the grids.
     pub grids: f64,
-    /// The plan phase (plan, avoid, observe).
+    /// The plan phase as a whole: `plan + avoid + observe`.
     pub step: f64,
+    /// Of the plan phase, what is neither `avoid` nor `observe`: the
+    /// decisions' arithmetic, the moves, the random streams.
+    pub plan: f64,
+    /// Of the plan phase, the IR scans (obstacle avoidance). Estimated from
+    /// one robot in `agent_sim::step::SAMPLE_EVERY`, less the clock's cost.
+    pub avoid: f64,
+    /// Of the plan phase, the camera's queries (the nearest item; d and n
+    /// at a decision), estimated as `avoid` is.
+    pub observe: f64,
     /// Applying the plans and events.
     pub apply: f64,
     /// The observer: the no-op one here (one repeat is not recorded), so
@@ -72,7 +81,15 @@ pub struct PhaseNs {
 impl PhaseNs {
     fn of(t: PhaseTimes, robot_steps: f64) -> Self {
         let ns = |d: std::time::Duration| d.as_secs_f64() * 1e9 / robot_steps;
-        Self { grids: ns(t.grids), step: ns(t.step), apply: ns(t.apply), recording: ns(t.recording) }
+        Self {
+            grids: ns(t.grids),
+            step: ns(t.step),
+            plan: ns(t.step.saturating_sub(t.avoid + t.observe)),
+            avoid: ns(t.avoid),
+            observe: ns(t.observe),
+            apply: ns(t.apply),
+            recording: ns(t.recording),
+        }
     }
 }
 

@@ -35,6 +35,7 @@ use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 use std::f64::consts::FRAC_PI_2;
 use std::num::NonZeroU8;
+use std::sync::atomic::{AtomicU64, Ordering::Relaxed};
 use std::time::{Duration, Instant};
 
 /// A task change, as written to `transitions.csv`.
@@ -108,6 +109,12 @@ pub struct PhaseTimes {
     /// The plan phase: every robot's decisions, obstacle avoidance and
     /// camera observations.
     pub step: Duration,
+    /// Of `step`, the IR scans (obstacle avoidance), estimated from a
+    /// sample of robots ([`SAMPLE_EVERY`]), less the clock's own cost.
+    pub avoid: Duration,
+    /// Of `step`, the camera's queries (the nearest item; d and n at a
+    /// decision), estimated as `avoid` is.
+    pub observe: Duration,
     /// Applying the plans in robot order, then the step's events.
     pub apply: Duration,
     /// The observer (recording the step).
@@ -121,6 +128,70 @@ impl PhaseTimes {
         self.step += t2 - t1;
         self.apply += t3 - t2;
         self.recording += t4 - t3;
+    }
+
+    /// Adds one step's sampled sensing times, scaled to every robot.
+    fn add_sensing(&mut self, sampler: &Sampler) {
+        let part = |k: usize| Duration::from_nanos(sampler.nanos[k].load(Relaxed) * SAMPLE_EVERY as u64);
+        self.avoid += part(Sensing::Avoid as usize);
+        self.observe += part(Sensing::Observe as usize);
+    }
+}
+
+/// With the phase clock, the sensing of one robot in this many is timed
+/// (offset by the step, so every robot takes its turn): three clock reads
+/// cost more than a short query, so timing every one would distort the
+/// phase it measures; one in 64 adds about 1 % to it.
+pub const SAMPLE_EVERY: usize = 64;
+
+/// The two sensing parts of the plan phase that benchmarks time apart.
+#[derive(Debug, Clone, Copy)]
+enum Sensing {
+    Avoid = 0,
+    Observe = 1,
+}
+
+/// Reads the clock around the sensing parts of a plan, for benchmarks;
+/// `()` reads nothing and compiles away, so the plan phase without a phase
+/// clock is the one it always was.
+trait Probe: Sync {
+    fn time<T>(&self, i: usize, part: Sensing, f: impl FnOnce() -> T) -> T;
+}
+
+impl Probe for () {
+    #[inline(always)]
+    fn time<T>(&self, _: usize, _: Sensing, f: impl FnOnce() -> T) -> T {
+        f()
+    }
+}
+
+/// Times the sensing of every [`SAMPLE_EVERY`]-th robot of one step.
+struct Sampler {
+    offset: usize,
+    nanos: [AtomicU64; 2],
+}
+
+impl Sampler {
+    fn new(step: u64) -> Self {
+        Self { offset: step as usize, nanos: Default::default() }
+    }
+}
+
+impl Probe for Sampler {
+    #[inline]
+    fn time<T>(&self, i: usize, part: Sensing, f: impl FnOnce() -> T) -> T {
+        if (i + self.offset) % SAMPLE_EVERY != 0 {
+            return f();
+        }
+        // Three reads: the first interval is one read's own cost in this
+        // very context, taken off the second's.
+        let t0 = Instant::now();
+        let t1 = Instant::now();
+        let v = f();
+        let t2 = Instant::now();
+        let d = (t2 - t1).saturating_sub(t1 - t0).as_nanos() as u64;
+        self.nanos[part as usize].fetch_add(d, Relaxed);
+        v
     }
 }
 
@@ -388,7 +459,9 @@ pub struct Stepper {
 }
 
 /// What the plan phase reads: the previous state, the grids, the constants.
-struct View<'a> {
+struct View<'a, P> {
+    /// Times the sensing parts for benchmarks (`()`: not timed).
+    probe: &'a P,
     p: &'a CheckedScenario,
     c: &'a Consts,
     s: &'a SwarmState,
@@ -515,8 +588,13 @@ impl Stepper {
         self.rebuild_grids(state);
         let t1 = tick();
         let key: u64 = rng.random();
+        let sampler = timed.then(|| Sampler::new(state.step));
         {
+            let parallel = self.plans.len() >= self.parallel_min;
+            let order = self.robots_grid.ids();
+            let (plans, sorted) = (&mut self.plans, &mut self.plans_in_cell_order);
             let view = View {
+                probe: &(),
                 p: params,
                 c: &self.consts,
                 s: state,
@@ -527,19 +605,9 @@ impl Stepper {
                 of_stage: &self.of_stage,
                 key,
             };
-            let plans = &mut self.plans;
-            if plans.len() >= self.parallel_min {
-                // Every alive robot is in the grid once; the plans of the
-                // others are never read.
-                let order = self.robots_grid.ids();
-                let sorted = &mut self.plans_in_cell_order;
-                sorted.resize(order.len(), Plan::default());
-                sorted.par_iter_mut().zip(order).for_each(|(plan, &i)| *plan = view.plan(i as usize));
-                for (plan, &i) in sorted.iter().zip(order) {
-                    plans[i as usize] = *plan;
-                }
-            } else {
-                plans.iter_mut().enumerate().for_each(|(i, plan)| *plan = view.plan(i));
+            match &sampler {
+                Some(sampler) => plan_all(&view.with_probe(sampler), plans, sorted, order, parallel),
+                None => plan_all(&view, plans, sorted, order, parallel),
             }
         }
         let t2 = tick();
@@ -550,6 +618,9 @@ impl Stepper {
         observer.on_step(params, state, &self.changes);
         if let (Some(times), Some(t0), Some(t1), Some(t2), Some(t3)) = (&mut self.clock, t0, t1, t2, t3) {
             times.add([t0, t1, t2, t3, Instant::now()]);
+            if let Some(sampler) = &sampler {
+                times.add_sensing(sampler);
+            }
         }
     }
 
@@ -627,6 +698,28 @@ impl Stepper {
                 }
             }
         }
+    }
+}
+
+/// Every alive robot's plan into `plans` (index order). In parallel, the
+/// robots are planned in the robot grid's cell order (`order`: every alive
+/// robot once), so that neighbours' grid queries share the cache, then the
+/// plans are put in index order; the plans of removed robots are never read.
+fn plan_all<P: Probe>(
+    view: &View<'_, P>,
+    plans: &mut [Plan],
+    sorted: &mut Vec<Plan>,
+    order: &[u32],
+    parallel: bool,
+) {
+    if parallel {
+        sorted.resize(order.len(), Plan::default());
+        sorted.par_iter_mut().zip(order).for_each(|(plan, &i)| *plan = view.plan(i as usize));
+        for (plan, &i) in sorted.iter().zip(order) {
+            plans[i as usize] = *plan;
+        }
+    } else {
+        plans.iter_mut().enumerate().for_each(|(i, plan)| *plan = view.plan(i));
     }
 }
 
@@ -721,7 +814,15 @@ pub fn apply_events(params: &CheckedScenario, state: &mut SwarmState) {
     }
 }
 
-impl View<'_> {
+impl<'a> View<'a, ()> {
+    /// The same view, its sensing timed by `probe`.
+    fn with_probe<Q>(self, probe: &'a Q) -> View<'a, Q> {
+        let View { probe: (), p, c, s, robots, items, lying, in_ring, of_stage, key } = self;
+        View { probe, p, c, s, robots, items, lying, in_ring, of_stage, key }
+    }
+}
+
+impl<P: Probe> View<'_, P> {
     /// What robot `i` does this step, from the state at the start of the step.
     ///
     /// Draws from the robot's stream in the order of the two-task model:
@@ -797,7 +898,7 @@ impl View<'_> {
         } else if ring > pick {
             (self.sense_bearing(inward(), &mut rng), f64::INFINITY, false)
         } else {
-            match self.items[pick - 1].nearest(x, y, c.camera) {
+            match self.probe.time(i, Sensing::Observe, || self.items[pick - 1].nearest(x, y, c.camera)) {
                 Some((item, dx, dy, d)) => {
                     if d <= c.radius {
                         let drop_radius = if stage + 1 == m {
@@ -864,7 +965,7 @@ impl View<'_> {
                 heading = rotate(back, FRAC_PI_2 * sym(rng));
             }
         }
-        let (heading, avoided) = self.avoid(i, heading, rng);
+        let (heading, avoided) = self.probe.time(i, Sensing::Avoid, || self.avoid(i, heading, rng));
         // Differential drive with wheel speeds off by up to noise (Section
         // IV-B); the wheel base is the robot's diameter. The robot moves
         // along its heading turned by half the step's turn (the midpoint
@@ -1014,7 +1115,8 @@ impl View<'_> {
         let (p, m) = (self.p, self.c.m);
         let policy = &p.scenario().policy;
         let theta = self.s.robots.theta[i * (m - 1) + k - 1];
-        let resp = respond(policy, theta, self.observe(i, k), self.c.known_targets[k]);
+        let obs = self.probe.time(i, Sensing::Observe, || self.observe(i, k));
+        let resp = respond(policy, theta, obs, self.c.known_targets[k]);
         let u = rng.random::<f64>();
         let to = switches(policy.decision, inner, resp.p_inner, u)
             .then(|| Task::at_stage(if inner { k - 1 } else { k }, m));
