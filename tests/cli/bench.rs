@@ -31,10 +31,15 @@ fn one_run_reports_the_contract_keys() {
     let phases = v["ns_per_robot_step_by_phase"].as_object().expect("a phase split");
     let mut keys: Vec<&str> = phases.keys().map(String::as_str).collect();
     keys.sort_unstable();
-    assert_eq!(keys, ["apply", "grids", "recording", "step"], "{v}");
+    assert_eq!(keys, ["apply", "avoid", "grids", "observe", "plan", "recording", "step"], "{v}");
     let ns = |k: &str| phases[k].as_f64().unwrap();
-    assert!(["apply", "grids", "recording"].iter().all(|&k| ns(k) >= 0.0) && ns("step") > 0.0, "{v}");
-    let sum: f64 = keys.iter().map(|&k| ns(k)).sum();
+    assert!(keys.iter().all(|&k| ns(k) >= 0.0) && ns("step") > 0.0, "{v}");
+    // The plan phase is its three parts (plan is what the sampled avoid and
+    // observe leave of it, floored at 0).
+    let parts = ns("plan") + ns("avoid") + ns("observe");
+    assert!(parts >= ns("step") * (1.0 - 1e-9), "{v}");
+    assert!(ns("plan") == 0.0 || (parts - ns("step")).abs() <= 1e-6 * ns("step"), "{v}");
+    let sum: f64 = ["apply", "grids", "recording", "step"].iter().map(|&k| ns(k)).sum();
     assert!(sum <= v["ns_per_robot_step"].as_f64().unwrap(), "{v}");
 }
 
