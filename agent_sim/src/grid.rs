@@ -1,6 +1,9 @@
 //! A uniform grid over the arena's bounding square, rebuilt each step by a
 //! counting sort: linear in the number of points, no allocation once warm.
 
+/// The most points [`Grid::gather_within`] reads in one query (a power of two).
+pub const GATHER: usize = 64;
+
 /// Points bucketed by square cells of side `cell`.
 #[derive(Debug, Clone)]
 pub struct Grid {
@@ -138,6 +141,50 @@ impl Grid {
         }
     }
 
+    /// Writes to `out` the slots (see [`Grid::slot`]) of the points within
+    /// `radius` of (x, y) other than id `skip`, in the order in which
+    /// [`Grid::for_each_within`] visits them, and returns how many; `None`
+    /// when the cells read hold more than [`GATHER`] points (then use
+    /// `for_each_within`). Without a branch per point: every robot's IR
+    /// scan at every step goes through it, and its data-dependent branches
+    /// (in range? itself?) mispredicted.
+    #[inline]
+    pub fn gather_within(
+        &self,
+        x: f64,
+        y: f64,
+        radius: f64,
+        skip: u32,
+        out: &mut [u32; GATHER],
+    ) -> Option<usize> {
+        let r2 = radius * radius;
+        let (x0, x1) = (self.coord(x - radius), self.coord(x + radius));
+        let (y0, y1) = (self.coord(y - radius), self.coord(y + radius));
+        let mut n = 0;
+        for cy in y0..=y1 {
+            let (a, ids, pos) = self.run(cy, x0, x1);
+            if n + ids.len() > GATHER {
+                return None;
+            }
+            for (k, (&id, p)) in ids.iter().zip(pos).enumerate() {
+                let dx = p[0] - x;
+                let dy = p[1] - y;
+                // n < GATHER here (checked per row), so the mask only drops
+                // the bounds check.
+                out[n & (GATHER - 1)] = (a + k) as u32;
+                n += usize::from((dx * dx + dy * dy <= r2) & (id != skip));
+            }
+        }
+        Some(n)
+    }
+
+    /// The id and position of the point in `slot` (from [`Grid::gather_within`]).
+    #[inline]
+    pub fn slot(&self, slot: u32) -> (u32, f64, f64) {
+        let s = slot as usize;
+        (self.ids[s], self.pos[s][0], self.pos[s][1])
+    }
+
     /// The closest point within `radius` of (x, y), as (id, dx, dy, dist).
     /// Ties go to the smaller id, so the answer does not depend on the order
     /// in which cells are read.
@@ -195,9 +242,12 @@ impl Grid {
                 let dx = p[0] - x;
                 let dy = p[1] - y;
                 let d2 = dx * dx + dy * dy;
-                if d2 < best.0 || (d2 == best.0 && id < best.1) {
-                    *best = (d2, id, a + k);
-                }
+                // Selects, not a branch: whether a point is the best so far
+                // is data, and the branch on it mispredicted.
+                let better = (d2 < best.0) | ((d2 == best.0) & (id < best.1));
+                best.0 = if better { d2 } else { best.0 };
+                best.1 = if better { id } else { best.1 };
+                best.2 = if better { a + k } else { best.2 };
             }
         }
     }

@@ -24,7 +24,7 @@
 //! (to go back to the task that drops there).
 
 use crate::geometry::{bearing, dir_of, norm, ring_of, rotate, rotate_by, sin_cos, uniform_in_ring, Dir};
-use crate::grid::Grid;
+use crate::grid::{Grid, GATHER};
 use crate::params::{CheckedScenario, DropRule, Eq19Count, PolicyKind, SpeedReading};
 use crate::policy::{respond, switches, Observation};
 use crate::state::{SwarmState, NONE};
@@ -180,7 +180,8 @@ impl Sampler {
 impl Probe for Sampler {
     #[inline]
     fn time<T>(&self, i: usize, part: Sensing, f: impl FnOnce() -> T) -> T {
-        if (i + self.offset) % SAMPLE_EVERY != 0 {
+        // SAMPLE_EVERY is a power of two: the mask is the remainder.
+        if (i + self.offset) & (SAMPLE_EVERY - 1) != 0 {
             return f();
         }
         // Three reads: the first interval is one read's own cost in this
@@ -1043,13 +1044,26 @@ impl<P: Probe> View<'_, P> {
             *slot = slot.max(a);
         };
         let mut any = false;
-        self.robots.for_each_within(x, y, c.ir_reach, |j, dx, dy, d2| {
-            if j as usize != i {
-                any = true;
-                let dist = d2.sqrt();
-                sense(dx, dy, dist, dist - c.diameter, sym(rng));
+        let mut near = [0; GATHER];
+        match self.robots.gather_within(x, y, c.ir_reach, i as u32, &mut near) {
+            Some(n) => {
+                for &slot in &near[..n] {
+                    any = true;
+                    let (_, px, py) = self.robots.slot(slot);
+                    let (dx, dy) = (px - x, py - y);
+                    let dist = (dx * dx + dy * dy).sqrt();
+                    sense(dx, dy, dist, dist - c.diameter, sym(rng));
+                }
             }
-        });
+            // A crowd of more than GATHER robots in the cells read.
+            None => self.robots.for_each_within(x, y, c.ir_reach, |j, dx, dy, d2| {
+                if j as usize != i {
+                    any = true;
+                    let dist = d2.sqrt();
+                    sense(dx, dy, dist, dist - c.diameter, sym(rng));
+                }
+            }),
+        }
         let rad = norm(x, y);
         let gap_wall = c.wall - rad;
         if gap_wall <= c.ir_range && rad > 0.0 {
