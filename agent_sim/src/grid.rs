@@ -290,6 +290,29 @@ mod tests {
             });
             prop_assert_eq!(g.nearest(qx, qy, radius).map(|b| b.0), best);
         }
+
+        #[test]
+        fn gather_within_visits_as_for_each_within_does(
+            points in proptest::collection::vec((-9.9f64..9.9, -9.9f64..9.9), 0..120),
+            qx in -9.9f64..9.9, qy in -9.9f64..9.9, radius in 0.1f64..3.0, cell in 0.3f64..3.0,
+            skip in 0u32..130,
+        ) {
+            let g = build(&points, cell);
+            let mut visited = Vec::new();
+            g.for_each_within(qx, qy, radius, |id, dx, dy, _| if id != skip { visited.push((id, dx, dy)) });
+            let mut out = [0; GATHER];
+            match g.gather_within(qx, qy, radius, skip, &mut out) {
+                Some(n) => {
+                    let gathered: Vec<_> = out[..n].iter().map(|&s| {
+                        let (id, px, py) = g.slot(s);
+                        (id, px - qx, py - qy)
+                    }).collect();
+                    prop_assert_eq!(gathered, visited);
+                }
+                // Only when the cells read hold more than GATHER points.
+                None => prop_assert!(points.len() > GATHER),
+            }
+        }
     }
 
     #[test]
