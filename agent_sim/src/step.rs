@@ -23,7 +23,7 @@
 //! `policy.storing_update_period` active steps, about its own pick-up ring
 //! (to go back to the task that drops there).
 
-use crate::geometry::{bearing, dir_of, norm, ring_of, rotate, rotate_by, sin_cos, uniform_in_ring, Dir};
+use crate::geometry::{bearing, dir_of, norm, rotate, rotate_by, sin_cos, uniform_in_ring, Dir};
 use crate::grid::{Grid, GATHER};
 use crate::params::{CheckedScenario, DropRule, Eq19Count, PolicyKind, SpeedReading};
 use crate::policy::{respond, switches, Observation};
@@ -369,7 +369,10 @@ impl Consts {
         } else if self.m == 2 {
             2
         } else {
-            ring_of(&self.radii[..=self.m], r)
+            // `geometry::ring_of` for a chain: the radii ascend, so the ring
+            // is the number of them at or below r; counted without a branch
+            // per ring (the early exit mispredicted).
+            self.radii[2..self.m].iter().map(|&b| usize::from(r >= b)).sum::<usize>() + 2
         }
     }
 
