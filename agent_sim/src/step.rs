@@ -130,9 +130,13 @@ impl PhaseTimes {
         self.recording += t4 - t3;
     }
 
-    /// Adds one step's sampled sensing times, scaled to every robot.
-    fn add_sensing(&mut self, sampler: &Sampler) {
-        let part = |k: usize| Duration::from_nanos(sampler.nanos[k].load(Relaxed) * SAMPLE_EVERY as u64);
+    /// Adds one step's sampled sensing times, scaled to every robot and,
+    /// when the plan phase ran on `threads` threads, to wall time (the
+    /// samples are each thread's own time: their sum over threads, shared
+    /// out evenly).
+    fn add_sensing(&mut self, sampler: &Sampler, threads: usize) {
+        let scale = SAMPLE_EVERY as f64 / threads.max(1) as f64;
+        let part = |k: usize| Duration::from_nanos((sampler.nanos[k].load(Relaxed) as f64 * scale) as u64);
         self.avoid += part(Sensing::Avoid as usize);
         self.observe += part(Sensing::Observe as usize);
     }
@@ -593,8 +597,8 @@ impl Stepper {
         let t1 = tick();
         let key: u64 = rng.random();
         let sampler = timed.then(|| Sampler::new(state.step));
+        let parallel = self.plans.len() >= self.parallel_min;
         {
-            let parallel = self.plans.len() >= self.parallel_min;
             let order = self.robots_grid.ids();
             let (plans, sorted) = (&mut self.plans, &mut self.plans_in_cell_order);
             let view = View {
@@ -623,7 +627,8 @@ impl Stepper {
         if let (Some(times), Some(t0), Some(t1), Some(t2), Some(t3)) = (&mut self.clock, t0, t1, t2, t3) {
             times.add([t0, t1, t2, t3, Instant::now()]);
             if let Some(sampler) = &sampler {
-                times.add_sensing(sampler);
+                let threads = if parallel { rayon::current_num_threads() } else { 1 };
+                times.add_sensing(sampler, threads);
             }
         }
     }
