@@ -242,12 +242,12 @@ impl Grid {
                 let dx = p[0] - x;
                 let dy = p[1] - y;
                 let d2 = dx * dx + dy * dy;
-                // Selects, not a branch: whether a point is the best so far
-                // is data, and the branch on it mispredicted.
-                let better = (d2 < best.0) | ((d2 == best.0) & (id < best.1));
-                best.0 = if better { d2 } else { best.0 };
-                best.1 = if better { id } else { best.1 };
-                best.2 = if better { a + k } else { best.2 };
+                // A branch, not selects: selects cost 39 instructions per
+                // robot-step for 0.15 fewer (simulated) mispredicts, and were
+                // no faster.
+                if d2 < best.0 || (d2 == best.0 && id < best.1) {
+                    *best = (d2, id, a + k);
+                }
             }
         }
     }
