@@ -4,6 +4,16 @@
 /// The most points [`Grid::gather_within`] reads in one query (a power of two).
 pub const GATHER: usize = 64;
 
+/// On a grid of at most [`LINEAR_MAX_CELLS`] cells holding at most this
+/// many points, [`Grid::nearest`] reads them all rather than cell by cell:
+/// the paper's 5 m arena (7 x 7 item cells, 20 to 60 items a ring). There
+/// the 3x3 block is a fifth of the grid anyway, and reading all of it
+/// without a branch was 5-13 % faster at 50 robots (12 interleaved runs),
+/// while on larger grids (arena-15: 441 cells) it was 4-8 % slower.
+const LINEAR_MAX: usize = 64;
+/// See [`LINEAR_MAX`].
+const LINEAR_MAX_CELLS: usize = 64;
+
 /// Points bucketed by square cells of side `cell`.
 #[derive(Debug, Clone)]
 pub struct Grid {
@@ -199,6 +209,10 @@ impl Grid {
         // (d2, id, slot) of the best so far; starting at (r2, MAX) admits
         // exactly the points within `radius` (ids are below u32::MAX).
         let mut best = (r2, u32::MAX, usize::MAX);
+        if self.ids.len() <= LINEAR_MAX && self.dim * self.dim <= LINEAR_MAX_CELLS {
+            self.scan_all(x, y, &mut best);
+            return self.answer(x, y, best);
+        }
         let (cx, cy) = (self.coord(x), self.coord(y));
         let last = self.dim - 1;
         let block = (cx.saturating_sub(1), (cx + 1).min(last), cy.saturating_sub(1), (cy + 1).min(last));
@@ -221,10 +235,33 @@ impl Grid {
             );
             self.scan_nearest(x, y, square, &mut best);
         }
+        self.answer(x, y, best)
+    }
+
+    /// [`Grid::nearest`]'s answer from its best (d2, id, slot).
+    #[inline]
+    fn answer(&self, x: f64, y: f64, best: (f64, u32, usize)) -> Option<(u32, f64, f64, f64)> {
         (best.2 != usize::MAX).then(|| {
             let [px, py] = self.pos[best.2];
             (self.ids[best.2], px - x, py - y, best.0.sqrt())
         })
+    }
+
+    /// Offers every point of the grid to `best`, by selects: a loop of the
+    /// same length for every query and no branch on the data, where the
+    /// cell-by-cell scan of a small grid mispredicted six times a query
+    /// (callgrind --branch-sim, the paper's arena).
+    #[inline]
+    fn scan_all(&self, x: f64, y: f64, best: &mut (f64, u32, usize)) {
+        for (k, (&id, p)) in self.ids.iter().zip(&self.pos).enumerate() {
+            let dx = p[0] - x;
+            let dy = p[1] - y;
+            let d2 = dx * dx + dy * dy;
+            let better = (d2 < best.0) | ((d2 == best.0) & (id < best.1));
+            best.0 = if better { d2 } else { best.0 };
+            best.1 = if better { id } else { best.1 };
+            best.2 = if better { k } else { best.2 };
+        }
     }
 
     /// Offers every point of the cells (x0..=x1, y0..=y1) to `best`.
@@ -288,6 +325,21 @@ mod tests {
                 let db = (points[b as usize].0 - qx).powi(2) + (points[b as usize].1 - qy).powi(2);
                 da.partial_cmp(&db).unwrap().then(a.cmp(&b))
             });
+            prop_assert_eq!(g.nearest(qx, qy, radius).map(|b| b.0), best);
+        }
+
+        #[test]
+        fn a_small_grid_read_whole_finds_the_nearest_as_brute_force(
+            points in proptest::collection::vec((-9.9f64..9.9, -9.9f64..9.9), 0..70),
+            qx in -9.9f64..9.9, qy in -9.9f64..9.9, radius in 0.1f64..12.0, cell in 2.5f64..4.0,
+        ) {
+            // 20 m across in cells of 2.5 m or more: at most 64 cells, so
+            // up to 64 points `nearest` reads them all.
+            let g = build(&points, cell);
+            let dist2 = |i: u32| (points[i as usize].0 - qx).powi(2) + (points[i as usize].1 - qy).powi(2);
+            let best = (0..points.len() as u32)
+                .filter(|&i| dist2(i) <= radius * radius)
+                .min_by(|&a, &b| dist2(a).partial_cmp(&dist2(b)).unwrap().then(a.cmp(&b)));
             prop_assert_eq!(g.nearest(qx, qy, radius).map(|b| b.0), best);
         }
 
