@@ -1,6 +1,6 @@
 //! The state that evolves: robots and food items, as structs of arrays.
 
-use crate::geometry::{norm, ring_of, uniform_in_ring};
+use crate::geometry::{norm, uniform_in_ring};
 use crate::params::CheckedScenario;
 use crate::task::{Task, MAX_TASKS};
 use rand::{Rng, RngExt};
@@ -321,17 +321,24 @@ impl SwarmState {
                 st.n[self.robots.task[i].stage(m).min(m - 1)] += 1;
             }
         }
-        for k in 0..self.items.x.len() {
-            if self.items.carrier[k] != NONE {
-                st.carried += 1;
-                continue;
-            }
-            match ring_of(&radii, norm(self.items.x[k], self.items.y[k])) {
-                0 => st.nest_objects += 1,
-                ring if ring == m => st.harvest_objects += 1,
-                // Ring j holds cache_{M - j}.
-                ring => st.caches[m - ring - 1] += 1,
-            }
+        // Items by ring (0 nest .. m harvest) and carried (m + 1), counted
+        // without a branch per item: the ring is the number of radii at or
+        // below the item's distance (`geometry::ring_of`: they ascend), and recording
+        // runs at every step (its branches mispredicted about once a
+        // robot-step in the paper's arena; callgrind --branch-sim).
+        let mut bins = [0u32; MAX_TASKS + 2];
+        let it = &self.items;
+        for ((&x, &y), &carrier) in it.x.iter().zip(&it.y).zip(&it.carrier) {
+            let r = norm(x, y);
+            let ring: usize = radii[..m].iter().map(|&b| usize::from(r >= b)).sum();
+            bins[if carrier != NONE { m + 1 } else { ring }] += 1;
+        }
+        st.nest_objects = bins[0];
+        st.harvest_objects = bins[m];
+        st.carried = bins[m + 1];
+        // Ring j holds cache_{M - j}.
+        for ring in 1..m {
+            st.caches[m - ring - 1] = bins[ring];
         }
         st
     }
