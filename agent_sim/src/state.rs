@@ -336,9 +336,9 @@ impl SwarmState {
         st.nest_objects = bins[0];
         st.harvest_objects = bins[m];
         st.carried = bins[m + 1];
-        // Ring j holds cache_{M - j}.
-        for ring in 1..m {
-            st.caches[m - ring - 1] = bins[ring];
+        // Ring j holds cache_{M - j}: cache_1 is ring M - 1.
+        for (cache, &count) in st.caches[..m - 1].iter_mut().zip(bins[1..m].iter().rev()) {
+            *cache = count;
         }
         st
     }
