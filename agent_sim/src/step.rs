@@ -415,11 +415,19 @@ const SENSOR_BOUNDARY_SINES: [f64; 7] = [
 
 /// Below this many robots the plan phase runs on one thread in robot order
 /// (rayon's overhead would dominate). From this many on it runs in parallel
-/// and in the robot grid's cell order, so that neighbours are planned one
-/// after another and their grid queries hit the cache (at 10^6 robots, in
-/// index order, each query missed it). A plan depends only on the previous
-/// state and the robot's index, so the results are the same either way.
+/// (in cell order from [`CELL_ORDER_MIN_ROBOTS`]). A plan depends only on
+/// the previous state and the robot's index, so the results are the same
+/// either way.
 const PARALLEL_MIN_ROBOTS: usize = 4096;
+
+/// From this many robots on, the parallel plan phase runs in the robot
+/// grid's cell order; below it, in robot order. Cell order keeps the grid
+/// queries of neighbours together when the state outgrows the caches (at
+/// 10^6 robots, in index order, each query missed them), but its plans must
+/// then be put back in robot order, one copy per robot on one thread: at
+/// 10^4 robots that copy was a fifth of the plan phase on two threads, and
+/// everything fits in the caches anyway.
+const CELL_ORDER_MIN_ROBOTS: usize = 1 << 16;
 
 /// Scratch for stepping: spatial grids and plan buffers. Never serialised.
 ///
@@ -459,6 +467,8 @@ pub struct Stepper {
     changes: Vec<TaskChange>,
     claimed: Vec<bool>,
     parallel_min: usize,
+    /// From this many robots on, the parallel plan phase runs in cell order.
+    cell_order_min: usize,
     /// The phase times, when a benchmark asked for them.
     clock: Option<PhaseTimes>,
     /// Whether `in_ring` and `of_stage` are counted (known-target only;
@@ -537,6 +547,7 @@ impl Stepper {
             changes: Vec::with_capacity(s.swarm.robots as usize),
             claimed: vec![false; s.swarm.objects as usize],
             parallel_min: PARALLEL_MIN_ROBOTS,
+            cell_order_min: CELL_ORDER_MIN_ROBOTS,
             count_workers: s.policy.kind == PolicyKind::KnownTarget,
             clock: None,
         }
@@ -559,6 +570,13 @@ impl Stepper {
     /// use it to show that threading does not change results).
     pub fn with_parallel_min(mut self, n: usize) -> Self {
         self.parallel_min = n;
+        self
+    }
+
+    /// Makes the parallel plan phase run in cell order from `n` robots on
+    /// (tests use it to show that the layout does not change results).
+    pub fn with_cell_order_min(mut self, n: usize) -> Self {
+        self.cell_order_min = n;
         self
     }
 
@@ -598,6 +616,11 @@ impl Stepper {
         let key: u64 = rng.random();
         let sampler = timed.then(|| Sampler::new(state.step));
         let parallel = self.plans.len() >= self.parallel_min;
+        let layout = match (parallel, self.plans.len() >= self.cell_order_min) {
+            (false, _) => Layout::Sequential,
+            (true, false) => Layout::Parallel,
+            (true, true) => Layout::CellOrder,
+        };
         {
             let order = self.robots_grid.ids();
             let (plans, sorted) = (&mut self.plans, &mut self.plans_in_cell_order);
@@ -614,8 +637,8 @@ impl Stepper {
                 key,
             };
             match &sampler {
-                Some(sampler) => plan_all(&view.with_probe(sampler), plans, sorted, order, parallel),
-                None => plan_all(&view, plans, sorted, order, parallel),
+                Some(sampler) => plan_all(&view.with_probe(sampler), plans, sorted, order, layout),
+                None => plan_all(&view, plans, sorted, order, layout),
             }
         }
         let t2 = tick();
@@ -710,18 +733,32 @@ impl Stepper {
     }
 }
 
-/// Every alive robot's plan into `plans` (index order). In parallel, the
-/// robots are planned in the robot grid's cell order (`order`: every alive
-/// robot once), so that neighbours' grid queries share the cache, then the
-/// plans are put in index order; the plans of removed robots are never read.
+/// How the plan phase runs through the robots.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Layout {
+    /// On this thread, in robot order.
+    Sequential,
+    /// In parallel, in robot order.
+    Parallel,
+    /// In parallel, in the robot grid's cell order.
+    CellOrder,
+}
+
+/// Every alive robot's plan into `plans` (index order). With
+/// [`Layout::CellOrder`] the robots are planned in the robot grid's cell
+/// order (`order`: every alive robot once), so that neighbours' grid
+/// queries share the cache, then the plans are put in index order; the
+/// plans of removed robots are never read.
 fn plan_all<P: Probe>(
     view: &View<'_, P>,
     plans: &mut [Plan],
     sorted: &mut Vec<Plan>,
     order: &[u32],
-    parallel: bool,
+    layout: Layout,
 ) {
-    if parallel {
+    if layout == Layout::Parallel {
+        plans.par_iter_mut().enumerate().for_each(|(i, plan)| *plan = view.plan(i));
+    } else if layout == Layout::CellOrder {
         sorted.resize(order.len(), Plan::default());
         sorted.par_iter_mut().zip(order).for_each(|(plan, &i)| *plan = view.plan(i as usize));
         for (plan, &i) in sorted.iter().zip(order) {

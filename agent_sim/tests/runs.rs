@@ -73,31 +73,34 @@ fn same_seed_same_run_different_seed_different_run() {
     assert_ne!(a, d);
 }
 
-/// The parallel path plans in the robot grid's cell order on two threads;
-/// it must give the very run of the sequential, robot-order path, also
-/// after a kidnap leaves dead robots out of the grid.
+/// The parallel path plans on two threads, in the robot grid's cell order
+/// (large swarms) or in robot order; either must give the very run of the
+/// sequential path, also after a kidnap leaves dead robots out of the grid.
 #[test]
 fn parallel_plan_phase_gives_the_same_run_as_sequential() {
     for (name, steps) in [("double-both", 200), ("kidnap-1000", 1100), ("chain-4", 300)] {
         let mut s = presets::get(name).unwrap().scenario;
         s.run.steps = steps;
         let p = s.check().unwrap();
-        let run = |parallel_min: usize| -> SwarmState {
+        let run = |parallel_min: usize, cell_order_min: usize| -> SwarmState {
             let mut rng = agent_sim::repeat_rng(p.scenario().run.seed, 0);
             let mut state = SwarmState::new(&p, &mut rng);
-            let mut stepper = Stepper::new(&p).with_parallel_min(parallel_min);
+            let mut stepper =
+                Stepper::new(&p).with_parallel_min(parallel_min).with_cell_order_min(cell_order_min);
             for _ in 0..steps {
                 stepper.step(&p, &mut state, &mut rng, &mut ());
             }
             state
         };
         let pool = rayon::ThreadPoolBuilder::new().num_threads(2).build().unwrap();
-        let parallel = pool.install(|| run(0));
-        let sequential = run(usize::MAX);
+        let in_cell_order = pool.install(|| run(0, 0));
+        let in_robot_order = pool.install(|| run(0, usize::MAX));
+        let sequential = run(usize::MAX, usize::MAX);
         if name == "kidnap-1000" {
             assert!(sequential.removed > 0, "the kidnap happened");
         }
-        assert_eq!(parallel, sequential, "{name}");
+        assert_eq!(in_cell_order, sequential, "{name}: cell order");
+        assert_eq!(in_robot_order, sequential, "{name}: robot order");
     }
 }
 
