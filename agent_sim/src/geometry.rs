@@ -8,10 +8,14 @@ use std::f64::consts::PI;
 /// ring (r >= r_{M-1}, up to the wall). A point exactly on a boundary
 /// belongs to the outer ring. In the paper's arena: 0 nest, 1 cache, 2
 /// harvest; in a chain, cache_k (numbered from the outside in) is ring M - k.
+///
+/// The radii ascend, so the ring is the number of r0..r_{M-1} at or below
+/// r: counted without a branch per ring, since loops over robots and items
+/// meet the rings in no order (an early exit mispredicted).
 #[inline]
 pub fn ring_of(radii: &[f64], r: f64) -> usize {
     let m = radii.len() - 1;
-    radii[..m].iter().position(|&b| r < b).unwrap_or(m)
+    radii[..m].iter().map(|&b| usize::from(r >= b)).sum()
 }
 
 /// Distance of (x, y) from the origin. Arena coordinates are far from

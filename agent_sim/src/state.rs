@@ -1,6 +1,6 @@
 //! The state that evolves: robots and food items, as structs of arrays.
 
-use crate::geometry::{norm, uniform_in_ring};
+use crate::geometry::{norm, ring_of, uniform_in_ring};
 use crate::params::CheckedScenario;
 use crate::task::{Task, MAX_TASKS};
 use rand::{Rng, RngExt};
@@ -322,15 +322,13 @@ impl SwarmState {
             }
         }
         // Items by ring (0 nest .. m harvest) and carried (m + 1), counted
-        // without a branch per item: the ring is the number of radii at or
-        // below the item's distance (`geometry::ring_of`: they ascend), and recording
-        // runs at every step (its branches mispredicted about once a
-        // robot-step in the paper's arena; callgrind --branch-sim).
+        // without a branch per item: recording runs at every step (its
+        // branches mispredicted about once a robot-step in the paper's
+        // arena; callgrind --branch-sim).
         let mut bins = [0u32; MAX_TASKS + 2];
         let it = &self.items;
         for ((&x, &y), &carrier) in it.x.iter().zip(&it.y).zip(&it.carrier) {
-            let r = norm(x, y);
-            let ring: usize = radii[..m].iter().map(|&b| usize::from(r >= b)).sum();
+            let ring = ring_of(&radii, norm(x, y));
             bins[if carrier != NONE { m + 1 } else { ring }] += 1;
         }
         st.nest_objects = bins[0];

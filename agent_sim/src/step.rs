@@ -23,7 +23,7 @@
 //! `policy.storing_update_period` active steps, about its own pick-up ring
 //! (to go back to the task that drops there).
 
-use crate::geometry::{bearing, dir_of, norm, rotate, rotate_by, sin_cos, uniform_in_ring, Dir};
+use crate::geometry::{bearing, dir_of, norm, ring_of, rotate, rotate_by, sin_cos, uniform_in_ring, Dir};
 use crate::grid::{Grid, GATHER};
 use crate::params::{CheckedScenario, DropRule, Eq19Count, PolicyKind, SpeedReading};
 use crate::policy::{respond, switches, Observation};
@@ -373,10 +373,7 @@ impl Consts {
         } else if self.m == 2 {
             2
         } else {
-            // `geometry::ring_of` for a chain: the radii ascend, so the ring
-            // is the number of them at or below r; counted without a branch
-            // per ring (the early exit mispredicted).
-            self.radii[2..self.m].iter().map(|&b| usize::from(r >= b)).sum::<usize>() + 2
+            ring_of(&self.radii[..=self.m], r)
         }
     }
 
@@ -443,8 +440,8 @@ const CELL_ORDER_MIN_ROBOTS: usize = 1 << 16;
 ///   cell start and every slot it reads);
 /// - `plans[i]` is rewritten for every alive robot before `apply` reads it,
 ///   and `apply` skips removed robots, whose stale plans are never read;
-///   `plans_in_cell_order` is resized and rewritten whole on the parallel
-///   path;
+///   `plans_in_cell_order` is resized and rewritten whole when the plan
+///   phase runs in cell order;
 /// - `changes` and `claimed` are reset at the start of `apply`.
 ///
 /// The snapshot tests (`tests/snapshot.rs`) check it: a resumed repeat, on
@@ -462,7 +459,7 @@ pub struct Stepper {
     /// Robots of each stage anywhere, for known-target's `all-storers`.
     of_stage: [u32; MAX_TASKS],
     plans: Vec<Plan>,
-    /// Plans in the robot grid's cell order (the parallel path).
+    /// Plans in the robot grid's cell order ([`Layout::CellOrder`]).
     plans_in_cell_order: Vec<Plan>,
     changes: Vec<TaskChange>,
     claimed: Vec<bool>,
@@ -580,8 +577,7 @@ impl Stepper {
         self
     }
 
-    fn rebuild_grids(&mut self, state: &SwarmState) {
-        let parallel = state.robots.len() >= self.parallel_min;
+    fn rebuild_grids(&mut self, state: &SwarmState, parallel: bool) {
         let Self { consts: c, robots_grid, items, lying, in_ring, of_stage, count_workers, .. } = self;
         let (c, count_workers) = (&*c, *count_workers);
         // The robot grid and the item grids read disjoint state and write
@@ -611,11 +607,13 @@ impl Stepper {
         let timed = self.clock.is_some();
         let tick = || timed.then(Instant::now);
         let t0 = tick();
-        self.rebuild_grids(state);
+        // Robot slots never change in number (a removed robot keeps its
+        // slot), so this holds for every phase of the step.
+        let parallel = self.plans.len() >= self.parallel_min;
+        self.rebuild_grids(state, parallel);
         let t1 = tick();
         let key: u64 = rng.random();
         let sampler = timed.then(|| Sampler::new(state.step));
-        let parallel = self.plans.len() >= self.parallel_min;
         let layout = match (parallel, self.plans.len() >= self.cell_order_min) {
             (false, _) => Layout::Sequential,
             (true, false) => Layout::Parallel,
@@ -734,7 +732,7 @@ impl Stepper {
 }
 
 /// How the plan phase runs through the robots.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy)]
 enum Layout {
     /// On this thread, in robot order.
     Sequential,
@@ -756,16 +754,16 @@ fn plan_all<P: Probe>(
     order: &[u32],
     layout: Layout,
 ) {
-    if layout == Layout::Parallel {
-        plans.par_iter_mut().enumerate().for_each(|(i, plan)| *plan = view.plan(i));
-    } else if layout == Layout::CellOrder {
-        sorted.resize(order.len(), Plan::default());
-        sorted.par_iter_mut().zip(order).for_each(|(plan, &i)| *plan = view.plan(i as usize));
-        for (plan, &i) in sorted.iter().zip(order) {
-            plans[i as usize] = *plan;
+    match layout {
+        Layout::Sequential => plans.iter_mut().enumerate().for_each(|(i, plan)| *plan = view.plan(i)),
+        Layout::Parallel => plans.par_iter_mut().enumerate().for_each(|(i, plan)| *plan = view.plan(i)),
+        Layout::CellOrder => {
+            sorted.resize(order.len(), Plan::default());
+            sorted.par_iter_mut().zip(order).for_each(|(plan, &i)| *plan = view.plan(i as usize));
+            for (plan, &i) in sorted.iter().zip(order) {
+                plans[i as usize] = *plan;
+            }
         }
-    } else {
-        plans.iter_mut().enumerate().for_each(|(i, plan)| *plan = view.plan(i));
     }
 }
 
@@ -1089,23 +1087,25 @@ impl<P: Probe> View<'_, P> {
             *slot = slot.max(a);
         };
         let mut any = false;
+        // Another robot within IR reach, at (dx, dy), d2 away squared.
+        let mut robot = |dx: f64, dy: f64, d2: f64| {
+            any = true;
+            let dist = d2.sqrt();
+            sense(dx, dy, dist, dist - c.diameter, sym(rng));
+        };
         let mut near = [0; GATHER];
         match self.robots.gather_within(x, y, c.ir_reach, i as u32, &mut near) {
             Some(n) => {
                 for &slot in &near[..n] {
-                    any = true;
                     let (_, px, py) = self.robots.slot(slot);
                     let (dx, dy) = (px - x, py - y);
-                    let dist = (dx * dx + dy * dy).sqrt();
-                    sense(dx, dy, dist, dist - c.diameter, sym(rng));
+                    robot(dx, dy, dx * dx + dy * dy);
                 }
             }
             // A crowd of more than GATHER robots in the cells read.
             None => self.robots.for_each_within(x, y, c.ir_reach, |j, dx, dy, d2| {
                 if j as usize != i {
-                    any = true;
-                    let dist = d2.sqrt();
-                    sense(dx, dy, dist, dist - c.diameter, sym(rng));
+                    robot(dx, dy, d2);
                 }
             }),
         }
