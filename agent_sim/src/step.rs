@@ -31,11 +31,14 @@ use crate::state::{SwarmState, NONE};
 use crate::task::{Task, MAX_TASKS};
 use rand::{Rng, RngExt};
 use rand_pcg::Pcg64Mcg;
-use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 use std::f64::consts::FRAC_PI_2;
 use std::num::NonZeroU8;
-use std::sync::atomic::{AtomicU64, Ordering::Relaxed};
+use std::sync::atomic::{
+    AtomicU64, AtomicUsize,
+    Ordering::{Acquire, Relaxed, Release},
+};
+use std::sync::{Mutex, PoisonError};
 use std::time::{Duration, Instant};
 
 /// A task change, as written to `transitions.csv`.
@@ -756,14 +759,75 @@ fn plan_all<P: Probe>(
 ) {
     match layout {
         Layout::Sequential => plans.iter_mut().enumerate().for_each(|(i, plan)| *plan = view.plan(i)),
-        Layout::Parallel => plans.par_iter_mut().enumerate().for_each(|(i, plan)| *plan = view.plan(i)),
+        Layout::Parallel => in_parts(plans, |k, part| {
+            part.iter_mut().enumerate().for_each(|(j, plan)| *plan = view.plan(k * PART + j));
+        }),
         Layout::CellOrder => {
             sorted.resize(order.len(), Plan::default());
-            sorted.par_iter_mut().zip(order).for_each(|(plan, &i)| *plan = view.plan(i as usize));
+            in_parts(sorted, |k, part| {
+                let ids = &order[k * PART..];
+                part.iter_mut().zip(ids).for_each(|(plan, &i)| *plan = view.plan(i as usize));
+            });
             for (plan, &i) in sorted.iter().zip(order) {
                 plans[i as usize] = *plan;
             }
         }
+    }
+}
+
+/// Robots per part of the parallel plan phase ([`in_parts`]): about 10 µs
+/// of work, so that the threads end within that of each other.
+const PART: usize = 64;
+
+/// Calls `f(k, part)` for every part `k` of `items` ([`PART`] items each),
+/// on this thread and on every other thread of the pool free to help, each
+/// taking the next part until none is left; returns when all are done.
+///
+/// Not `par_iter`, whose waits sleep: on this 2-core VM, at 10^4 robots
+/// (a plan phase of about 1.2 ms on one thread), the other thread joined a
+/// median 12-35 µs late, in over a tenth of the steps not at all, and the
+/// call returned a median 40 µs (p90 73 µs) after the last robot was
+/// planned, the caller having slept while the other finished. Here the
+/// caller works until the parts run out and then spins for the last one
+/// (at most one part's work), and a helper that wakes late just finds
+/// fewer parts. Both threads were then busy for the whole phase (2 threads:
+/// plan phase -8 % at 10^4 robots, min and median of 8 interleaved runs).
+/// Which thread plans which robot does not matter: a plan depends only on
+/// the state and the robot.
+fn in_parts<T: Send>(items: &mut [T], f: impl Fn(usize, &mut [T]) + Sync) {
+    let threads = rayon::current_num_threads();
+    if threads == 1 {
+        items.chunks_mut(PART).enumerate().for_each(|(k, part)| f(k, part));
+        return;
+    }
+    let total = items.len().div_ceil(PART);
+    let parts = Mutex::new(items.chunks_mut(PART).enumerate());
+    let done = AtomicUsize::new(0);
+    let work = || loop {
+        let next = parts.lock().unwrap_or_else(PoisonError::into_inner).next();
+        let Some((k, part)) = next else { break };
+        // Counted even if `f` panics, so the caller's spin ends and the
+        // scope passes the panic on.
+        let _count = Counted(&done);
+        f(k, part);
+    };
+    rayon::scope(|s| {
+        for _ in 1..threads {
+            s.spawn(|_| work());
+        }
+        work();
+        while done.load(Acquire) < total {
+            std::hint::spin_loop();
+        }
+    });
+}
+
+/// Adds one to its counter when dropped ([`in_parts`]).
+struct Counted<'a>(&'a AtomicUsize);
+
+impl Drop for Counted<'_> {
+    fn drop(&mut self) {
+        self.0.fetch_add(1, Release);
     }
 }
 
@@ -1205,6 +1269,34 @@ mod tests {
         assert!((norm(px, py) - 1.0).abs() < 1e-12);
         // Heading outward never meets the inner circle.
         assert_eq!(crossing(3.0, 0.0, (1.0, 0.0), 2.0), None);
+    }
+
+    /// Every part is done once, by index, whatever the pool; a panic in
+    /// one part reaches the caller instead of leaving it spinning.
+    #[test]
+    fn in_parts_does_every_part_once() {
+        for threads in [1, 2, 3] {
+            let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
+            for n in [0, 1, PART - 1, PART, PART + 1, 10 * PART + 7] {
+                let mut items = vec![(usize::MAX, 0u32); n];
+                pool.install(|| {
+                    in_parts(&mut items, |k, part| {
+                        for (j, it) in part.iter_mut().enumerate() {
+                            *it = (k * PART + j, it.1 + 1);
+                        }
+                    })
+                });
+                assert!(
+                    items.iter().enumerate().all(|(i, &(at, calls))| at == i && calls == 1),
+                    "{threads} threads, {n}"
+                );
+            }
+            let mut items = vec![0u8; 5 * PART];
+            let caught = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
+                pool.install(|| in_parts(&mut items, |k, _| assert!(k != 3, "part 3")))
+            }));
+            assert!(caught.is_err(), "{threads} threads: the panic is passed on");
+        }
     }
 
     #[test]
