@@ -790,8 +790,8 @@ const PART: usize = 64;
 /// planned, the caller having slept while the other finished. Here the
 /// caller works until the parts run out and then spins for the last one
 /// (at most one part's work), and a helper that wakes late just finds
-/// fewer parts. Both threads were then busy for the whole phase (2 threads:
-/// plan phase -8 % at 10^4 robots, min and median of 8 interleaved runs).
+/// fewer parts. Both threads were then busy for the whole phase (2 threads,
+/// 10^4 robots, 12 interleaved runs: plan phase -7 % by min and median).
 /// Which thread plans which robot does not matter: a plan depends only on
 /// the state and the robot.
 fn in_parts<T: Send>(items: &mut [T], f: impl Fn(usize, &mut [T]) + Sync) {

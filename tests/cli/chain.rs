@@ -305,10 +305,6 @@ fn a_chain_sweep_over_the_wall_and_a_relay_speed_names_every_task_cache_and_edge
     }
 }
 
-fn num(v: &serde_json::Value) -> f64 {
-    v.as_f64().unwrap_or_else(|| panic!("not a number: {v}"))
-}
-
 /// `calibrate --surface` on a chain sweep fits one surface per chain edge
 /// (trends per pair of neighbours) and `predict` gives K tridiagonal, its
 /// equilibrium, each task's count and the chained Appendix A; bad input is

@@ -55,6 +55,11 @@ impl Drop for TempDir {
     }
 }
 
+/// A JSON number as f64; panics naming the value otherwise.
+pub fn num(v: &serde_json::Value) -> f64 {
+    v.as_f64().unwrap_or_else(|| panic!("not a number: {v}"))
+}
+
 /// Asserts exit status 2, a one-line error mentioning `needle`, no panic.
 pub fn assert_bad_input(o: &Output, needle: &str) {
     let err = stderr(o);

@@ -2,7 +2,7 @@
 //! rates.json in calibrate's format, bad input, and the Lyapunov monitor on
 //! a hand-written and on a real `forager simulate` folder.
 
-use crate::common::{assert_bad_input, run, stderr, TempDir};
+use crate::common::{assert_bad_input, num, run, stderr, TempDir};
 use serde_json::Value;
 use std::path::Path;
 
@@ -49,10 +49,6 @@ fn write_in(tmp: &TempDir, name: &str, text: &str) -> String {
     let p = tmp.join(name);
     std::fs::write(&p, text).unwrap();
     p
-}
-
-fn num(v: &Value) -> f64 {
-    v.as_f64().unwrap_or_else(|| panic!("not a number: {v}"))
 }
 
 /// k_01 = 0.3, k_10 = 0.2 from x0 = (1, 0): x_1(t) = 0.6 (1 - e^{-t/2}),
