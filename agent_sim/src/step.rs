@@ -365,16 +365,13 @@ impl Consts {
     }
 
     /// The ring at distance `r` from the centre (0 nest .. M harvest):
-    /// `geometry::ring_of`, with the two comparisons of the paper's arena
-    /// first (the common case, and the hot path of every step).
+    /// `geometry::ring_of`, with the paper's arena (two comparisons, summed
+    /// without a branch: the robots meet the rings in no order, and the
+    /// chained comparisons mispredicted) as its own case.
     #[inline]
     fn ring(&self, r: f64) -> usize {
-        if r < self.radii[0] {
-            0
-        } else if r < self.radii[1] {
-            1
-        } else if self.m == 2 {
-            2
+        if self.m == 2 {
+            usize::from(r >= self.radii[0]) + usize::from(r >= self.radii[1])
         } else {
             ring_of(&self.radii[..=self.m], r)
         }
@@ -710,9 +707,8 @@ impl Stepper {
                     *nest_deliveries += 1;
                 }
             }
-            if r.task[i] != Task::HARVESTING {
-                r.timer[i] += 1;
-            }
+            // Without a branch (the tasks come in no order).
+            r.timer[i] += u32::from(r.task[i] != Task::HARVESTING);
             for choice in plan.decisions.iter().flatten() {
                 r.theta[i * (c.m - 1) + usize::from(choice.ring.get()) - 1] = choice.theta;
                 if let Some(to) = choice.to {
@@ -969,7 +965,7 @@ impl<P: Probe> View<'_, P> {
         // Without partitioning every task's carrier is the last: it carries
         // straight to the nest, never drops in a cache nor decides.
         let delivers = stage == m - 1 || !c.partition;
-        if laden && delivers && ring == 0 {
+        if laden & delivers & (ring == 0) {
             return stay(Action::Deliver).decided(periodic, None);
         }
         if let Some(Choice { to: Some(_), .. }) = periodic {
@@ -1134,19 +1130,19 @@ impl<P: Probe> View<'_, P> {
         // comparing sin b with the sines of the sensors' boundaries (no atan2).
         let mut sense = |dx: f64, dy: f64, dist: f64, gap: f64, noise: f64| {
             let ahead = dx * cos_h + dy * sin_h;
-            if ahead < 0.0 || dist <= 0.0 {
-                return;
-            }
             let gap = (gap * (1.0 + c.noise * noise)).max(0.0);
-            if gap > c.ir_range {
-                return;
-            }
+            // Seen: ahead, not on top, within range. Masked rather than
+            // returned early: whether a neighbour is ahead is a coin toss
+            // for the branch predictor (callgrind --branch-sim), and an
+            // unseen one adds 0 to a sensor that holds 0 or more.
+            // (Positions are finite, so none of these is NaN.)
+            let seen = (ahead >= 0.0) & (dist > 0.0) & (gap <= c.ir_range);
             let sin_b = (-dx * sin_h + dy * cos_h) / dist;
             // The boundaries ascend, so the sensor is the number of them
             // below sin b: counted without branches (the early-exit loop
             // mispredicted; perf), the same k.
             let k: usize = SENSOR_BOUNDARY_SINES.iter().map(|&s| usize::from(sin_b > s)).sum();
-            let a = 1.0 - gap / c.ir_range;
+            let a = if seen { 1.0 - gap / c.ir_range } else { 0.0 };
             let slot = &mut sensors[k.min(7)];
             *slot = slot.max(a);
         };
@@ -1219,14 +1215,9 @@ impl<P: Probe> View<'_, P> {
             return Observation { demand: self.lying[ring], workers };
         }
         let (x, y) = (r.x[i], r.y[i]);
-        let mut demand = 0;
-        self.items[ring - 1].for_each_within(x, y, c.camera, |_, _, _, _| demand += 1);
-        let mut workers = 0;
-        self.robots.for_each_within(x, y, c.camera, |j, _, _, _| {
-            if j as usize != i && r.task[j as usize] == inner {
-                workers += 1;
-            }
-        });
+        let demand = self.items[ring - 1].count_within(x, y, c.camera, |_| true);
+        let workers =
+            self.robots.count_within(x, y, c.camera, |j| (j as usize != i) & (r.task[j as usize] == inner));
         Observation { demand, workers }
     }
 

@@ -69,10 +69,14 @@ impl Task {
     /// inner, 0 for harvesting, m - 1 for storing, k for relay_k.
     #[inline]
     pub fn stage(self, m: usize) -> usize {
-        match self.0 {
-            0 => 0,
-            1 => m - 1,
-            k => usize::from(k) - 1,
+        // As selects, not a match: loops over robots meet the tasks in no
+        // order, and the match's jump mispredicted (callgrind --branch-sim).
+        let k = usize::from(self.0);
+        let relay = k.saturating_sub(1);
+        if k == 1 {
+            m - 1
+        } else {
+            relay
         }
     }
 
