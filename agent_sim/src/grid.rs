@@ -4,12 +4,6 @@
 /// The most points [`Grid::gather_within`] reads in one query (a power of two).
 pub const GATHER: usize = 64;
 
-/// [`Grid::gather_within`] reads a row's points in chunks of this many.
-const LANES: usize = 4;
-/// Entries past the points in `Grid::ids` and `Grid::pos`, so that a
-/// row's last chunk never reads past the end.
-const PAD: usize = LANES - 1;
-
 /// On a grid of at most [`LINEAR_MAX_CELLS`] cells holding at most this
 /// many points, [`Grid::nearest`] reads them all rather than cell by cell:
 /// the paper's 5 m arena (7 x 7 item cells, 20 to 60 items a ring). There
@@ -30,14 +24,9 @@ pub struct Grid {
     /// `start[c]..start[c+1]` indexes `ids` and `pos` for cell c (two more
     /// entries than cells: the counting sort's cursors, see [`Grid::finish`]).
     start: Vec<u32>,
-    /// The points' ids in cell order, then [`PAD`] entries that no cell
-    /// holds (so [`Grid::gather_within`] can read whole chunks).
     ids: Vec<u32>,
-    /// Positions in cell order, beside `ids` (and padded as it is), so a
-    /// query reads them contiguously.
+    /// Positions in cell order, beside `ids`, so a query reads them contiguously.
     pos: Vec<[f64; 2]>,
-    /// The number of points (`ids` and `pos` without the padding).
-    len: usize,
     staged: Vec<Staged>,
 }
 
@@ -62,7 +51,6 @@ impl Grid {
             start: vec![0; dim * dim + 2],
             ids: Vec::new(),
             pos: Vec::new(),
-            len: 0,
             staged: Vec::new(),
         }
     }
@@ -75,7 +63,7 @@ impl Grid {
     /// The ids of the points in cell order (row by row, each cell's in push
     /// order), as of the last [`Grid::finish`].
     pub fn ids(&self) -> &[u32] {
-        &self.ids[..self.len]
+        &self.ids
     }
 
     #[inline]
@@ -132,9 +120,6 @@ impl Grid {
             self.ids[slot] = s.id;
             self.pos[slot] = [s.x, s.y];
         }
-        self.len = n;
-        self.ids.extend([u32::MAX; PAD]);
-        self.pos.extend([[f64::INFINITY; 2]; PAD]);
     }
 
     /// The points of cells `x0..=x1` of row `cy`: the slot of the first,
@@ -189,15 +174,10 @@ impl Grid {
     /// Writes to `out` the slots (see [`Grid::slot`]) of the points within
     /// `radius` of (x, y) other than id `skip`, in the order in which
     /// [`Grid::for_each_within`] visits them, and returns how many; `None`
-    /// when the cells read hold [`GATHER`] points or more (then use
+    /// when the cells read hold more than [`GATHER`] points (then use
     /// `for_each_within`). Without a branch per point: every robot's IR
     /// scan at every step goes through it, and its data-dependent branches
     /// (in range? itself?) mispredicted.
-    ///
-    /// A row's points are read four at a time, the lanes past the row's
-    /// end masked out (they read the last point again): the exit of a loop
-    /// of 0 to 6 points mispredicted about twice a query (callgrind
-    /// --branch-sim), while one of 1 or 2 chunks rarely does.
     #[inline]
     pub fn gather_within(
         &self,
@@ -212,25 +192,17 @@ impl Grid {
         let (y0, y1) = (self.coord(y - radius), self.coord(y + radius));
         let mut n = 0;
         for cy in y0..=y1 {
-            let row = cy * self.dim;
-            let (a, b) = (self.start[row + x0] as usize, self.start[row + x1 + 1] as usize);
-            if n + (b - a) >= GATHER {
+            let (a, ids, pos) = self.run(cy, x0, x1);
+            if n + ids.len() > GATHER {
                 return None;
             }
-            // Whole chunks: at most PAD entries past the row's end, which
-            // the padding after the last point covers.
-            let end = a + (b - a).div_ceil(LANES) * LANES;
-            let chunks = self.ids[a..end].chunks_exact(LANES).zip(self.pos[a..end].chunks_exact(LANES));
-            for (c, (ids, pos)) in chunks.enumerate() {
-                for j in 0..LANES {
-                    let k = c * LANES + j;
-                    let dx = pos[j][0] - x;
-                    let dy = pos[j][1] - y;
-                    // n < GATHER here (n plus the row's points is, checked
-                    // above), so the mask only drops the bounds check.
-                    out[n & (GATHER - 1)] = (a + k) as u32;
-                    n += usize::from((dx * dx + dy * dy <= r2) & (ids[j] != skip) & (a + k < b));
-                }
+            for (k, (&id, p)) in ids.iter().zip(pos).enumerate() {
+                let dx = p[0] - x;
+                let dy = p[1] - y;
+                // n < GATHER here (checked per row), so the mask only drops
+                // the bounds check.
+                out[n & (GATHER - 1)] = (a + k) as u32;
+                n += usize::from((dx * dx + dy * dy <= r2) & (id != skip));
             }
         }
         Some(n)
@@ -257,7 +229,7 @@ impl Grid {
         // (d2, id, slot) of the best so far; starting at (r2, MAX) admits
         // exactly the points within `radius` (ids are below u32::MAX).
         let mut best = (r2, u32::MAX, usize::MAX);
-        if self.len <= LINEAR_MAX && self.dim * self.dim <= LINEAR_MAX_CELLS {
+        if self.ids.len() <= LINEAR_MAX && self.dim * self.dim <= LINEAR_MAX_CELLS {
             self.scan_all(x, y, &mut best);
             return self.answer(x, y, best);
         }
@@ -424,8 +396,8 @@ mod tests {
                     }).collect();
                     prop_assert_eq!(gathered, visited);
                 }
-                // Only when the cells read hold GATHER points or more.
-                None => prop_assert!(points.len() >= GATHER),
+                // Only when the cells read hold more than GATHER points.
+                None => prop_assert!(points.len() > GATHER),
             }
         }
     }
