@@ -151,21 +151,22 @@ impl Grid {
         }
     }
 
-    /// The number of points within `radius` of (x, y) whose id passes
-    /// `keep`: [`Grid::for_each_within`]'s points, counted without a branch
-    /// per point (a camera's count meets the in-range test as a coin toss).
+    /// The number of points within `radius` of (x, y) for which
+    /// `keep(slot, id)` holds (see [`Grid::slot`]): [`Grid::for_each_within`]'s
+    /// points, counted without a branch per point (a camera's count meets
+    /// the in-range test as a coin toss).
     #[inline]
-    pub fn count_within(&self, x: f64, y: f64, radius: f64, keep: impl Fn(u32) -> bool) -> u32 {
+    pub fn count_within(&self, x: f64, y: f64, radius: f64, keep: impl Fn(usize, u32) -> bool) -> u32 {
         let r2 = radius * radius;
         let (x0, x1) = (self.coord(x - radius), self.coord(x + radius));
         let (y0, y1) = (self.coord(y - radius), self.coord(y + radius));
         let mut n = 0;
         for cy in y0..=y1 {
-            let (_, ids, pos) = self.run(cy, x0, x1);
-            for (&id, p) in ids.iter().zip(pos) {
+            let (a, ids, pos) = self.run(cy, x0, x1);
+            for (k, (&id, p)) in ids.iter().zip(pos).enumerate() {
                 let dx = p[0] - x;
                 let dy = p[1] - y;
-                n += u32::from((dx * dx + dy * dy <= r2) & keep(id));
+                n += u32::from((dx * dx + dy * dy <= r2) & keep(a + k, id));
             }
         }
         n
@@ -352,9 +353,11 @@ mod tests {
             seen.sort();
             brute.sort();
             prop_assert_eq!(&seen, &brute);
-            prop_assert_eq!(g.count_within(qx, qy, radius, |_| true) as usize, brute.len());
+            prop_assert_eq!(g.count_within(qx, qy, radius, |_, _| true) as usize, brute.len());
             let even = brute.iter().filter(|&&id| id % 2 == 0).count();
-            prop_assert_eq!(g.count_within(qx, qy, radius, |id| id % 2 == 0) as usize, even);
+            prop_assert_eq!(g.count_within(qx, qy, radius, |_, id| id % 2 == 0) as usize, even);
+            // The slot handed to `keep` holds that id.
+            prop_assert_eq!(g.count_within(qx, qy, radius, |slot, id| g.slot(slot as u32).0 == id) as usize, brute.len());
             let best = brute.iter().copied().min_by(|&a, &b| {
                 let da = (points[a as usize].0 - qx).powi(2) + (points[a as usize].1 - qy).powi(2);
                 let db = (points[b as usize].0 - qx).powi(2) + (points[b as usize].1 - qy).powi(2);

@@ -294,6 +294,54 @@ impl Plan {
     }
 }
 
+/// What robot `i`'s plan reads of its own state, in one record: the plan
+/// phase in cell order ([`Layout::CellOrder`]) reads these records in the
+/// robot grid's slot order, contiguously, where reading the robot's fields
+/// from the state's arrays in that order missed the caches once per array
+/// (10^5 robots and more).
+#[derive(Debug, Clone, Copy)]
+struct Me {
+    x: f64,
+    y: f64,
+    dir: Dir,
+    drop_radius: f64,
+    carrying: u32,
+    pause: u32,
+    timer: u32,
+    task: Task,
+}
+
+impl Default for Me {
+    fn default() -> Self {
+        Self {
+            x: 0.0,
+            y: 0.0,
+            dir: (1.0, 0.0),
+            drop_radius: 0.0,
+            carrying: NONE,
+            pause: 0,
+            timer: 0,
+            task: Task::HARVESTING,
+        }
+    }
+}
+
+impl Me {
+    #[inline(always)]
+    fn of(r: &crate::state::Robots, i: usize) -> Self {
+        Self {
+            x: r.x[i],
+            y: r.y[i],
+            dir: (r.dir_x[i], r.dir_y[i]),
+            drop_radius: r.drop_radius[i],
+            carrying: r.carrying[i],
+            pause: r.pause[i],
+            timer: r.timer[i],
+            task: r.task[i],
+        }
+    }
+}
+
 /// Constants derived once from the scenario.
 #[derive(Debug, Clone)]
 struct Consts {
@@ -421,10 +469,15 @@ const PARALLEL_MIN_ROBOTS: usize = 4096;
 /// grid's cell order; below it, in robot order. Cell order keeps the grid
 /// queries of neighbours together when the state outgrows the caches (at
 /// 10^6 robots, in index order, each query missed them), but its plans must
-/// then be put back in robot order, one copy per robot on one thread: at
-/// 10^4 robots that copy was a fifth of the plan phase on two threads, and
-/// everything fits in the caches anyway.
-const CELL_ORDER_MIN_ROBOTS: usize = 1 << 16;
+/// then be put back in robot order, one copy per robot on one thread, and
+/// the robots' own state gathered into cell order first ([`Me`]). With
+/// that gather (2026-12-20, `bench --density-preserving`, min of 3-4
+/// interleaved runs, robot order / cell order): at 10^4 robots equal
+/// (1 thread 154.6 / 156.8 ns for the plan phase, 2 threads 103.8 /
+/// 108.2), at 2 x 10^4 cell order ahead on one thread (149.8 / 139.8) and
+/// equal on two (100.2 / 103.9), at 4 x 10^4 ahead on both (175.3 /
+/// 156.6, 116.0 / 111.0): the state no longer fits a core's 4 MiB L2.
+const CELL_ORDER_MIN_ROBOTS: usize = 1 << 14;
 
 /// Scratch for stepping: spatial grids and plan buffers. Never serialised.
 ///
@@ -440,8 +493,9 @@ const CELL_ORDER_MIN_ROBOTS: usize = 1 << 16;
 ///   cell start and every slot it reads);
 /// - `plans[i]` is rewritten for every alive robot before `apply` reads it,
 ///   and `apply` skips removed robots, whose stale plans are never read;
-///   `plans_in_cell_order` is resized and rewritten whole when the plan
-///   phase runs in cell order;
+///   `plans_in_cell_order` and `mine_in_cell_order` are resized and
+///   rewritten whole when the plan phase runs in cell order (the latter is
+///   emptied when it does not);
 /// - `changes` and `claimed` are reset at the start of `apply`.
 ///
 /// The snapshot tests (`tests/snapshot.rs`) check it: a resumed repeat, on
@@ -461,6 +515,9 @@ pub struct Stepper {
     plans: Vec<Plan>,
     /// Plans in the robot grid's cell order ([`Layout::CellOrder`]).
     plans_in_cell_order: Vec<Plan>,
+    /// The robots' own state in the robot grid's slot order
+    /// ([`Layout::CellOrder`]; resized and rewritten whole each step).
+    mine_in_cell_order: Vec<Me>,
     changes: Vec<TaskChange>,
     claimed: Vec<bool>,
     parallel_min: usize,
@@ -487,6 +544,9 @@ struct View<'a, P> {
     lying: &'a [u32; MAX_TASKS + 1],
     in_ring: &'a [u32; MAX_TASKS],
     of_stage: &'a [u32; MAX_TASKS],
+    /// Every alive robot's own state in the robot grid's slot order, with
+    /// [`Layout::CellOrder`] (empty otherwise).
+    mine: &'a [Me],
     key: u64,
 }
 
@@ -540,6 +600,7 @@ impl Stepper {
             of_stage: [0; MAX_TASKS],
             plans: vec![Plan::default(); s.swarm.robots as usize],
             plans_in_cell_order: Vec::new(),
+            mine_in_cell_order: Vec::new(),
             // At most one change per robot per step: never grows.
             changes: Vec::with_capacity(s.swarm.robots as usize),
             claimed: vec![false; s.swarm.objects as usize],
@@ -621,6 +682,18 @@ impl Stepper {
         };
         {
             let order = self.robots_grid.ids();
+            let mine = &mut self.mine_in_cell_order;
+            if let Layout::CellOrder = layout {
+                // The robots' own state first, gathered into slot order: a
+                // loop of independent loads, whose cache misses overlap.
+                let r = &state.robots;
+                mine.resize(order.len(), Me::default());
+                in_parts(mine, |k, part| {
+                    part.iter_mut().zip(&order[k * PART..]).for_each(|(me, &i)| *me = Me::of(r, i as usize));
+                });
+            } else {
+                mine.clear();
+            }
             let (plans, sorted) = (&mut self.plans, &mut self.plans_in_cell_order);
             let view = View {
                 probe: &(),
@@ -632,6 +705,7 @@ impl Stepper {
                 lying: &self.lying,
                 in_ring: &self.in_ring,
                 of_stage: &self.of_stage,
+                mine,
                 key,
             };
             match &sampler {
@@ -760,9 +834,12 @@ fn plan_all<P: Probe>(
         }),
         Layout::CellOrder => {
             sorted.resize(order.len(), Plan::default());
+            let mine = view.mine;
             in_parts(sorted, |k, part| {
-                let ids = &order[k * PART..];
-                part.iter_mut().zip(ids).for_each(|(plan, &i)| *plan = view.plan(i as usize));
+                let (ids, mine) = (&order[k * PART..], &mine[k * PART..]);
+                part.iter_mut()
+                    .zip(ids.iter().zip(mine))
+                    .for_each(|(plan, (&i, me))| *plan = view.plan_of(i as usize, me));
             });
             for (plan, &i) in sorted.iter().zip(order) {
                 plans[i as usize] = *plan;
@@ -921,8 +998,8 @@ pub fn apply_events(params: &CheckedScenario, state: &mut SwarmState) {
 impl<'a> View<'a, ()> {
     /// The same view, its sensing timed by `probe`.
     fn with_probe<Q>(self, probe: &'a Q) -> View<'a, Q> {
-        let View { probe: (), p, c, s, robots, items, lying, in_ring, of_stage, key } = self;
-        View { probe, p, c, s, robots, items, lying, in_ring, of_stage, key }
+        let View { probe: (), p, c, s, robots, items, lying, in_ring, of_stage, mine, key } = self;
+        View { probe, p, c, s, robots, items, lying, in_ring, of_stage, mine, key }
     }
 }
 
@@ -934,18 +1011,26 @@ impl<P: Probe> View<'_, P> {
     /// dropping robot's decision after its move.
     fn plan(&self, i: usize) -> Plan {
         let r = &self.s.robots;
-        if !r.alive[i] || r.pause[i] > 0 {
+        if !r.alive[i] {
+            return Plan::default();
+        }
+        self.plan_of(i, &Me::of(r, i))
+    }
+
+    /// [`View::plan`] of alive robot `i`, whose own state is `me`.
+    fn plan_of(&self, i: usize, me: &Me) -> Plan {
+        if me.pause > 0 {
             return Plan::default();
         }
         let c = self.c;
         let m = c.m;
         let mut rng = robot_rng(self.key, i);
-        let (x, y, h) = (r.x[i], r.y[i], (r.dir_x[i], r.dir_y[i]));
+        let (x, y, h) = (me.x, me.y, me.dir);
         let rad = norm(x, y);
         let ring = c.ring(rad);
-        let stage = r.task[i].stage(m);
+        let stage = me.task.stage(m);
         let pick = c.pick_ring(stage);
-        let laden = r.carrying[i] != NONE;
+        let laden = me.carrying != NONE;
         let stay = |action| Plan { x, y, dir: h, action, active: true, ..Plan::default() };
         let speed = c.speeds[stage];
         let outward = || dir_of(x, y);
@@ -957,8 +1042,8 @@ impl<P: Probe> View<'_, P> {
         // `storing_update_period` active steps: stay, or go back out.
         let periodic = if stage > 0 {
             let period = self.p.scenario().policy.storing_update_period;
-            let due = (u64::from(r.timer[i]) + 1) % period == 0;
-            due.then(|| self.decide(i, stage, true, &mut rng))
+            let due = (u64::from(me.timer) + 1) % period == 0;
+            due.then(|| self.decide(i, me, stage, true, &mut rng))
         } else {
             None
         };
@@ -975,8 +1060,8 @@ impl<P: Probe> View<'_, P> {
         }
         if laden && !delivers {
             // Carrying to the drop ring (cache stage + 1, ring pick - 1).
-            if ring < pick && rad <= r.drop_radius[i] + 1e-12 {
-                let dropped = self.decide(i, stage + 1, false, &mut rng);
+            if ring < pick && rad <= me.drop_radius + 1e-12 {
+                let dropped = self.decide(i, me, stage + 1, false, &mut rng);
                 return stay(Action::Drop).decided(periodic, Some(dropped));
             }
             // The item is dropped in the step in which the robot reaches
@@ -987,12 +1072,13 @@ impl<P: Probe> View<'_, P> {
             // let a noisy heading creep towards the circle for several
             // near-stationary steps (issue 13).
             let arrive = match c.drop_rule {
-                DropRule::UniformPath => Arrive::OnCircle(r.drop_radius[i]),
-                DropRule::OnEntry => Arrive::Inside(r.drop_radius[i]),
+                DropRule::UniformPath => Arrive::OnCircle(me.drop_radius),
+                DropRule::OnEntry => Arrive::Inside(me.drop_radius),
             };
             let heading = self.sense_bearing(inward(), &mut rng);
-            let plan = self.drive_to(i, (heading, f64::INFINITY, false), arrive, speed, stage, &mut rng);
-            let dropped = (plan.action == Action::Drop).then(|| self.decide(i, stage + 1, false, &mut rng));
+            let plan = self.drive_to(i, me, (heading, f64::INFINITY, false), arrive, speed, stage, &mut rng);
+            let dropped =
+                (plan.action == Action::Drop).then(|| self.decide(i, me, stage + 1, false, &mut rng));
             return plan.decided(periodic, dropped);
         }
         let goal = if laden {
@@ -1023,7 +1109,7 @@ impl<P: Probe> View<'_, P> {
                 None => (h, f64::INFINITY, true),
             }
         };
-        self.drive(i, goal, speed, stage, &mut rng).decided(periodic, None)
+        self.drive(i, me, goal, speed, stage, &mut rng).decided(periodic, None)
     }
 
     /// A bearing as the robot measures it: off by up to noise x
@@ -1035,15 +1121,25 @@ impl<P: Probe> View<'_, P> {
 
     /// Turns the goal into a move: wander turn, ring keeping, obstacle
     /// avoidance, then noisy differential-drive motion and the wall.
-    fn drive(&self, i: usize, goal: (Dir, f64, bool), speed: f64, stage: usize, rng: &mut Pcg64Mcg) -> Plan {
-        self.drive_to(i, goal, Arrive::Never, speed, stage, rng)
+    fn drive(
+        &self,
+        i: usize,
+        me: &Me,
+        goal: (Dir, f64, bool),
+        speed: f64,
+        stage: usize,
+        rng: &mut Pcg64Mcg,
+    ) -> Plan {
+        self.drive_to(i, me, goal, Arrive::Never, speed, stage, rng)
     }
 
     /// [`View::drive`], ending the step with [`Action::Drop`] when the move
     /// reaches `arrive`.
+    #[allow(clippy::too_many_arguments)]
     fn drive_to(
         &self,
         i: usize,
+        me: &Me,
         goal: (Dir, f64, bool),
         arrive: Arrive,
         speed: f64,
@@ -1051,8 +1147,7 @@ impl<P: Probe> View<'_, P> {
         rng: &mut Pcg64Mcg,
     ) -> Plan {
         let c = self.c;
-        let r = &self.s.robots;
-        let (x, y) = (r.x[i], r.y[i]);
+        let (x, y) = (me.x, me.y);
         let (mut heading, max_step, wandering) = goal;
         if wandering {
             heading = rotate(heading, c.wander * sym(rng));
@@ -1069,7 +1164,7 @@ impl<P: Probe> View<'_, P> {
                 heading = rotate(back, FRAC_PI_2 * sym(rng));
             }
         }
-        let (heading, avoided) = self.probe.time(i, Sensing::Avoid, || self.avoid(i, heading, rng));
+        let (heading, avoided) = self.probe.time(i, Sensing::Avoid, || self.avoid(i, me, heading, rng));
         // Differential drive with wheel speeds off by up to noise (Section
         // IV-B); the wheel base is the robot's diameter. The robot moves
         // along its heading turned by half the step's turn (the midpoint
@@ -1115,13 +1210,12 @@ impl<P: Probe> View<'_, P> {
     /// Eight IR sensors over the front 180 deg see robots and the wall within
     /// `ir_range` of the robot's edge; the robot turns away from the side
     /// that sees more (Section IV-B). True when it turned (an avoidance turn).
-    fn avoid(&self, i: usize, heading: Dir, rng: &mut Pcg64Mcg) -> (Dir, bool) {
+    fn avoid(&self, i: usize, me: &Me, heading: Dir, rng: &mut Pcg64Mcg) -> (Dir, bool) {
         let c = self.c;
         if c.ir_range <= 0.0 {
             return (heading, false);
         }
-        let r = &self.s.robots;
-        let (x, y) = (r.x[i], r.y[i]);
+        let (x, y) = (me.x, me.y);
         let (cos_h, sin_h) = heading;
         let mut sensors = [0.0f64; 8];
         // An obstacle in direction (dx, dy) at distance `dist`, `gap` from
@@ -1198,7 +1292,7 @@ impl<P: Probe> View<'_, P> {
     /// The camera's view of cache ring `k` (Section IV-B): d items lying in
     /// it, n robots of its inner task (the task at stage k: storers for two
     /// tasks); with `known-target` the whole ring is seen.
-    fn observe(&self, i: usize, k: usize) -> Observation {
+    fn observe(&self, i: usize, me: &Me, k: usize) -> Observation {
         let c = self.c;
         let r = &self.s.robots;
         let ring = c.m - k;
@@ -1207,17 +1301,24 @@ impl<P: Probe> View<'_, P> {
         if policy.kind == PolicyKind::KnownTarget {
             let workers = match policy.known_target_count {
                 Eq19Count::InRing => {
-                    let me = r.task[i] == inner && c.ring(norm(r.x[i], r.y[i])) == ring;
-                    self.in_ring[k] - u32::from(me)
+                    let mine = me.task == inner && c.ring(norm(me.x, me.y)) == ring;
+                    self.in_ring[k] - u32::from(mine)
                 }
-                Eq19Count::AllStorers => self.of_stage[k] - u32::from(r.task[i] == inner),
+                Eq19Count::AllStorers => self.of_stage[k] - u32::from(me.task == inner),
             };
             return Observation { demand: self.lying[ring], workers };
         }
-        let (x, y) = (r.x[i], r.y[i]);
-        let demand = self.items[ring - 1].count_within(x, y, c.camera, |_| true);
-        let workers =
-            self.robots.count_within(x, y, c.camera, |j| (j as usize != i) & (r.task[j as usize] == inner));
+        let (x, y) = (me.x, me.y);
+        let demand = self.items[ring - 1].count_within(x, y, c.camera, |_, _| true);
+        // A neighbour's task from the records in slot order when the plan
+        // phase has them (cell order: they are local there, the state's
+        // array is not), else from the state.
+        let workers = if self.mine.is_empty() {
+            self.robots.count_within(x, y, c.camera, |_, j| (j as usize != i) & (r.task[j as usize] == inner))
+        } else {
+            let mine = self.mine;
+            self.robots.count_within(x, y, c.camera, |slot, j| (j as usize != i) & (mine[slot].task == inner))
+        };
         Observation { demand, workers }
     }
 
@@ -1225,11 +1326,11 @@ impl<P: Probe> View<'_, P> {
     /// (`inner`, the periodic decision) or of its outer task (after a
     /// drop): the threshold update (Eq 6 / Eq 19), P of the inner task (Eq 4
     /// / Eq 18) and whether the robot switches to the ring's other task.
-    fn decide(&self, i: usize, k: usize, inner: bool, rng: &mut Pcg64Mcg) -> Choice {
+    fn decide(&self, i: usize, me: &Me, k: usize, inner: bool, rng: &mut Pcg64Mcg) -> Choice {
         let (p, m) = (self.p, self.c.m);
         let policy = &p.scenario().policy;
         let theta = self.s.robots.theta[i * (m - 1) + k - 1];
-        let obs = self.probe.time(i, Sensing::Observe, || self.observe(i, k));
+        let obs = self.probe.time(i, Sensing::Observe, || self.observe(i, me, k));
         let resp = respond(policy, theta, obs, self.c.known_targets[k]);
         let u = rng.random::<f64>();
         let to = switches(policy.decision, inner, resp.p_inner, u)
