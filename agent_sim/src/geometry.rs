@@ -68,7 +68,12 @@ pub type Dir = (f64, f64);
 /// (where `atan2(0, 0) = 0`).
 #[inline]
 pub fn dir_of(x: f64, y: f64) -> Dir {
-    let r = norm(x, y);
+    dir_from(x, y, norm(x, y))
+}
+
+/// [`dir_of`] for a point whose distance `r = norm(x, y)` is known.
+#[inline]
+pub fn dir_from(x: f64, y: f64, r: f64) -> Dir {
     if r > 0.0 {
         (x / r, y / r)
     } else {

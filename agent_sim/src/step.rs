@@ -23,7 +23,7 @@
 //! `policy.storing_update_period` active steps, about its own pick-up ring
 //! (to go back to the task that drops there).
 
-use crate::geometry::{bearing, dir_of, norm, ring_of, rotate, rotate_by, sin_cos, uniform_in_ring, Dir};
+use crate::geometry::{bearing, dir_from, norm, ring_of, rotate, rotate_by, sin_cos, uniform_in_ring, Dir};
 use crate::grid::{Grid, GATHER};
 use crate::params::{CheckedScenario, DropRule, Eq19Count, PolicyKind, SpeedReading};
 use crate::policy::{respond, switches, Observation};
@@ -303,6 +303,8 @@ impl Plan {
 struct Me {
     x: f64,
     y: f64,
+    /// `norm(x, y)`, the distance from the centre.
+    rad: f64,
     dir: Dir,
     drop_radius: f64,
     carrying: u32,
@@ -311,11 +313,114 @@ struct Me {
     task: Task,
 }
 
+/// A robot's own state as the plan reads it: from a [`Me`] record (cell
+/// order), or field by field from the state's arrays when it is needed
+/// ([`Arrays`], robot order). Building the record in robot order, where
+/// the arrays are read in order anyway, made the paper's 50 robots 10-15 %
+/// slower (bench, interleaved runs).
+trait Own: Copy {
+    fn x(self) -> f64;
+    fn y(self) -> f64;
+    fn rad(self) -> f64;
+    fn dir(self) -> Dir;
+    fn drop_radius(self) -> f64;
+    fn carrying(self) -> u32;
+    fn pause(self) -> u32;
+    fn timer(self) -> u32;
+    fn task(self) -> Task;
+}
+
+impl Own for &Me {
+    #[inline(always)]
+    fn x(self) -> f64 {
+        self.x
+    }
+    #[inline(always)]
+    fn y(self) -> f64 {
+        self.y
+    }
+    #[inline(always)]
+    fn rad(self) -> f64 {
+        self.rad
+    }
+    #[inline(always)]
+    fn dir(self) -> Dir {
+        self.dir
+    }
+    #[inline(always)]
+    fn drop_radius(self) -> f64 {
+        self.drop_radius
+    }
+    #[inline(always)]
+    fn carrying(self) -> u32 {
+        self.carrying
+    }
+    #[inline(always)]
+    fn pause(self) -> u32 {
+        self.pause
+    }
+    #[inline(always)]
+    fn timer(self) -> u32 {
+        self.timer
+    }
+    #[inline(always)]
+    fn task(self) -> Task {
+        self.task
+    }
+}
+
+/// Robot `i`'s own state, read from the state's arrays as it is needed.
+#[derive(Clone, Copy)]
+struct Arrays<'a> {
+    r: &'a crate::state::Robots,
+    i: usize,
+}
+
+impl Own for Arrays<'_> {
+    #[inline(always)]
+    fn x(self) -> f64 {
+        self.r.x[self.i]
+    }
+    #[inline(always)]
+    fn y(self) -> f64 {
+        self.r.y[self.i]
+    }
+    #[inline(always)]
+    fn rad(self) -> f64 {
+        norm(self.x(), self.y())
+    }
+    #[inline(always)]
+    fn dir(self) -> Dir {
+        (self.r.dir_x[self.i], self.r.dir_y[self.i])
+    }
+    #[inline(always)]
+    fn drop_radius(self) -> f64 {
+        self.r.drop_radius[self.i]
+    }
+    #[inline(always)]
+    fn carrying(self) -> u32 {
+        self.r.carrying[self.i]
+    }
+    #[inline(always)]
+    fn pause(self) -> u32 {
+        self.r.pause[self.i]
+    }
+    #[inline(always)]
+    fn timer(self) -> u32 {
+        self.r.timer[self.i]
+    }
+    #[inline(always)]
+    fn task(self) -> Task {
+        self.r.task[self.i]
+    }
+}
+
 impl Default for Me {
     fn default() -> Self {
         Self {
             x: 0.0,
             y: 0.0,
+            rad: 0.0,
             dir: (1.0, 0.0),
             drop_radius: 0.0,
             carrying: NONE,
@@ -332,6 +437,7 @@ impl Me {
         Self {
             x: r.x[i],
             y: r.y[i],
+            rad: norm(r.x[i], r.y[i]),
             dir: (r.dir_x[i], r.dir_y[i]),
             drop_radius: r.drop_radius[i],
             carrying: r.carrying[i],
@@ -367,6 +473,8 @@ struct Consts {
     drop_rule: DropRule,
     /// `swarm.partition`: false, every robot delivers its own item.
     partition: bool,
+    /// `policy.storing_update_period`.
+    period: Divisor,
 }
 
 impl Consts {
@@ -409,6 +517,7 @@ impl Consts {
             wander: s.swarm.wander_turn,
             drop_rule: s.swarm.drop_rule,
             partition: s.swarm.partition,
+            period: Divisor::new(s.policy.storing_update_period),
         }
     }
 
@@ -430,6 +539,37 @@ impl Consts {
     #[inline]
     fn pick_ring(&self, stage: usize) -> usize {
         self.m - stage
+    }
+}
+
+/// A divisor fixed for a run, whose test "d divides n" takes one
+/// multiplication instead of a division (Lemire, Kaser and Kurz, "Faster
+/// remainder by direct computation", 2019): with c = ceil(2^64 / d), for n
+/// and d below 2^32, d divides n exactly when n c mod 2^64 < c. Every
+/// robot outside harvesting tests its timer against the update period
+/// every step, and a 64-bit division takes tens of cycles.
+#[derive(Debug, Clone, Copy)]
+struct Divisor {
+    d: u64,
+    /// ceil(2^64 / d), or 0 where the test does not apply (d = 1, whose c
+    /// is 2^64, or d from 2^32 up): then `%`.
+    c: u64,
+}
+
+impl Divisor {
+    fn new(d: u64) -> Self {
+        let c = if (2..=u64::from(u32::MAX)).contains(&d) { u64::MAX / d + 1 } else { 0 };
+        Self { d, c }
+    }
+
+    /// Whether `n` is a multiple of the divisor.
+    #[inline]
+    fn divides(self, n: u64) -> bool {
+        if self.c != 0 && n <= u64::from(u32::MAX) {
+            n.wrapping_mul(self.c) < self.c
+        } else {
+            n.is_multiple_of(self.d)
+        }
     }
 }
 
@@ -1014,35 +1154,34 @@ impl<P: Probe> View<'_, P> {
         if !r.alive[i] {
             return Plan::default();
         }
-        self.plan_of(i, &Me::of(r, i))
+        self.plan_of(i, Arrays { r, i })
     }
 
     /// [`View::plan`] of alive robot `i`, whose own state is `me`.
-    fn plan_of(&self, i: usize, me: &Me) -> Plan {
-        if me.pause > 0 {
+    #[inline(always)]
+    fn plan_of(&self, i: usize, me: impl Own) -> Plan {
+        if me.pause() > 0 {
             return Plan::default();
         }
         let c = self.c;
         let m = c.m;
         let mut rng = robot_rng(self.key, i);
-        let (x, y, h) = (me.x, me.y, me.dir);
-        let rad = norm(x, y);
+        let (x, y, h, rad) = (me.x(), me.y(), me.dir(), me.rad());
         let ring = c.ring(rad);
-        let stage = me.task.stage(m);
+        let stage = me.task().stage(m);
         let pick = c.pick_ring(stage);
-        let laden = me.carrying != NONE;
+        let laden = me.carrying() != NONE;
         let stay = |action| Plan { x, y, dir: h, action, active: true, ..Plan::default() };
         let speed = c.speeds[stage];
-        let outward = || dir_of(x, y);
+        let outward = || dir_from(x, y, rad);
         let inward = || {
-            let (ux, uy) = dir_of(x, y);
+            let (ux, uy) = dir_from(x, y, rad);
             (-ux, -uy)
         };
         // Every task but harvesting decides about its pick-up ring every
         // `storing_update_period` active steps: stay, or go back out.
         let periodic = if stage > 0 {
-            let period = self.p.scenario().policy.storing_update_period;
-            let due = (u64::from(me.timer) + 1) % period == 0;
+            let due = c.period.divides(u64::from(me.timer()) + 1);
             due.then(|| self.decide(i, me, stage, true, &mut rng))
         } else {
             None
@@ -1060,7 +1199,7 @@ impl<P: Probe> View<'_, P> {
         }
         if laden && !delivers {
             // Carrying to the drop ring (cache stage + 1, ring pick - 1).
-            if ring < pick && rad <= me.drop_radius + 1e-12 {
+            if ring < pick && rad <= me.drop_radius() + 1e-12 {
                 let dropped = self.decide(i, me, stage + 1, false, &mut rng);
                 return stay(Action::Drop).decided(periodic, Some(dropped));
             }
@@ -1072,8 +1211,8 @@ impl<P: Probe> View<'_, P> {
             // let a noisy heading creep towards the circle for several
             // near-stationary steps (issue 13).
             let arrive = match c.drop_rule {
-                DropRule::UniformPath => Arrive::OnCircle(me.drop_radius),
-                DropRule::OnEntry => Arrive::Inside(me.drop_radius),
+                DropRule::UniformPath => Arrive::OnCircle(me.drop_radius()),
+                DropRule::OnEntry => Arrive::Inside(me.drop_radius()),
             };
             let heading = self.sense_bearing(inward(), &mut rng);
             let plan = self.drive_to(i, me, (heading, f64::INFINITY, false), arrive, speed, stage, &mut rng);
@@ -1124,7 +1263,7 @@ impl<P: Probe> View<'_, P> {
     fn drive(
         &self,
         i: usize,
-        me: &Me,
+        me: impl Own,
         goal: (Dir, f64, bool),
         speed: f64,
         stage: usize,
@@ -1139,7 +1278,7 @@ impl<P: Probe> View<'_, P> {
     fn drive_to(
         &self,
         i: usize,
-        me: &Me,
+        me: impl Own,
         goal: (Dir, f64, bool),
         arrive: Arrive,
         speed: f64,
@@ -1147,7 +1286,7 @@ impl<P: Probe> View<'_, P> {
         rng: &mut Pcg64Mcg,
     ) -> Plan {
         let c = self.c;
-        let (x, y) = (me.x, me.y);
+        let (x, y) = (me.x(), me.y());
         let (mut heading, max_step, wandering) = goal;
         if wandering {
             heading = rotate(heading, c.wander * sym(rng));
@@ -1159,7 +1298,7 @@ impl<P: Probe> View<'_, P> {
             let pick = c.pick_ring(stage);
             let beyond = stage > 0 && nr >= c.radii[pick];
             if beyond || nr < c.radii[pick - 1] {
-                let (ux, uy) = dir_of(x, y);
+                let (ux, uy) = dir_from(x, y, me.rad());
                 let back = if beyond { (-ux, -uy) } else { (ux, uy) };
                 heading = rotate(back, FRAC_PI_2 * sym(rng));
             }
@@ -1210,12 +1349,12 @@ impl<P: Probe> View<'_, P> {
     /// Eight IR sensors over the front 180 deg see robots and the wall within
     /// `ir_range` of the robot's edge; the robot turns away from the side
     /// that sees more (Section IV-B). True when it turned (an avoidance turn).
-    fn avoid(&self, i: usize, me: &Me, heading: Dir, rng: &mut Pcg64Mcg) -> (Dir, bool) {
+    fn avoid(&self, i: usize, me: impl Own, heading: Dir, rng: &mut Pcg64Mcg) -> (Dir, bool) {
         let c = self.c;
         if c.ir_range <= 0.0 {
             return (heading, false);
         }
-        let (x, y) = (me.x, me.y);
+        let (x, y) = (me.x(), me.y());
         let (cos_h, sin_h) = heading;
         let mut sensors = [0.0f64; 8];
         // An obstacle in direction (dx, dy) at distance `dist`, `gap` from
@@ -1263,7 +1402,7 @@ impl<P: Probe> View<'_, P> {
                 }
             }),
         }
-        let rad = norm(x, y);
+        let rad = me.rad();
         let gap_wall = c.wall - rad;
         if gap_wall <= c.ir_range && rad > 0.0 {
             any = true;
@@ -1292,7 +1431,7 @@ impl<P: Probe> View<'_, P> {
     /// The camera's view of cache ring `k` (Section IV-B): d items lying in
     /// it, n robots of its inner task (the task at stage k: storers for two
     /// tasks); with `known-target` the whole ring is seen.
-    fn observe(&self, i: usize, me: &Me, k: usize) -> Observation {
+    fn observe(&self, i: usize, me: impl Own, k: usize) -> Observation {
         let c = self.c;
         let r = &self.s.robots;
         let ring = c.m - k;
@@ -1301,14 +1440,14 @@ impl<P: Probe> View<'_, P> {
         if policy.kind == PolicyKind::KnownTarget {
             let workers = match policy.known_target_count {
                 Eq19Count::InRing => {
-                    let mine = me.task == inner && c.ring(norm(me.x, me.y)) == ring;
+                    let mine = me.task() == inner && c.ring(norm(me.x(), me.y())) == ring;
                     self.in_ring[k] - u32::from(mine)
                 }
-                Eq19Count::AllStorers => self.of_stage[k] - u32::from(me.task == inner),
+                Eq19Count::AllStorers => self.of_stage[k] - u32::from(me.task() == inner),
             };
             return Observation { demand: self.lying[ring], workers };
         }
-        let (x, y) = (me.x, me.y);
+        let (x, y) = (me.x(), me.y());
         let demand = self.items[ring - 1].count_within(x, y, c.camera, |_, _| true);
         // A neighbour's task from the records in slot order when the plan
         // phase has them (cell order: they are local there, the state's
@@ -1326,7 +1465,7 @@ impl<P: Probe> View<'_, P> {
     /// (`inner`, the periodic decision) or of its outer task (after a
     /// drop): the threshold update (Eq 6 / Eq 19), P of the inner task (Eq 4
     /// / Eq 18) and whether the robot switches to the ring's other task.
-    fn decide(&self, i: usize, me: &Me, k: usize, inner: bool, rng: &mut Pcg64Mcg) -> Choice {
+    fn decide(&self, i: usize, me: impl Own, k: usize, inner: bool, rng: &mut Pcg64Mcg) -> Choice {
         let (p, m) = (self.p, self.c.m);
         let policy = &p.scenario().policy;
         let theta = self.s.robots.theta[i * (m - 1) + k - 1];
@@ -1343,6 +1482,21 @@ impl<P: Probe> View<'_, P> {
 mod tests {
     use super::*;
     use std::f64::consts::PI;
+
+    #[test]
+    fn divisor_agrees_with_the_remainder() {
+        let ns: Vec<u64> = (0..2000u64)
+            .chain([u64::from(u32::MAX) - 1, u64::from(u32::MAX), 1 << 32, (1 << 32) + 20, u64::MAX])
+            .collect();
+        for d in
+            (1..=70u64).chain([97, 1000, 65_536, 100_000_000, u64::from(u32::MAX), 1 << 32, (1 << 32) + 1])
+        {
+            let div = Divisor::new(d);
+            for n in ns.iter().copied().chain((0..50u64).map(|k| k.wrapping_mul(d))) {
+                assert_eq!(div.divides(n), n.is_multiple_of(d), "d {d}, n {n}");
+            }
+        }
+    }
 
     #[test]
     fn crossing_by_hand() {
