@@ -1005,6 +1005,12 @@ const PART: usize = 64;
 /// (at most one part's work), and a helper that wakes late just finds
 /// fewer parts. Both threads were then busy for the whole phase (2 threads,
 /// 10^4 robots, 12 interleaved runs: plan phase -7 % by min and median).
+/// The caller takes the parts from the front and the helpers from the
+/// back, so each thread's parts are mostly one contiguous run (in cell
+/// order, one region of the arena), rather than every other part: on 2
+/// threads at 4 x 10^4 robots the step went from 138.4 and 161.7 to 118.8
+/// and 130.9 ns per robot-step (min of two sets of 5 and 8 interleaved
+/// runs); at 10^4 and 10^5 robots it was equal within noise.
 /// Which thread plans which robot does not matter: a plan depends only on
 /// the state and the robot.
 fn in_parts<T: Send>(items: &mut [T], f: impl Fn(usize, &mut [T]) + Sync) {
@@ -1016,8 +1022,17 @@ fn in_parts<T: Send>(items: &mut [T], f: impl Fn(usize, &mut [T]) + Sync) {
     let total = items.len().div_ceil(PART);
     let parts = Mutex::new(items.chunks_mut(PART).enumerate());
     let done = AtomicUsize::new(0);
-    let work = || loop {
-        let next = parts.lock().unwrap_or_else(PoisonError::into_inner).next();
+    // The caller takes parts from the front, the helpers from the back,
+    // so that each thread's parts are mostly contiguous.
+    let work = |front: bool| loop {
+        let next = {
+            let mut parts = parts.lock().unwrap_or_else(PoisonError::into_inner);
+            if front {
+                parts.next()
+            } else {
+                parts.next_back()
+            }
+        };
         let Some((k, part)) = next else { break };
         // Counted even if `f` panics, so the caller's spin ends and the
         // scope passes the panic on.
@@ -1026,9 +1041,9 @@ fn in_parts<T: Send>(items: &mut [T], f: impl Fn(usize, &mut [T]) + Sync) {
     };
     rayon::scope(|s| {
         for _ in 1..threads {
-            s.spawn(|_| work());
+            s.spawn(|_| work(false));
         }
-        work();
+        work(true);
         while done.load(Acquire) < total {
             std::hint::spin_loop();
         }
