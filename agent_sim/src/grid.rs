@@ -27,6 +27,8 @@ pub struct Grid {
     ids: Vec<u32>,
     /// Positions in cell order, beside `ids`, so a query reads them contiguously.
     pos: Vec<[f64; 2]>,
+    /// The slot of each point, in push order, as of the last [`Grid::finish`].
+    slots: Vec<u32>,
     staged: Vec<Staged>,
 }
 
@@ -51,6 +53,7 @@ impl Grid {
             start: vec![0; dim * dim + 2],
             ids: Vec::new(),
             pos: Vec::new(),
+            slots: Vec::new(),
             staged: Vec::new(),
         }
     }
@@ -64,6 +67,12 @@ impl Grid {
     /// order), as of the last [`Grid::finish`].
     pub fn ids(&self) -> &[u32] {
         &self.ids
+    }
+
+    /// The slot (see [`Grid::slot`]) of each point in push order: the k-th
+    /// point pushed since the last [`Grid::clear`] is `ids()[slots()[k]]`.
+    pub fn slots(&self) -> &[u32] {
+        &self.slots
     }
 
     #[inline]
@@ -113,12 +122,14 @@ impl Grid {
         let n = self.staged.len();
         self.ids.resize(n, 0);
         self.pos.resize(n, [0.0; 2]);
-        for s in &self.staged {
+        self.slots.resize(n, 0);
+        for (s, at) in self.staged.iter().zip(&mut self.slots) {
             let cursor = &mut start[s.cell as usize + 1];
             let slot = *cursor as usize;
             *cursor += 1;
             self.ids[slot] = s.id;
             self.pos[slot] = [s.x, s.y];
+            *at = slot as u32;
         }
     }
 
@@ -354,6 +365,8 @@ mod tests {
             brute.sort();
             prop_assert_eq!(&seen, &brute);
             prop_assert_eq!(g.count_within(qx, qy, radius, |_, _| true) as usize, brute.len());
+            // The k-th point pushed (id k here) sits in slot slots()[k].
+            prop_assert!(g.slots().iter().enumerate().all(|(k, &slot)| g.ids()[slot as usize] == k as u32));
             let even = brute.iter().filter(|&&id| id % 2 == 0).count();
             prop_assert_eq!(g.count_within(qx, qy, radius, |_, id| id % 2 == 0) as usize, even);
             // The slot handed to `keep` holds that id.

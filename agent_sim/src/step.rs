@@ -631,11 +631,13 @@ const CELL_ORDER_MIN_ROBOTS: usize = 1 << 14;
 ///   `lying` and `in_ring` are cleared and refilled from the state at the
 ///   start of every step (`rebuild_grids`; `Grid::finish` rewrites every
 ///   cell start and every slot it reads);
-/// - `plans[i]` is rewritten for every alive robot before `apply` reads it,
-///   and `apply` skips removed robots, whose stale plans are never read;
+/// - in robot order, `plans[i]` is rewritten for every alive robot before
+///   `apply` reads it, and `apply` skips removed robots, whose stale plans
+///   are never read;
 ///   `plans_in_cell_order` and `mine_in_cell_order` are resized and
 ///   rewritten whole when the plan phase runs in cell order (the latter is
-///   emptied when it does not);
+///   emptied when it does not), and `plans_read_in_cell_order` is set
+///   before every `apply`;
 /// - `changes` and `claimed` are reset at the start of `apply`.
 ///
 /// The snapshot tests (`tests/snapshot.rs`) check it: a resumed repeat, on
@@ -658,6 +660,9 @@ pub struct Stepper {
     /// The robots' own state in the robot grid's slot order
     /// ([`Layout::CellOrder`]; resized and rewritten whole each step).
     mine_in_cell_order: Vec<Me>,
+    /// Whether this step's plans are in `plans_in_cell_order` (slot
+    /// order) rather than in `plans` (robot order).
+    plans_read_in_cell_order: bool,
     changes: Vec<TaskChange>,
     claimed: Vec<bool>,
     parallel_min: usize,
@@ -741,6 +746,7 @@ impl Stepper {
             plans: vec![Plan::default(); s.swarm.robots as usize],
             plans_in_cell_order: Vec::new(),
             mine_in_cell_order: Vec::new(),
+            plans_read_in_cell_order: false,
             // At most one change per robot per step: never grows.
             changes: Vec::with_capacity(s.swarm.robots as usize),
             claimed: vec![false; s.swarm.objects as usize],
@@ -854,6 +860,7 @@ impl Stepper {
             }
         }
         let t2 = tick();
+        self.plans_read_in_cell_order = matches!(layout, Layout::CellOrder);
         self.apply(params, state, rng);
         state.step += 1;
         apply_events(params, state);
@@ -883,10 +890,24 @@ impl Stepper {
             avoidance_turns,
             ..
         } = state;
-        for (i, plan) in self.plans.iter().enumerate() {
+        // In cell order the plans stay in slot order, and robot i's is read
+        // through its slot: the alive robots were pushed into the robot
+        // grid in index order, the k-th alive one's slot is `slots[k]`.
+        // (Put back in robot order instead, each plan was a write to a
+        // random place, two cache misses a robot at 10^6 robots.)
+        let in_cell_order = self.plans_read_in_cell_order;
+        let (slots, sorted) = (self.robots_grid.slots(), &self.plans_in_cell_order);
+        let mut alive = 0;
+        for i in 0..self.plans.len() {
             if !r.alive[i] {
                 continue;
             }
+            let plan = if in_cell_order {
+                alive += 1;
+                &sorted[slots[alive - 1] as usize]
+            } else {
+                &self.plans[i]
+            };
             if !plan.active {
                 r.pause[i] = r.pause[i].saturating_sub(1);
                 continue;
@@ -955,11 +976,11 @@ enum Layout {
     CellOrder,
 }
 
-/// Every alive robot's plan into `plans` (index order). With
-/// [`Layout::CellOrder`] the robots are planned in the robot grid's cell
+/// Every alive robot's plan into `plans` (index order); with
+/// [`Layout::CellOrder`] into `sorted` instead, in the robot grid's cell
 /// order (`order`: every alive robot once), so that neighbours' grid
-/// queries share the cache, then the plans are put in index order; the
-/// plans of removed robots are never read.
+/// queries share the cache (`apply` reads them there through the grid's
+/// slots). The plans of removed robots are never read.
 fn plan_all<P: Probe>(
     view: &View<'_, P>,
     plans: &mut [Plan],
@@ -981,9 +1002,6 @@ fn plan_all<P: Probe>(
                     .zip(ids.iter().zip(mine))
                     .for_each(|(plan, (&i, me))| *plan = view.plan_of(i as usize, me));
             });
-            for (plan, &i) in sorted.iter().zip(order) {
-                plans[i as usize] = *plan;
-            }
         }
     }
 }
