@@ -634,9 +634,9 @@ const CELL_ORDER_MIN_ROBOTS: usize = 1 << 14;
 /// - in robot order, `plans[i]` is rewritten for every alive robot before
 ///   `apply` reads it, and `apply` skips removed robots, whose stale plans
 ///   are never read;
-///   `plans_in_cell_order` and `mine_in_cell_order` are resized and
-///   rewritten whole when the plan phase runs in cell order (the latter is
-///   emptied when it does not), and `plans_read_in_cell_order` is set
+///   `plans_in_cell_order`, `mine_in_cell_order` and `mine_in_robot_order`
+///   are resized and rewritten whole when the plan phase runs in cell order
+///   (the records are emptied when it does not), and `plans_read_in_cell_order` is set
 ///   before every `apply`;
 /// - `changes` and `claimed` are reset at the start of `apply`.
 ///
@@ -660,6 +660,8 @@ pub struct Stepper {
     /// The robots' own state in the robot grid's slot order
     /// ([`Layout::CellOrder`]; resized and rewritten whole each step).
     mine_in_cell_order: Vec<Me>,
+    /// The same records in robot order, on the way ([`Layout::CellOrder`]).
+    mine_in_robot_order: Vec<Me>,
     /// Whether this step's plans are in `plans_in_cell_order` (slot
     /// order) rather than in `plans` (robot order).
     plans_read_in_cell_order: bool,
@@ -746,6 +748,7 @@ impl Stepper {
             plans: vec![Plan::default(); s.swarm.robots as usize],
             plans_in_cell_order: Vec::new(),
             mine_in_cell_order: Vec::new(),
+            mine_in_robot_order: Vec::new(),
             plans_read_in_cell_order: false,
             // At most one change per robot per step: never grows.
             changes: Vec::with_capacity(s.swarm.robots as usize),
@@ -828,17 +831,25 @@ impl Stepper {
         };
         {
             let order = self.robots_grid.ids();
-            let mine = &mut self.mine_in_cell_order;
+            let (mine, by_index) = (&mut self.mine_in_cell_order, &mut self.mine_in_robot_order);
             if let Layout::CellOrder = layout {
-                // The robots' own state first, gathered into slot order: a
-                // loop of independent loads, whose cache misses overlap.
+                // The robots' own state first, as records in robot order
+                // (reading the state's arrays in order, a stream), then
+                // gathered into slot order (one cache line a robot, where
+                // gathering from the arrays missed once per array).
                 let r = &state.robots;
+                by_index.resize(r.len(), Me::default());
+                in_parts(by_index, |k, part| {
+                    part.iter_mut().enumerate().for_each(|(j, me)| *me = Me::of(r, k * PART + j));
+                });
+                let by_index = &by_index[..];
                 mine.resize(order.len(), Me::default());
                 in_parts(mine, |k, part| {
-                    part.iter_mut().zip(&order[k * PART..]).for_each(|(me, &i)| *me = Me::of(r, i as usize));
+                    part.iter_mut().zip(&order[k * PART..]).for_each(|(me, &i)| *me = by_index[i as usize]);
                 });
             } else {
                 mine.clear();
+                by_index.clear();
             }
             let (plans, sorted) = (&mut self.plans, &mut self.plans_in_cell_order);
             let view = View {
