@@ -299,7 +299,10 @@ impl Plan {
 /// robot grid's slot order, contiguously, where reading the robot's fields
 /// from the state's arrays in that order missed the caches once per array
 /// (10^5 robots and more).
+///
+/// 61 bytes, aligned to a cache line of 64 so that each record is one line.
 #[derive(Debug, Clone, Copy)]
+#[repr(align(64))]
 struct Me {
     x: f64,
     y: f64,
@@ -414,6 +417,9 @@ impl Own for Arrays<'_> {
         self.r.task[self.i]
     }
 }
+
+// One line, not two: a field more would double the record.
+const _: () = assert!(std::mem::size_of::<Me>() == 64);
 
 impl Default for Me {
     fn default() -> Self {
