@@ -660,6 +660,10 @@ pub struct Stepper {
     in_ring: [u32; MAX_TASKS],
     /// Robots of each stage anywhere, for known-target's `all-storers`.
     of_stage: [u32; MAX_TASKS],
+    /// Robot slots (alive or removed): `swarm.robots`.
+    robots: usize,
+    /// Plans in robot order ([`Layout::Sequential`], [`Layout::Parallel`];
+    /// empty in cell order).
     plans: Vec<Plan>,
     /// Plans in the robot grid's cell order ([`Layout::CellOrder`]).
     plans_in_cell_order: Vec<Plan>,
@@ -751,7 +755,8 @@ impl Stepper {
             lying: [0; MAX_TASKS + 1],
             in_ring: [0; MAX_TASKS],
             of_stage: [0; MAX_TASKS],
-            plans: vec![Plan::default(); s.swarm.robots as usize],
+            robots: s.swarm.robots as usize,
+            plans: Vec::new(),
             plans_in_cell_order: Vec::new(),
             mine_in_cell_order: Vec::new(),
             mine_in_robot_order: Vec::new(),
@@ -825,16 +830,23 @@ impl Stepper {
         let t0 = tick();
         // Robot slots never change in number (a removed robot keeps its
         // slot), so this holds for every phase of the step.
-        let parallel = self.plans.len() >= self.parallel_min;
+        let parallel = self.robots >= self.parallel_min;
         self.rebuild_grids(state, parallel);
         let t1 = tick();
         let key: u64 = rng.random();
         let sampler = timed.then(|| Sampler::new(state.step));
-        let layout = match (parallel, self.plans.len() >= self.cell_order_min) {
+        let layout = match (parallel, self.robots >= self.cell_order_min) {
             (false, _) => Layout::Sequential,
             (true, false) => Layout::Parallel,
             (true, true) => Layout::CellOrder,
         };
+        // Plans in robot order only where the plan phase writes them there
+        // (in cell order they stay in slot order: 88 MB fewer at 10^6).
+        if let Layout::CellOrder = layout {
+            self.plans = Vec::new();
+        } else {
+            self.plans.resize(self.robots, Plan::default());
+        }
         {
             let order = self.robots_grid.ids();
             let (mine, by_index) = (&mut self.mine_in_cell_order, &mut self.mine_in_robot_order);
@@ -915,7 +927,7 @@ impl Stepper {
         let in_cell_order = self.plans_read_in_cell_order;
         let (slots, sorted) = (self.robots_grid.slots(), &self.plans_in_cell_order);
         let mut alive = 0;
-        for i in 0..self.plans.len() {
+        for i in 0..self.robots {
             if !r.alive[i] {
                 continue;
             }
