@@ -614,11 +614,11 @@ const PARALLEL_MIN_ROBOTS: usize = 4096;
 /// From this many robots on, the parallel plan phase runs in the robot
 /// grid's cell order; below it, in robot order. Cell order keeps the grid
 /// queries of neighbours together when the state outgrows the caches (at
-/// 10^6 robots, in index order, each query missed them), but its plans must
-/// then be put back in robot order, one copy per robot on one thread, and
-/// the robots' own state gathered into cell order first ([`Me`]). With
-/// that gather (2026-12-20, `bench --density-preserving`, min of 3-4
-/// interleaved runs, robot order / cell order): at 10^4 robots equal
+/// 10^6 robots, in index order, each query missed them), but it costs two
+/// passes that put the robots' own state into cell order first
+/// ([`own_records`]). Measured when plans were still put back in robot
+/// order after the plan phase (2026-12-20, `bench --density-preserving`,
+/// min of 3-4 interleaved runs, robot order / cell order): at 10^4 robots equal
 /// (1 thread 154.6 / 156.8 ns for the plan phase, 2 threads 103.8 /
 /// 108.2), at 2 x 10^4 cell order ahead on one thread (149.8 / 139.8) and
 /// equal on two (100.2 / 103.9), at 4 x 10^4 ahead on both (175.3 /
@@ -640,10 +640,10 @@ const CELL_ORDER_MIN_ROBOTS: usize = 1 << 14;
 /// - in robot order, `plans[i]` is rewritten for every alive robot before
 ///   `apply` reads it, and `apply` skips removed robots, whose stale plans
 ///   are never read;
-///   `plans_in_cell_order`, `mine_in_cell_order` and `mine_in_robot_order`
-///   are resized and rewritten whole when the plan phase runs in cell order
-///   (the records are emptied when it does not), and `plans_read_in_cell_order` is set
-///   before every `apply`;
+/// - in cell order, `plans` is emptied, and `plans_in_cell_order`,
+///   `mine_in_cell_order` and `mine_in_robot_order` are resized and
+///   rewritten whole (the records are emptied in robot order);
+///   `plans_read_in_cell_order` is set before every `apply`;
 /// - `changes` and `claimed` are reset at the start of `apply`.
 ///
 /// The snapshot tests (`tests/snapshot.rs`) check it: a resumed repeat, on
@@ -851,20 +851,7 @@ impl Stepper {
             let order = self.robots_grid.ids();
             let (mine, by_index) = (&mut self.mine_in_cell_order, &mut self.mine_in_robot_order);
             if let Layout::CellOrder = layout {
-                // The robots' own state first, as records in robot order
-                // (reading the state's arrays in order, a stream), then
-                // gathered into slot order (one cache line a robot, where
-                // gathering from the arrays missed once per array).
-                let r = &state.robots;
-                by_index.resize(r.len(), Me::default());
-                in_parts(by_index, |k, part| {
-                    part.iter_mut().enumerate().for_each(|(j, me)| *me = Me::of(r, k * PART + j));
-                });
-                let by_index = &by_index[..];
-                mine.resize(order.len(), Me::default());
-                in_parts(mine, |k, part| {
-                    part.iter_mut().zip(&order[k * PART..]).for_each(|(me, &i)| *me = by_index[i as usize]);
-                });
+                own_records(&state.robots, order, by_index, mine);
             } else {
                 mine.clear();
                 by_index.clear();
@@ -1033,6 +1020,25 @@ fn plan_all<P: Probe>(
             });
         }
     }
+}
+
+/// Every robot's own state as a record in `mine`, in the slot order
+/// `order` of the robot grid, by way of `by_index` (robot order), on the
+/// pool's threads. First the records in robot order, reading the state's
+/// arrays in order, as streams; then each gathered into slot order, one
+/// cache line a robot. Gathered straight from the ten arrays, each record
+/// missed the caches once per array (callgrind --cache-sim, 2 x 10^5
+/// robots: about 5 misses a robot; 10^6 robots on 1 thread 373 -> 336 ns).
+fn own_records(r: &crate::state::Robots, order: &[u32], by_index: &mut Vec<Me>, mine: &mut Vec<Me>) {
+    by_index.resize(r.len(), Me::default());
+    in_parts(by_index, |k, part| {
+        part.iter_mut().enumerate().for_each(|(j, me)| *me = Me::of(r, k * PART + j));
+    });
+    let by_index = &by_index[..];
+    mine.resize(order.len(), Me::default());
+    in_parts(mine, |k, part| {
+        part.iter_mut().zip(&order[k * PART..]).for_each(|(me, &i)| *me = by_index[i as usize]);
+    });
 }
 
 /// Robots per part of the parallel plan phase ([`in_parts`]): about 10 µs
