@@ -640,7 +640,7 @@ const CELL_ORDER_MIN_ROBOTS: usize = 1 << 14;
 /// - in robot order, `plans[i]` is rewritten for every alive robot before
 ///   `apply` reads it, and `apply` skips removed robots, whose stale plans
 ///   are never read;
-/// - in cell order, `plans` is emptied, and `plans_in_cell_order`,
+/// - in cell order, `plans` (in push order), `plans_in_cell_order`,
 ///   `mine_in_cell_order` and `mine_in_robot_order` are resized and
 ///   rewritten whole (the records are emptied in robot order);
 ///   `plans_read_in_cell_order` is set before every `apply`;
@@ -662,8 +662,9 @@ pub struct Stepper {
     of_stage: [u32; MAX_TASKS],
     /// Robot slots (alive or removed): `swarm.robots`.
     robots: usize,
-    /// Plans in robot order ([`Layout::Sequential`], [`Layout::Parallel`];
-    /// empty in cell order).
+    /// Plans in robot order ([`Layout::Sequential`], [`Layout::Parallel`]),
+    /// or, in cell order, gathered from `plans_in_cell_order` into push
+    /// order (the alive robots in index order).
     plans: Vec<Plan>,
     /// Plans in the robot grid's cell order ([`Layout::CellOrder`]).
     plans_in_cell_order: Vec<Plan>,
@@ -672,8 +673,8 @@ pub struct Stepper {
     mine_in_cell_order: Vec<Me>,
     /// The same records in robot order, on the way ([`Layout::CellOrder`]).
     mine_in_robot_order: Vec<Me>,
-    /// Whether this step's plans are in `plans_in_cell_order` (slot
-    /// order) rather than in `plans` (robot order).
+    /// Whether this step's `plans` are in push order (cell order) rather
+    /// than in robot order.
     plans_read_in_cell_order: bool,
     changes: Vec<TaskChange>,
     claimed: Vec<bool>,
@@ -840,11 +841,7 @@ impl Stepper {
             (true, false) => Layout::Parallel,
             (true, true) => Layout::CellOrder,
         };
-        // Plans in robot order only where the plan phase writes them there
-        // (in cell order they stay in slot order: 88 MB fewer at 10^6).
-        if let Layout::CellOrder = layout {
-            self.plans = Vec::new();
-        } else {
+        if !matches!(layout, Layout::CellOrder) {
             self.plans.resize(self.robots, Plan::default());
         }
         {
@@ -874,6 +871,22 @@ impl Stepper {
                 Some(sampler) => plan_all(&view.with_probe(sampler), plans, sorted, order, layout),
                 None => plan_all(&view, plans, sorted, order, layout),
             }
+        }
+        if let Layout::CellOrder = layout {
+            // The plans gathered from slot order into push order (the
+            // alive robots in index order) on the pool's threads, so that
+            // the serial apply reads them as a stream. Read through the
+            // slots in apply instead, each was a random read on the serial
+            // path: 10^6 robots on 2 threads, apply 67 -> 23 ns a
+            // robot-step, the step 206.3 -> 196.0 (min, p25 228.3 ->
+            // 198.5; 4 interleaved runs), for 88 MB more.
+            let (slots, sorted) = (self.robots_grid.slots(), &self.plans_in_cell_order[..]);
+            self.plans.resize(slots.len(), Plan::default());
+            in_parts(&mut self.plans, |k, part| {
+                part.iter_mut()
+                    .zip(&slots[k * PART..])
+                    .for_each(|(plan, &slot)| *plan = sorted[slot as usize]);
+            });
         }
         let t2 = tick();
         self.plans_read_in_cell_order = matches!(layout, Layout::CellOrder);
@@ -906,13 +919,10 @@ impl Stepper {
             avoidance_turns,
             ..
         } = state;
-        // In cell order the plans stay in slot order, and robot i's is read
-        // through its slot: the alive robots were pushed into the robot
-        // grid in index order, the k-th alive one's slot is `slots[k]`.
-        // (Put back in robot order instead, each plan was a write to a
-        // random place, two cache misses a robot at 10^6 robots.)
+        // In cell order the plans are in push order: the alive robots were
+        // pushed into the robot grid in index order, the k-th alive one's
+        // plan is `plans[k]`.
         let in_cell_order = self.plans_read_in_cell_order;
-        let (slots, sorted) = (self.robots_grid.slots(), &self.plans_in_cell_order);
         let mut alive = 0;
         for i in 0..self.robots {
             if !r.alive[i] {
@@ -920,7 +930,7 @@ impl Stepper {
             }
             let plan = if in_cell_order {
                 alive += 1;
-                &sorted[slots[alive - 1] as usize]
+                &self.plans[alive - 1]
             } else {
                 &self.plans[i]
             };
