@@ -88,6 +88,13 @@ impl Grid {
         (c.max(0) as usize).min(self.dim - 1)
     }
 
+    /// The cells (x0, x1, y0, y1) of the square of side 2 `radius` around
+    /// (x, y), clamped to the grid: every point within `radius` lies in them.
+    #[inline(always)]
+    fn square(&self, x: f64, y: f64, radius: f64) -> (usize, usize, usize, usize) {
+        (self.coord(x - radius), self.coord(x + radius), self.coord(y - radius), self.coord(y + radius))
+    }
+
     /// Empties the grid before a rebuild.
     pub fn clear(&mut self) {
         self.staged.clear();
@@ -147,8 +154,7 @@ impl Grid {
     #[inline]
     pub fn for_each_within(&self, x: f64, y: f64, radius: f64, mut f: impl FnMut(u32, f64, f64, f64)) {
         let r2 = radius * radius;
-        let (x0, x1) = (self.coord(x - radius), self.coord(x + radius));
-        let (y0, y1) = (self.coord(y - radius), self.coord(y + radius));
+        let (x0, x1, y0, y1) = self.square(x, y, radius);
         for cy in y0..=y1 {
             let (_, ids, pos) = self.run(cy, x0, x1);
             for (&id, p) in ids.iter().zip(pos) {
@@ -169,8 +175,7 @@ impl Grid {
     #[inline]
     pub fn count_within(&self, x: f64, y: f64, radius: f64, keep: impl Fn(usize, u32) -> bool) -> u32 {
         let r2 = radius * radius;
-        let (x0, x1) = (self.coord(x - radius), self.coord(x + radius));
-        let (y0, y1) = (self.coord(y - radius), self.coord(y + radius));
+        let (x0, x1, y0, y1) = self.square(x, y, radius);
         let mut n = 0;
         for cy in y0..=y1 {
             let (a, ids, pos) = self.run(cy, x0, x1);
@@ -200,8 +205,7 @@ impl Grid {
         out: &mut [u32; GATHER],
     ) -> Option<usize> {
         let r2 = radius * radius;
-        let (x0, x1) = (self.coord(x - radius), self.coord(x + radius));
-        let (y0, y1) = (self.coord(y - radius), self.coord(y + radius));
+        let (x0, x1, y0, y1) = self.square(x, y, radius);
         let mut n = 0;
         for cy in y0..=y1 {
             let (a, ids, pos) = self.run(cy, x0, x1);
@@ -259,13 +263,7 @@ impl Grid {
         if !(r2 <= sure2 || (found && best.0 <= sure2)) {
             // The block's best stays a candidate; re-reading its points
             // cannot replace it by an equal one.
-            let square = (
-                self.coord(x - radius),
-                self.coord(x + radius),
-                self.coord(y - radius),
-                self.coord(y + radius),
-            );
-            self.scan_nearest(x, y, square, &mut best);
+            self.scan_nearest(x, y, self.square(x, y, radius), &mut best);
         }
         self.answer(x, y, best)
     }

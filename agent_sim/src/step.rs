@@ -440,16 +440,17 @@ impl Default for Me {
 impl Me {
     #[inline(always)]
     fn of(r: &crate::state::Robots, i: usize) -> Self {
+        let a = Arrays { r, i };
         Self {
-            x: r.x[i],
-            y: r.y[i],
-            rad: norm(r.x[i], r.y[i]),
-            dir: (r.dir_x[i], r.dir_y[i]),
-            drop_radius: r.drop_radius[i],
-            carrying: r.carrying[i],
-            pause: r.pause[i],
-            timer: r.timer[i],
-            task: r.task[i],
+            x: a.x(),
+            y: a.y(),
+            rad: a.rad(),
+            dir: a.dir(),
+            drop_radius: a.drop_radius(),
+            carrying: a.carrying(),
+            pause: a.pause(),
+            timer: a.timer(),
+            task: a.task(),
         }
     }
 }
@@ -643,7 +644,6 @@ const CELL_ORDER_MIN_ROBOTS: usize = 1 << 14;
 /// - in cell order, `plans` (in push order), `plans_in_cell_order`,
 ///   `mine_in_cell_order` and `mine_in_robot_order` are resized and
 ///   rewritten whole (the records are emptied in robot order);
-///   `plans_read_in_cell_order` is set before every `apply`;
 /// - `changes` and `claimed` are reset at the start of `apply`.
 ///
 /// The snapshot tests (`tests/snapshot.rs`) check it: a resumed repeat, on
@@ -660,8 +660,6 @@ pub struct Stepper {
     in_ring: [u32; MAX_TASKS],
     /// Robots of each stage anywhere, for known-target's `all-storers`.
     of_stage: [u32; MAX_TASKS],
-    /// Robot slots (alive or removed): `swarm.robots`.
-    robots: usize,
     /// Plans in robot order ([`Layout::Sequential`], [`Layout::Parallel`]),
     /// or, in cell order, gathered from `plans_in_cell_order` into push
     /// order (the alive robots in index order).
@@ -673,9 +671,6 @@ pub struct Stepper {
     mine_in_cell_order: Vec<Me>,
     /// The same records in robot order, on the way ([`Layout::CellOrder`]).
     mine_in_robot_order: Vec<Me>,
-    /// Whether this step's `plans` are in push order (cell order) rather
-    /// than in robot order.
-    plans_read_in_cell_order: bool,
     changes: Vec<TaskChange>,
     claimed: Vec<bool>,
     parallel_min: usize,
@@ -756,12 +751,10 @@ impl Stepper {
             lying: [0; MAX_TASKS + 1],
             in_ring: [0; MAX_TASKS],
             of_stage: [0; MAX_TASKS],
-            robots: s.swarm.robots as usize,
             plans: Vec::new(),
             plans_in_cell_order: Vec::new(),
             mine_in_cell_order: Vec::new(),
             mine_in_robot_order: Vec::new(),
-            plans_read_in_cell_order: false,
             // At most one change per robot per step: never grows.
             changes: Vec::with_capacity(s.swarm.robots as usize),
             claimed: vec![false; s.swarm.objects as usize],
@@ -831,18 +824,19 @@ impl Stepper {
         let t0 = tick();
         // Robot slots never change in number (a removed robot keeps its
         // slot), so this holds for every phase of the step.
-        let parallel = self.robots >= self.parallel_min;
+        let robots = state.robots.len();
+        let parallel = robots >= self.parallel_min;
         self.rebuild_grids(state, parallel);
         let t1 = tick();
         let key: u64 = rng.random();
         let sampler = timed.then(|| Sampler::new(state.step));
-        let layout = match (parallel, self.robots >= self.cell_order_min) {
+        let layout = match (parallel, robots >= self.cell_order_min) {
             (false, _) => Layout::Sequential,
             (true, false) => Layout::Parallel,
             (true, true) => Layout::CellOrder,
         };
         if !matches!(layout, Layout::CellOrder) {
-            self.plans.resize(self.robots, Plan::default());
+            self.plans.resize(robots, Plan::default());
         }
         {
             let order = self.robots_grid.ids();
@@ -889,8 +883,7 @@ impl Stepper {
             });
         }
         let t2 = tick();
-        self.plans_read_in_cell_order = matches!(layout, Layout::CellOrder);
-        self.apply(params, state, rng);
+        self.apply(params, state, rng, matches!(layout, Layout::CellOrder));
         state.step += 1;
         apply_events(params, state);
         let t3 = tick();
@@ -904,7 +897,15 @@ impl Stepper {
         }
     }
 
-    fn apply<R: Rng + ?Sized>(&mut self, params: &CheckedScenario, state: &mut SwarmState, rng: &mut R) {
+    /// Applies this step's plans in robot order; `in_cell_order`: the plans
+    /// are in push order (see [`Stepper::step`]).
+    fn apply<R: Rng + ?Sized>(
+        &mut self,
+        params: &CheckedScenario,
+        state: &mut SwarmState,
+        rng: &mut R,
+        in_cell_order: bool,
+    ) {
         let c = &self.consts;
         let delay = params.scenario().policy.task_change_delay as u32;
         self.changes.clear();
@@ -922,9 +923,8 @@ impl Stepper {
         // In cell order the plans are in push order: the alive robots were
         // pushed into the robot grid in index order, the k-th alive one's
         // plan is `plans[k]`.
-        let in_cell_order = self.plans_read_in_cell_order;
         let mut alive = 0;
-        for i in 0..self.robots {
+        for i in 0..r.len() {
             if !r.alive[i] {
                 continue;
             }
