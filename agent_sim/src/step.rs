@@ -182,15 +182,18 @@ impl Sampler {
     fn new(step: u64) -> Self {
         Self { offset: step as usize, nanos: Default::default() }
     }
+
+    /// Whether robot `i` is in this step's sample.
+    #[inline]
+    fn picks(&self, i: usize) -> bool {
+        // SAMPLE_EVERY is a power of two: the mask is the remainder.
+        (i + self.offset) & (SAMPLE_EVERY - 1) == 0
+    }
 }
 
 impl Probe for Sampler {
     #[inline]
-    fn time<T>(&self, i: usize, part: Sensing, f: impl FnOnce() -> T) -> T {
-        // SAMPLE_EVERY is a power of two: the mask is the remainder.
-        if (i + self.offset) & (SAMPLE_EVERY - 1) != 0 {
-            return f();
-        }
+    fn time<T>(&self, _: usize, part: Sensing, f: impl FnOnce() -> T) -> T {
         // Three reads: the first interval is one read's own cost in this
         // very context, taken off the second's.
         let t0 = Instant::now();
@@ -676,6 +679,9 @@ pub struct Stepper {
     parallel_min: usize,
     /// From this many robots on, the parallel plan phase runs in cell order.
     cell_order_min: usize,
+    /// Per robot, whether this step's plan reaches beyond the robot's own
+    /// fields (the parallel apply's second pass).
+    beyond: Vec<bool>,
     /// The phase times, when a benchmark asked for them.
     clock: Option<PhaseTimes>,
     /// Whether `in_ring` and `of_stage` are counted (known-target only;
@@ -684,6 +690,7 @@ pub struct Stepper {
 }
 
 /// What the plan phase reads: the previous state, the grids, the constants.
+#[derive(Clone, Copy)]
 struct View<'a, P> {
     /// Times the sensing parts for benchmarks (`()`: not timed).
     probe: &'a P,
@@ -761,6 +768,7 @@ impl Stepper {
             parallel_min: PARALLEL_MIN_ROBOTS,
             cell_order_min: CELL_ORDER_MIN_ROBOTS,
             count_workers: s.policy.kind == PolicyKind::KnownTarget,
+            beyond: Vec::new(),
             clock: None,
         }
     }
@@ -861,9 +869,34 @@ impl Stepper {
                 mine,
                 key,
             };
+            // Only the sample's plans go through the timed view, so every
+            // other robot runs the very code of a step without the clock:
+            // with the clock's test inside every plan, `bench` at 10^4
+            // robots measured the step 11-13 % slower than without it
+            // (min 155.1 against 137.6 ns on 1 thread, 117.4 against 96.6
+            // on 2; 6 and 10 interleaved runs).
             match &sampler {
-                Some(sampler) => plan_all(&view.with_probe(sampler), plans, sorted, order, layout),
-                None => plan_all(&view, plans, sorted, order, layout),
+                Some(sampler) => {
+                    let timed = view.with_probe(sampler);
+                    plan_all(
+                        |i| if sampler.picks(i) { timed.plan(i) } else { view.plan(i) },
+                        |i, me| if sampler.picks(i) { timed.plan_of(i, me) } else { view.plan_of(i, me) },
+                        plans,
+                        sorted,
+                        order,
+                        mine,
+                        layout,
+                    )
+                }
+                None => plan_all(
+                    |i| view.plan(i),
+                    |i, me| view.plan_of(i, me),
+                    plans,
+                    sorted,
+                    order,
+                    mine,
+                    layout,
+                ),
             }
         }
         if let Layout::CellOrder = layout {
@@ -883,7 +916,7 @@ impl Stepper {
             });
         }
         let t2 = tick();
-        self.apply(params, state, rng, matches!(layout, Layout::CellOrder));
+        self.apply(params, state, rng, matches!(layout, Layout::CellOrder), parallel);
         state.step += 1;
         apply_events(params, state);
         let t3 = tick();
@@ -905,12 +938,19 @@ impl Stepper {
         state: &mut SwarmState,
         rng: &mut R,
         in_cell_order: bool,
+        parallel: bool,
     ) {
         let c = &self.consts;
         let delay = params.scenario().policy.task_change_delay as u32;
         self.changes.clear();
         self.claimed.iter_mut().for_each(|x| *x = false);
         let step = state.step + 1;
+        // In push order the k-th plan is robot k's while no robot is
+        // removed (every robot alive was pushed, in index order).
+        if parallel && (!in_cell_order || state.removed == 0) {
+            self.apply_in_two_passes(delay, state, rng);
+            return;
+        }
         let SwarmState {
             robots: r,
             items,
@@ -944,50 +984,155 @@ impl Stepper {
             r.y[i] = plan.y;
             r.dir_x[i] = plan.dir.0;
             r.dir_y[i] = plan.dir.1;
-            match plan.action {
-                Action::None => {}
-                Action::Grip { item, drop_radius } => {
-                    let k = item as usize;
-                    if items.carrier[k] == NONE && !self.claimed[k] {
-                        self.claimed[k] = true;
-                        items.carrier[k] = i as u32;
-                        r.carrying[i] = item;
-                        r.drop_radius[i] = drop_radius;
-                    }
-                }
-                Action::Drop => drop_item(r, items, i),
-                Action::Deliver => {
-                    let k = r.carrying[i] as usize;
-                    r.carrying[i] = NONE;
-                    items.carrier[k] = NONE;
-                    let harvest_inner = c.radii[c.m - 1];
-                    let (x, y) =
-                        uniform_in_ring(harvest_inner, c.wall + c.radius, rng.random(), rng.random());
-                    items.x[k] = x;
-                    items.y[k] = y;
-                    *nest_deliveries += 1;
-                }
-            }
+            act(c, r, items, &mut self.claimed, nest_deliveries, rng, i, plan.action);
             // Without a branch (the tasks come in no order).
             r.timer[i] += u32::from(r.task[i] != Task::HARVESTING);
             for choice in plan.decisions.iter().flatten() {
                 r.theta[i * (c.m - 1) + usize::from(choice.ring.get()) - 1] = choice.theta;
                 if let Some(to) = choice.to {
-                    let from = r.task[i];
-                    // Only a robot leaving an inner task can still be laden
-                    // (one that dropped has just done so): it drops its item
-                    // where it stands.
-                    if r.carrying[i] != NONE {
-                        drop_item(r, items, i);
-                    }
-                    r.task[i] = to;
-                    r.timer[i] = 0;
-                    r.pause[i] = delay;
-                    *task_changes += 1;
-                    self.changes.push(TaskChange { step, robot: i as u32, from, to });
+                    switch(r, items, i, to, delay, (step, task_changes, &mut self.changes));
                 }
             }
         }
+    }
+
+    /// [`Stepper::apply`] with the plans in robot order, in two passes
+    /// that give the same state: first, on the pool's threads, what each
+    /// robot's plan does to its own fields alone (its move, pause, timer
+    /// and thresholds); then, on this thread in robot order, what reaches
+    /// beyond it (grips, drops, deliveries and task changes, which draw on
+    /// the step's stream and claim items first come, first served), for
+    /// the few robots whose plans have any. Within one robot the order is
+    /// the serial one's: its timer counts before a task change resets it,
+    /// no part of the second pass reads what the first wrote but the
+    /// position a drop leaves its item at, and thresholds are read only by
+    /// their own robot's next plan.
+    fn apply_in_two_passes<R: Rng + ?Sized>(&mut self, delay: u32, state: &mut SwarmState, rng: &mut R) {
+        let c = &self.consts;
+        let step = state.step + 1;
+        let SwarmState {
+            robots: r,
+            items,
+            task_changes,
+            nest_deliveries,
+            wandering_steps,
+            avoidance_turns,
+            ..
+        } = state;
+        self.beyond.resize(r.len(), false);
+        let own = OwnFields {
+            first: 0,
+            x: &mut r.x,
+            y: &mut r.y,
+            dir_x: &mut r.dir_x,
+            dir_y: &mut r.dir_y,
+            pause: &mut r.pause,
+            timer: &mut r.timer,
+            theta: &mut r.theta,
+            beyond: &mut self.beyond,
+        };
+        let (wandering, avoided) = own.apply(&self.plans, &r.alive, &r.task, c.m - 1);
+        *wandering_steps += wandering;
+        *avoidance_turns += avoided;
+        for i in 0..r.len() {
+            if !self.beyond[i] {
+                continue;
+            }
+            let plan = &self.plans[i];
+            act(c, r, items, &mut self.claimed, nest_deliveries, rng, i, plan.action);
+            for to in plan.decisions.iter().flatten().filter_map(|choice| choice.to) {
+                switch(r, items, i, to, delay, (step, task_changes, &mut self.changes));
+            }
+        }
+    }
+}
+
+/// The fields of robots `first..` that only their own plans change, for
+/// [`Stepper::apply_in_two_passes`]'s first pass, and where it marks the
+/// robots whose plans reach beyond them.
+struct OwnFields<'a> {
+    first: usize,
+    x: &'a mut [f64],
+    y: &'a mut [f64],
+    dir_x: &'a mut [f64],
+    dir_y: &'a mut [f64],
+    pause: &'a mut [u32],
+    timer: &'a mut [u32],
+    /// `per` thresholds a robot.
+    theta: &'a mut [f64],
+    beyond: &'a mut [bool],
+}
+
+/// Robots below which [`OwnFields::apply`] runs a part on one thread.
+const OWN_PART: usize = 2048;
+
+impl OwnFields<'_> {
+    /// Applies `plans` (robot order, all robots) to these robots' own
+    /// fields, halving the work between the pool's threads down to
+    /// [`OWN_PART`] robots (`rayon::join`: a thread that comes late leaves
+    /// its half to the caller); returns the wandering steps and avoidance
+    /// turns counted.
+    fn apply(self, plans: &[Plan], alive: &[bool], task: &[Task], per: usize) -> (u64, u64) {
+        let n = self.x.len();
+        if n > OWN_PART && rayon::current_num_threads() > 1 {
+            let (a, b) = self.split_at(n / 2, per);
+            let (u, v) =
+                rayon::join(|| a.apply(plans, alive, task, per), || b.apply(plans, alive, task, per));
+            return (u.0 + v.0, u.1 + v.1);
+        }
+        let (mut wandering, mut avoided) = (0, 0);
+        for j in 0..n {
+            let i = self.first + j;
+            self.beyond[j] = false;
+            if !alive[i] {
+                continue;
+            }
+            let plan = &plans[i];
+            if !plan.active {
+                self.pause[j] = self.pause[j].saturating_sub(1);
+                continue;
+            }
+            wandering += u64::from(plan.wandering);
+            avoided += u64::from(plan.avoided);
+            self.x[j] = plan.x;
+            self.y[j] = plan.y;
+            self.dir_x[j] = plan.dir.0;
+            self.dir_y[j] = plan.dir.1;
+            // Without a branch (the tasks come in no order).
+            self.timer[j] += u32::from(task[i] != Task::HARVESTING);
+            for choice in plan.decisions.iter().flatten() {
+                self.theta[j * per + usize::from(choice.ring.get()) - 1] = choice.theta;
+            }
+            self.beyond[j] = plan.action != Action::None
+                || plan.decisions.iter().flatten().any(|choice| choice.to.is_some());
+        }
+        (wandering, avoided)
+    }
+
+    /// These robots' fields as those of `first..first + at` and the rest.
+    fn split_at(self, at: usize, per: usize) -> (Self, Self) {
+        let (x, x2) = self.x.split_at_mut(at);
+        let (y, y2) = self.y.split_at_mut(at);
+        let (dir_x, dir_x2) = self.dir_x.split_at_mut(at);
+        let (dir_y, dir_y2) = self.dir_y.split_at_mut(at);
+        let (pause, pause2) = self.pause.split_at_mut(at);
+        let (timer, timer2) = self.timer.split_at_mut(at);
+        let (theta, theta2) = self.theta.split_at_mut(at * per);
+        let (beyond, beyond2) = self.beyond.split_at_mut(at);
+        (
+            OwnFields { first: self.first, x, y, dir_x, dir_y, pause, timer, theta, beyond },
+            OwnFields {
+                first: self.first + at,
+                x: x2,
+                y: y2,
+                dir_x: dir_x2,
+                dir_y: dir_y2,
+                pause: pause2,
+                timer: timer2,
+                theta: theta2,
+                beyond: beyond2,
+            },
+        )
     }
 }
 
@@ -1007,26 +1152,27 @@ enum Layout {
 /// order (`order`: every alive robot once), so that neighbours' grid
 /// queries share the cache (`apply` reads them there through the grid's
 /// slots). The plans of removed robots are never read.
-fn plan_all<P: Probe>(
-    view: &View<'_, P>,
+fn plan_all(
+    plan: impl Fn(usize) -> Plan + Sync,
+    plan_of: impl Fn(usize, &Me) -> Plan + Sync,
     plans: &mut [Plan],
     sorted: &mut Vec<Plan>,
     order: &[u32],
+    mine: &[Me],
     layout: Layout,
 ) {
     match layout {
-        Layout::Sequential => plans.iter_mut().enumerate().for_each(|(i, plan)| *plan = view.plan(i)),
+        Layout::Sequential => plans.iter_mut().enumerate().for_each(|(i, p)| *p = plan(i)),
         Layout::Parallel => in_parts(plans, |k, part| {
-            part.iter_mut().enumerate().for_each(|(j, plan)| *plan = view.plan(k * PART + j));
+            part.iter_mut().enumerate().for_each(|(j, p)| *p = plan(k * PART + j));
         }),
         Layout::CellOrder => {
             sorted.resize(order.len(), Plan::default());
-            let mine = view.mine;
             in_parts(sorted, |k, part| {
                 let (ids, mine) = (&order[k * PART..], &mine[k * PART..]);
                 part.iter_mut()
                     .zip(ids.iter().zip(mine))
-                    .for_each(|(plan, (&i, me))| *plan = view.plan_of(i as usize, me));
+                    .for_each(|(p, (&i, me))| *p = plan_of(i as usize, me));
             });
         }
     }
@@ -1169,6 +1315,71 @@ fn rebuild_item_grids(c: &Consts, state: &SwarmState, grids: &mut [Grid], lying:
         }
     }
     grids.iter_mut().for_each(Grid::finish);
+}
+
+/// What robot `i`'s plan `action` does beyond the robot's own move: a
+/// grip claims its item, first come (in robot order) first served; a
+/// delivery puts the item back in the harvest ring, drawn from the step's
+/// stream `rng`.
+#[allow(clippy::too_many_arguments)]
+#[inline(always)]
+fn act<R: Rng + ?Sized>(
+    c: &Consts,
+    r: &mut crate::state::Robots,
+    items: &mut crate::state::Items,
+    claimed: &mut [bool],
+    nest_deliveries: &mut u64,
+    rng: &mut R,
+    i: usize,
+    action: Action,
+) {
+    match action {
+        Action::None => {}
+        Action::Grip { item, drop_radius } => {
+            let k = item as usize;
+            if items.carrier[k] == NONE && !claimed[k] {
+                claimed[k] = true;
+                items.carrier[k] = i as u32;
+                r.carrying[i] = item;
+                r.drop_radius[i] = drop_radius;
+            }
+        }
+        Action::Drop => drop_item(r, items, i),
+        Action::Deliver => {
+            let k = r.carrying[i] as usize;
+            r.carrying[i] = NONE;
+            items.carrier[k] = NONE;
+            let harvest_inner = c.radii[c.m - 1];
+            let (x, y) = uniform_in_ring(harvest_inner, c.wall + c.radius, rng.random(), rng.random());
+            items.x[k] = x;
+            items.y[k] = y;
+            *nest_deliveries += 1;
+        }
+    }
+}
+
+/// Robot `i` takes up task `to` and pauses `delay` steps, its timer reset;
+/// counted and listed for the observer (`log`: the step, the count and the
+/// list of changes).
+fn switch(
+    r: &mut crate::state::Robots,
+    items: &mut crate::state::Items,
+    i: usize,
+    to: Task,
+    delay: u32,
+    (step, task_changes, changes): (u64, &mut u64, &mut Vec<TaskChange>),
+) {
+    let from = r.task[i];
+    // Only a robot leaving an inner task can still be laden (one that
+    // dropped has just done so): it drops its item where it stands.
+    if r.carrying[i] != NONE {
+        drop_item(r, items, i);
+    }
+    r.task[i] = to;
+    r.timer[i] = 0;
+    r.pause[i] = delay;
+    *task_changes += 1;
+    changes.push(TaskChange { step, robot: i as u32, from, to });
 }
 
 fn drop_item(r: &mut crate::state::Robots, items: &mut crate::state::Items, i: usize) {
