@@ -51,6 +51,42 @@ pub struct Report {
     /// With --paper: each preset's size and the thread time its repeats took.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub presets: Option<Vec<PresetTime>>,
+    /// With --rounds R > 1: every round's `ns_per_robot_step`, in the
+    /// order run; the report is the round with the median time.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub rounds_ns_per_robot_step: Option<Vec<f64>>,
+    /// With --ceiling: the speed-up this machine gives --jobs copies of the
+    /// one-thread benchmark that share nothing.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub ceiling: Option<Ceiling>,
+}
+
+/// `forager bench --ceiling`: how much faster --jobs one-thread copies of
+/// the same repeat, sharing nothing (each its own state, stepper and
+/// one-thread pool), get through their work at once than one copy alone.
+/// No parallel plan phase can beat this on the same machine: it is the
+/// yardstick for `--jobs`' scaling. On a dedicated multi-core machine it
+/// is close to the number of copies; on a shared VM it need not be.
+#[derive(Debug, Clone, Serialize)]
+pub struct Ceiling {
+    /// Copies run at once (--jobs).
+    pub copies: usize,
+    /// The median of the rounds' speed-ups.
+    pub speedup: f64,
+    /// Each round: one copy alone, then every copy at once.
+    pub rounds: Vec<CeilingRound>,
+}
+
+/// One round of [`Ceiling`].
+#[derive(Debug, Clone, Serialize)]
+pub struct CeilingRound {
+    /// One copy on its own: wall nanoseconds per robot-step.
+    pub alone_ns_per_robot_step: f64,
+    /// Each copy's wall nanoseconds per robot-step while all ran at once.
+    pub together_ns_per_robot_step: Vec<f64>,
+    /// copies x alone / the mean of together: the work of all the copies
+    /// per unit of time, over that of one alone.
+    pub speedup: f64,
 }
 
 /// Wall nanoseconds per robot-step in each phase of a step
@@ -142,45 +178,151 @@ pub fn one_run(args: &BenchOptions) -> Result<Report> {
 /// are not used), after one warm-up step: a chain's cost per robot-step
 /// beside the baseline's.
 pub fn preset_run(name: &str, args: &BenchOptions) -> Result<Report> {
+    let params = preset_params(name, args)?;
+    time_one_repeat(&params, args, format!("one repeat of preset {name}"))
+}
+
+/// Preset `name` as it is, for `args.steps` steps of one repeat.
+fn preset_params(name: &str, args: &BenchOptions) -> Result<CheckedScenario> {
     let mut s = presets::get(name)
         .ok_or_else(|| bad_input(format!("--preset {name}: unknown preset; known: {}", presets::names())))?
         .scenario;
     s.run.steps = args.steps;
     s.run.repeats = 1;
-    let params = check(s)?;
-    time_one_repeat(&params, args, format!("one repeat of preset {name}"))
+    check(s)
+}
+
+/// The wall seconds of `steps` steps of repeat 0 after one warm-up step,
+/// on the current thread pool, and the phase times if `clock`.
+fn timed_steps(
+    params: &CheckedScenario,
+    steps: u64,
+    clock: bool,
+    ready: impl FnOnce(),
+) -> (f64, Option<PhaseTimes>) {
+    let mut rng = agent_sim::repeat_rng(params.scenario().run.seed, 0);
+    let mut state = SwarmState::new(params, &mut rng);
+    let mut stepper = Stepper::new(params);
+    stepper.step(params, &mut state, &mut rng, &mut ());
+    if clock {
+        stepper = stepper.with_phase_clock();
+    }
+    ready();
+    let start = Instant::now();
+    for _ in 0..steps {
+        stepper.step(params, &mut state, &mut rng, &mut ());
+    }
+    (start.elapsed().as_secs_f64(), stepper.phase_times())
 }
 
 fn time_one_repeat(params: &CheckedScenario, args: &BenchOptions, what: String) -> Result<Report> {
     let s = params.scenario();
     let robots = s.swarm.robots;
-    pool(args.jobs)?.install(|| {
-        let mut rng = agent_sim::repeat_rng(s.run.seed, 0);
-        let mut state = SwarmState::new(params, &mut rng);
-        let mut stepper = Stepper::new(params);
-        stepper.step(params, &mut state, &mut rng, &mut ());
-        let mut stepper = stepper.with_phase_clock();
-        let start = Instant::now();
-        for _ in 0..args.steps {
-            stepper.step(params, &mut state, &mut rng, &mut ());
-        }
-        let wall = start.elapsed().as_secs_f64();
-        let rs = (robots * args.steps) as f64;
-        Ok(Report {
-            what,
-            robots,
-            steps: args.steps,
-            jobs: args.jobs,
-            density_preserving: args.density_preserving,
-            arena_radius: s.arena.harvest_outer_radius,
-            wall_seconds: wall,
-            robot_steps_per_second: rs / wall,
-            ns_per_robot_step: wall * 1e9 / rs,
-            peak_rss_bytes: peak_rss_bytes(),
-            ns_per_robot_step_by_phase: stepper.phase_times().map(|t| PhaseNs::of(t, rs)),
-            presets: None,
-        })
+    let (wall, phases) = pool(args.jobs)?.install(|| timed_steps(params, args.steps, true, || {}));
+    let rs = (robots * args.steps) as f64;
+    Ok(Report {
+        what,
+        robots,
+        steps: args.steps,
+        jobs: args.jobs,
+        density_preserving: args.density_preserving,
+        arena_radius: s.arena.harvest_outer_radius,
+        wall_seconds: wall,
+        robot_steps_per_second: rs / wall,
+        ns_per_robot_step: wall * 1e9 / rs,
+        peak_rss_bytes: peak_rss_bytes(),
+        ns_per_robot_step_by_phase: phases.map(|t| PhaseNs::of(t, rs)),
+        presets: None,
+        rounds_ns_per_robot_step: None,
+        ceiling: None,
     })
+}
+
+/// `forager bench --ceiling` ([`Ceiling`]) of one repeat (`preset`: of
+/// that preset as it is), `rounds` rounds. The report's wall time and rate
+/// are those of all the copies at once in the median round.
+pub fn ceiling(preset: Option<&str>, args: &BenchOptions, rounds: u32) -> Result<Report> {
+    let (params, what) = match preset {
+        Some(name) => (preset_params(name, args)?, format!("preset {name}")),
+        None => (check(scenario(args))?, "one repeat".to_string()),
+    };
+    let copies = match args.jobs {
+        0 => std::thread::available_parallelism().map_or(1, usize::from),
+        n => n,
+    };
+    let pools: Vec<_> = (0..copies).map(|_| pool(1)).collect::<Result<_>>()?;
+    let s = params.scenario();
+    let rs = (s.swarm.robots * args.steps) as f64;
+    let ns = |wall: f64| wall * 1e9 / rs;
+    let mut all = Vec::new();
+    for _ in 0..rounds.max(1) {
+        let alone = pools[0].install(|| timed_steps(&params, args.steps, false, || {})).0;
+        // Every copy sets up, then all start their timed steps together.
+        let start = std::sync::Barrier::new(copies);
+        let walls: Vec<f64> = std::thread::scope(|scope| {
+            let running: Vec<_> = pools
+                .iter()
+                .map(|p| {
+                    scope.spawn(|| {
+                        p.install(|| {
+                            timed_steps(&params, args.steps, false, || {
+                                start.wait();
+                            })
+                        })
+                        .0
+                    })
+                })
+                .collect();
+            running.into_iter().map(|t| t.join().unwrap_or_else(|e| std::panic::resume_unwind(e))).collect()
+        });
+        let together: Vec<f64> = walls.iter().map(|&w| ns(w)).collect();
+        let mean = together.iter().sum::<f64>() / copies as f64;
+        let wall = walls.iter().copied().fold(0.0, f64::max);
+        all.push((
+            wall,
+            CeilingRound {
+                alone_ns_per_robot_step: ns(alone),
+                together_ns_per_robot_step: together,
+                speedup: copies as f64 * ns(alone) / mean,
+            },
+        ));
+    }
+    let mut by_speedup: Vec<usize> = (0..all.len()).collect();
+    by_speedup.sort_by(|&a, &b| all[a].1.speedup.total_cmp(&all[b].1.speedup));
+    let (wall, median) =
+        (all[by_speedup[(all.len() - 1) / 2]].0, all[by_speedup[(all.len() - 1) / 2]].1.speedup);
+    let total = rs * copies as f64;
+    Ok(Report {
+        what: format!("{copies} independent one-thread copies of {what}, alone and at once"),
+        robots: s.swarm.robots,
+        steps: args.steps,
+        jobs: args.jobs,
+        density_preserving: args.density_preserving && preset.is_none(),
+        arena_radius: s.arena.harvest_outer_radius,
+        wall_seconds: wall,
+        robot_steps_per_second: total / wall,
+        ns_per_robot_step: wall * 1e9 / total,
+        peak_rss_bytes: peak_rss_bytes(),
+        ns_per_robot_step_by_phase: None,
+        presets: None,
+        rounds_ns_per_robot_step: None,
+        ceiling: Some(Ceiling { copies, speedup: median, rounds: all.into_iter().map(|(_, r)| r).collect() }),
+    })
+}
+
+/// Runs `measure` `rounds` times (at least once) and returns the round
+/// with the median `ns_per_robot_step` (the lower middle one for an even
+/// count), with every round's figure attached when there are several.
+pub fn median_round(rounds: u32, mut measure: impl FnMut() -> Result<Report>) -> Result<Report> {
+    let all: Vec<Report> = (0..rounds.max(1)).map(|_| measure()).collect::<Result<_>>()?;
+    let ns: Vec<f64> = all.iter().map(|r| r.ns_per_robot_step).collect();
+    let mut order: Vec<usize> = (0..all.len()).collect();
+    order.sort_by(|&a, &b| ns[a].total_cmp(&ns[b]));
+    let mut median = all[order[(all.len() - 1) / 2]].clone();
+    if all.len() > 1 {
+        median.rounds_ns_per_robot_step = Some(ns);
+    }
+    Ok(median)
 }
 
 /// Times the paper's whole experiment set: every preset with its repeats
@@ -235,6 +377,8 @@ pub fn paper_set(args: &BenchOptions) -> Result<Report> {
         ns_per_robot_step: wall * 1e9 / rs,
         peak_rss_bytes: peak_rss_bytes(),
         ns_per_robot_step_by_phase: None,
+        rounds_ns_per_robot_step: None,
+        ceiling: None,
         presets: Some(
             all.iter()
                 .zip(&thread_seconds)

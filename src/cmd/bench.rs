@@ -1,6 +1,6 @@
 //! `forager bench`: simulation speed and memory, as JSON on stdout.
 
-use forager::bench::{one_run, paper_set, preset_run, BenchOptions};
+use forager::bench::{ceiling, median_round, one_run, paper_set, preset_run, BenchOptions};
 use forager::{bad_input, Result};
 
 /// Options of `forager bench`.
@@ -27,6 +27,16 @@ pub struct Args {
     /// arena; --robots and --density-preserving do not apply), --steps steps.
     #[arg(long, value_name = "NAME", conflicts_with_all = ["paper", "robots", "density_preserving"])]
     pub preset: Option<String>,
+    /// Instead: run --jobs one-thread copies of the repeat chosen (--robots
+    /// or --preset) that share nothing, one alone and then all at once; the
+    /// speed-up of all at once over one alone is the most that --jobs
+    /// threads can give on this machine ("ceiling" in the JSON).
+    #[arg(long, conflicts_with = "paper")]
+    pub ceiling: bool,
+    /// Measure this many times and report the round with the median time,
+    /// every round's figure beside it (a shared machine is noisy).
+    #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u32).range(1..))]
+    pub rounds: u32,
 }
 
 /// Runs `forager bench`.
@@ -41,9 +51,10 @@ pub fn exec(args: Args) -> Result<()> {
         jobs: args.jobs,
     };
     let report = match (&args.preset, args.paper) {
-        (Some(name), _) => preset_run(name, &opts)?,
-        (None, true) => paper_set(&opts)?,
-        (None, false) => one_run(&opts)?,
+        _ if args.ceiling => ceiling(args.preset.as_deref(), &opts, args.rounds)?,
+        (Some(name), _) => median_round(args.rounds, || preset_run(name, &opts))?,
+        (None, true) => median_round(args.rounds, || paper_set(&opts))?,
+        (None, false) => median_round(args.rounds, || one_run(&opts))?,
     };
     println!("{}", serde_json::to_string_pretty(&report)?);
     Ok(())

@@ -72,3 +72,56 @@ fn a_preset_is_timed_as_it_is() {
     let wall = v["wall_seconds"].as_f64().unwrap();
     assert!((v["ns_per_robot_step"].as_f64().unwrap() - wall * 1e9 / 2000.0).abs() < 1e-6 * wall * 1e9);
 }
+
+#[test]
+fn rounds_report_the_median_round_and_every_round() {
+    let v = bench(&["--robots", "60", "--steps", "10", "--rounds", "3"]);
+    let rounds: Vec<f64> = v["rounds_ns_per_robot_step"]
+        .as_array()
+        .expect("every round")
+        .iter()
+        .map(|x| x.as_f64().unwrap())
+        .collect();
+    assert_eq!(rounds.len(), 3, "{v}");
+    let mut sorted = rounds.clone();
+    sorted.sort_by(f64::total_cmp);
+    // The report is the median round's, so its own figure is that one.
+    assert_eq!(v["ns_per_robot_step"].as_f64().unwrap(), sorted[1], "{v}");
+    // One round (the default) adds no key.
+    assert!(bench(&["--robots", "60", "--steps", "10"]).get("rounds_ns_per_robot_step").is_none());
+}
+
+#[test]
+fn the_ceiling_runs_copies_alone_and_at_once() {
+    let v = bench(&["--ceiling", "--robots", "60", "--steps", "10", "--jobs", "2", "--rounds", "2"]);
+    let c = &v["ceiling"];
+    assert_eq!(c["copies"], 2, "{v}");
+    let rounds = c["rounds"].as_array().unwrap();
+    assert_eq!(rounds.len(), 2, "{v}");
+    for r in rounds {
+        let alone = r["alone_ns_per_robot_step"].as_f64().unwrap();
+        let together: Vec<f64> =
+            r["together_ns_per_robot_step"].as_array().unwrap().iter().map(|x| x.as_f64().unwrap()).collect();
+        assert_eq!(together.len(), 2, "{v}");
+        let mean = together.iter().sum::<f64>() / 2.0;
+        assert!(alone > 0.0 && (r["speedup"].as_f64().unwrap() - 2.0 * alone / mean).abs() < 1e-9, "{v}");
+    }
+    // The median of two is the lower one.
+    let speedups: Vec<f64> = rounds.iter().map(|r| r["speedup"].as_f64().unwrap()).collect();
+    assert_eq!(c["speedup"].as_f64().unwrap(), speedups[0].min(speedups[1]), "{v}");
+    // The headline rate is all the copies' robot-steps over the wall time.
+    let rate = v["robot_steps_per_second"].as_f64().unwrap();
+    assert!((rate * v["wall_seconds"].as_f64().unwrap() - 2.0 * 600.0).abs() < 1e-6 * 1200.0, "{v}");
+    assert!(v.get("ns_per_robot_step_by_phase").is_none());
+    // A preset as it is.
+    let p = bench(&["--ceiling", "--preset", "chain-3", "--steps", "5", "--jobs", "1"]);
+    assert_eq!((p["robots"].as_u64(), p["ceiling"]["copies"].as_u64()), (Some(100), Some(1)), "{p}");
+}
+
+#[test]
+fn the_ceiling_and_rounds_refuse_what_they_cannot_do() {
+    let o = run(&["bench", "--ceiling", "--paper"]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    let o = run(&["bench", "--rounds", "0"]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+}
