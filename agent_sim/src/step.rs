@@ -682,6 +682,9 @@ pub struct Stepper {
     /// Per robot, whether this step's plan reaches beyond the robot's own
     /// fields (the parallel apply's second pass).
     beyond: Vec<bool>,
+    /// Robots below which the parallel apply's first pass runs on one
+    /// thread ([`OWN_PART`]; tests lower it).
+    own_part: usize,
     /// The phase times, when a benchmark asked for them.
     clock: Option<PhaseTimes>,
     /// Whether `in_ring` and `of_stage` are counted (known-target only;
@@ -769,6 +772,7 @@ impl Stepper {
             cell_order_min: CELL_ORDER_MIN_ROBOTS,
             count_workers: s.policy.kind == PolicyKind::KnownTarget,
             beyond: Vec::new(),
+            own_part: OWN_PART,
             clock: None,
         }
     }
@@ -797,6 +801,14 @@ impl Stepper {
     /// (tests use it to show that the layout does not change results).
     pub fn with_cell_order_min(mut self, n: usize) -> Self {
         self.cell_order_min = n;
+        self
+    }
+
+    /// Makes the parallel apply's first pass split its robots down to
+    /// parts of `n` (at least 1; tests use it to show that the split does
+    /// not change results).
+    pub fn with_apply_part(mut self, n: usize) -> Self {
+        self.own_part = n.max(1);
         self
     }
 
@@ -1031,7 +1043,7 @@ impl Stepper {
             theta: &mut r.theta,
             beyond: &mut self.beyond,
         };
-        let (wandering, avoided) = own.apply(&self.plans, &r.alive, &r.task, c.m - 1);
+        let (wandering, avoided) = own.apply(&self.plans, &r.alive, &r.task, c.m - 1, self.own_part);
         *wandering_steps += wandering;
         *avoidance_turns += avoided;
         for i in 0..r.len() {
@@ -1068,16 +1080,18 @@ const OWN_PART: usize = 2048;
 
 impl OwnFields<'_> {
     /// Applies `plans` (robot order, all robots) to these robots' own
-    /// fields, halving the work between the pool's threads down to
-    /// [`OWN_PART`] robots (`rayon::join`: a thread that comes late leaves
+    /// fields, halving the work between the pool's threads down to `part`
+    /// robots ([`OWN_PART`]; `rayon::join`: a thread that comes late leaves
     /// its half to the caller); returns the wandering steps and avoidance
     /// turns counted.
-    fn apply(self, plans: &[Plan], alive: &[bool], task: &[Task], per: usize) -> (u64, u64) {
+    fn apply(self, plans: &[Plan], alive: &[bool], task: &[Task], per: usize, part: usize) -> (u64, u64) {
         let n = self.x.len();
-        if n > OWN_PART && rayon::current_num_threads() > 1 {
+        if n > part && rayon::current_num_threads() > 1 {
             let (a, b) = self.split_at(n / 2, per);
-            let (u, v) =
-                rayon::join(|| a.apply(plans, alive, task, per), || b.apply(plans, alive, task, per));
+            let (u, v) = rayon::join(
+                || a.apply(plans, alive, task, per, part),
+                || b.apply(plans, alive, task, per, part),
+            );
             return (u.0 + v.0, u.1 + v.1);
         }
         let (mut wandering, mut avoided) = (0, 0);

@@ -74,8 +74,10 @@ fn same_seed_same_run_different_seed_different_run() {
 }
 
 /// The parallel path plans on two threads, in the robot grid's cell order
-/// (large swarms) or in robot order; either must give the very run of the
-/// sequential path, also after a kidnap leaves dead robots out of the grid.
+/// (large swarms) or in robot order, and applies the plans in two passes
+/// (split here into parts of 7 robots); either must give the very run of
+/// the sequential path, also after a kidnap leaves dead robots out of the
+/// grid.
 #[test]
 fn parallel_plan_phase_gives_the_same_run_as_sequential() {
     for (name, steps) in [("double-both", 200), ("kidnap-1000", 1100), ("chain-4", 300)] {
@@ -85,8 +87,10 @@ fn parallel_plan_phase_gives_the_same_run_as_sequential() {
         let run = |parallel_min: usize, cell_order_min: usize| -> SwarmState {
             let mut rng = agent_sim::repeat_rng(p.scenario().run.seed, 0);
             let mut state = SwarmState::new(&p, &mut rng);
-            let mut stepper =
-                Stepper::new(&p).with_parallel_min(parallel_min).with_cell_order_min(cell_order_min);
+            let mut stepper = Stepper::new(&p)
+                .with_parallel_min(parallel_min)
+                .with_cell_order_min(cell_order_min)
+                .with_apply_part(7);
             for _ in 0..steps {
                 stepper.step(&p, &mut state, &mut rng, &mut ());
             }
