@@ -30,6 +30,12 @@ pub struct Grid {
     /// The slot of each point, in push order, as of the last [`Grid::finish`].
     slots: Vec<u32>,
     staged: Vec<Staged>,
+    /// Set by [`Grid::unordered`]: its points' cells are found only when it
+    /// must be sorted (it holds more than [`LINEAR_MAX`] points).
+    defer_cells: bool,
+    /// As of the last [`Grid::finish`]: the points were left in push order,
+    /// unsorted (`start` is then stale), and every query reads them all.
+    flat: bool,
 }
 
 /// A point pushed since the last [`Grid::clear`], with its cell.
@@ -55,7 +61,22 @@ impl Grid {
             pos: Vec::new(),
             slots: Vec::new(),
             staged: Vec::new(),
+            defer_cells: false,
+            flat: false,
         }
+    }
+
+    /// The same grid, for queries whose answers do not depend on the order
+    /// in which points are visited ([`Grid::nearest`], [`Grid::count_within`]):
+    /// with at most [`LINEAR_MAX_CELLS`] cells, while it holds at most
+    /// [`LINEAR_MAX`] points they are not sorted into cells at all, since
+    /// every query then reads them all anyway (the paper's item grids: the
+    /// counting sort and the cells' coordinates were about 70 of a
+    /// robot-step's 1690 instructions). [`Grid::for_each_within`] and
+    /// [`Grid::gather_within`] then visit the points in push order.
+    pub fn unordered(mut self) -> Self {
+        self.defer_cells = self.dim * self.dim <= LINEAR_MAX_CELLS;
+        self
     }
 
     /// Side of a cell.
@@ -92,6 +113,10 @@ impl Grid {
     /// (x, y), clamped to the grid: every point within `radius` lies in them.
     #[inline(always)]
     fn square(&self, x: f64, y: f64, radius: f64) -> (usize, usize, usize, usize) {
+        // A flat grid's points are all in "cell 0" (see `finish`).
+        if self.flat {
+            return (0, 0, 0, 0);
+        }
         (self.coord(x - radius), self.coord(x + radius), self.coord(y - radius), self.coord(y + radius))
     }
 
@@ -103,8 +128,13 @@ impl Grid {
     /// Stages point `id` at (x, y); call [`Grid::finish`] after the last one.
     #[inline]
     pub fn push(&mut self, id: u32, x: f64, y: f64) {
-        let cell = (self.coord(y) * self.dim + self.coord(x)) as u32;
+        let cell = if self.defer_cells { 0 } else { self.cell_of(x, y) };
         self.staged.push(Staged { cell, id, x, y });
+    }
+
+    #[inline]
+    fn cell_of(&self, x: f64, y: f64) -> u32 {
+        (self.coord(y) * self.dim + self.coord(x)) as u32
     }
 
     /// Sorts the staged points into their cells (stable: ids keep their
@@ -116,6 +146,27 @@ impl Grid {
     /// first slot of cell c + 1. No second cursor array, no allocation once
     /// the buffers have grown.
     pub fn finish(&mut self) {
+        let n = self.staged.len();
+        self.flat = self.defer_cells && n <= LINEAR_MAX;
+        if self.flat {
+            self.ids.clear();
+            self.ids.extend(self.staged.iter().map(|s| s.id));
+            self.pos.clear();
+            self.pos.extend(self.staged.iter().map(|s| [s.x, s.y]));
+            self.slots.clear();
+            self.slots.extend(0..n as u32);
+            // Every query's square is then cell 0 (`Grid::square`), which
+            // these starts make the whole list.
+            self.start[0] = 0;
+            self.start[1] = n as u32;
+            return;
+        }
+        if self.defer_cells {
+            for k in 0..n {
+                let Staged { x, y, .. } = self.staged[k];
+                self.staged[k].cell = self.cell_of(x, y);
+            }
+        }
         let start = &mut self.start[..];
         start.fill(0);
         for s in &self.staged {
@@ -126,7 +177,6 @@ impl Grid {
             acc += *v;
             *v = acc;
         }
-        let n = self.staged.len();
         self.ids.resize(n, 0);
         self.pos.resize(n, [0.0; 2]);
         self.slots.resize(n, 0);
@@ -375,6 +425,44 @@ mod tests {
                 da.partial_cmp(&db).unwrap().then(a.cmp(&b))
             });
             prop_assert_eq!(g.nearest(qx, qy, radius).map(|b| b.0), best);
+        }
+
+        /// An unordered grid answers as an ordered one, whether it is left
+        /// flat (at most 64 points and 64 cells) or sorted; points are drawn
+        /// from a few places so that ties of distance (and ids) decide.
+        #[test]
+        fn an_unordered_grid_answers_as_brute_force(
+            picks in proptest::collection::vec(0usize..12, 0..100),
+            places in proptest::collection::vec((-9.9f64..9.9, -9.9f64..9.9), 12),
+            rounds in 1usize..3,
+            qx in -9.9f64..9.9, qy in -9.9f64..9.9, radius in 0.1f64..12.0, cell in 0.5f64..4.0,
+        ) {
+            let points: Vec<_> = picks.iter().map(|&k| places[k]).collect();
+            let mut g = Grid::new(10.0, cell).unordered();
+            // Rebuilt more than once: a flat grid after a sorted one (and
+            // back) answers from the right arrays.
+            for r in 0..rounds {
+                let n = if r + 1 == rounds { points.len() } else { points.len() / 2 + 70 };
+                g.clear();
+                for i in 0..n {
+                    let (x, y) = points.get(i).copied().unwrap_or((0.5, -0.5));
+                    g.push(i as u32, x, y);
+                }
+                g.finish();
+            }
+            let dist2 = |i: u32| (points[i as usize].0 - qx).powi(2) + (points[i as usize].1 - qy).powi(2);
+            let within: Vec<u32> = (0..points.len() as u32).filter(|&i| dist2(i) <= radius * radius).collect();
+            let best = within.iter().copied()
+                .min_by(|&a, &b| dist2(a).partial_cmp(&dist2(b)).unwrap().then(a.cmp(&b)));
+            prop_assert_eq!(g.nearest(qx, qy, radius).map(|b| b.0), best);
+            prop_assert_eq!(g.count_within(qx, qy, radius, |_, _| true) as usize, within.len());
+            prop_assert_eq!(g.count_within(qx, qy, radius, |_, id| id % 3 == 0) as usize,
+                within.iter().filter(|&&id| id % 3 == 0).count());
+            let mut seen = Vec::new();
+            g.for_each_within(qx, qy, radius, |id, _, _, _| seen.push(id));
+            seen.sort_unstable();
+            prop_assert_eq!(&seen, &within);
+            prop_assert!(g.slots().iter().enumerate().all(|(k, &slot)| g.ids()[slot as usize] == k as u32));
         }
 
         #[test]

@@ -752,7 +752,10 @@ impl Stepper {
         // finds the same items: `Grid` answers do not depend on the layout).
         // A chain's inner rings then cost cells in proportion to their area.
         let items = (1..=c.m)
-            .map(|j| Grid::new(if j == c.m { half } else { c.radii[j] + s.swarm.robot_diameter }, item_cell))
+            .map(|j| {
+                Grid::new(if j == c.m { half } else { c.radii[j] + s.swarm.robot_diameter }, item_cell)
+                    .unordered()
+            })
             .collect();
         Self {
             consts: c,
