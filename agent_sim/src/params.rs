@@ -130,12 +130,15 @@ impl Arena {
     /// `[r0, r1, ..., rM]`: the nest radius, each cache ring's outer radius
     /// from the inside out, the wall.
     pub fn ring_radii(&self) -> Vec<f64> {
-        let mut r = Vec::with_capacity(self.relay_radii.len() + 3);
-        r.push(self.nest_radius);
-        r.push(self.cache_outer_radius);
-        r.extend_from_slice(&self.relay_radii);
-        r.push(self.harvest_outer_radius);
-        r
+        self.ring_radii_iter().collect()
+    }
+
+    /// [`Arena::ring_radii`] without a `Vec` (read at every recorded step).
+    pub fn ring_radii_iter(&self) -> impl Iterator<Item = f64> + '_ {
+        [self.nest_radius, self.cache_outer_radius]
+            .into_iter()
+            .chain(self.relay_radii.iter().copied())
+            .chain(std::iter::once(self.harvest_outer_radius))
     }
 
     /// The number of tasks M (= cache rings + 1): 2 for the paper's arena.

@@ -309,8 +309,15 @@ impl SwarmState {
 
     /// Counts at this step.
     pub fn stats(&self, params: &CheckedScenario) -> StepStats {
-        let radii = params.scenario().arena.ring_radii();
-        let m = radii.len() - 1;
+        // The radii on the stack: a Vec here was an allocation a step.
+        let mut all = [0.0; MAX_TASKS + 1];
+        let mut m = 0;
+        for (slot, r) in all.iter_mut().zip(params.scenario().arena.ring_radii_iter()) {
+            *slot = r;
+            m += 1;
+        }
+        let radii = &all[..m];
+        let m = m - 1;
         let mut st = StepStats::new(self.step, m);
         st.task_changes = self.task_changes;
         st.nest_deliveries = self.nest_deliveries;
@@ -328,7 +335,7 @@ impl SwarmState {
         let mut bins = [0u32; MAX_TASKS + 2];
         let it = &self.items;
         for ((&x, &y), &carrier) in it.x.iter().zip(&it.y).zip(&it.carrier) {
-            let ring = ring_of(&radii, norm(x, y));
+            let ring = ring_of(radii, norm(x, y));
             bins[if carrier != NONE { m + 1 } else { ring }] += 1;
         }
         st.nest_objects = bins[0];
