@@ -36,6 +36,9 @@ pub struct Grid {
     /// As of the last [`Grid::finish`]: the points were left in push order,
     /// unsorted (`start` is then stale), and every query reads them all.
     flat: bool,
+    /// As of the last [`Grid::finish`]: flat, and the ids rise with the
+    /// slot (the item grids: items are pushed in index order).
+    ascending: bool,
 }
 
 /// A point pushed since the last [`Grid::clear`], with its cell.
@@ -63,6 +66,7 @@ impl Grid {
             staged: Vec::new(),
             defer_cells: false,
             flat: false,
+            ascending: false,
         }
     }
 
@@ -148,9 +152,11 @@ impl Grid {
     pub fn finish(&mut self) {
         let n = self.staged.len();
         self.flat = self.defer_cells && n <= LINEAR_MAX;
+        self.ascending = false;
         if self.flat {
             self.ids.clear();
             self.ids.extend(self.staged.iter().map(|s| s.id));
+            self.ascending = self.ids.windows(2).all(|w| w[0] < w[1]);
             self.pos.clear();
             self.pos.extend(self.staged.iter().map(|s| [s.x, s.y]));
             self.slots.clear();
@@ -333,6 +339,29 @@ impl Grid {
     /// (callgrind --branch-sim, the paper's arena).
     #[inline]
     fn scan_all(&self, x: f64, y: f64, best: &mut (f64, u32, usize)) {
+        debug_assert_eq!(best.1, u32::MAX, "scan_all starts from no point");
+        if self.ascending {
+            // The ids rise with the slot, so the least (d2, id) is the first
+            // point at the least d2: one 64-bit key a point (d2 >= 0, whose
+            // bits order as its values do) and a strict compare, two
+            // conditional moves (about 12 instructions a point against the
+            // 19 of the 128-bit keys below). Admitted: d2 <= r2, i.e. bits
+            // below those of r2's successor.
+            let mut least = best.0.to_bits() + 1;
+            let mut slot = usize::MAX;
+            for (k, p) in self.pos.iter().enumerate() {
+                let dx = p[0] - x;
+                let dy = p[1] - y;
+                let d = (dx * dx + dy * dy).to_bits();
+                let closer = d < least;
+                least = if closer { d } else { least };
+                slot = if closer { k } else { slot };
+            }
+            if slot != usize::MAX {
+                *best = (f64::from_bits(least), self.ids[slot], slot);
+            }
+            return;
+        }
         // Each point as one integer key, (d2, id, slot) from the high bits
         // down: d2 >= 0, whose bits order as its values do, then the id
         // (unique, so the slot never decides). The least key is the least
@@ -428,13 +457,14 @@ mod tests {
         }
 
         /// An unordered grid answers as an ordered one, whether it is left
-        /// flat (at most 64 points and 64 cells) or sorted; points are drawn
-        /// from a few places so that ties of distance (and ids) decide.
+        /// flat (at most 64 points and 64 cells) or sorted, its ids pushed
+        /// rising or falling; points are drawn from a few places so that
+        /// ties of distance (and ids) decide.
         #[test]
         fn an_unordered_grid_answers_as_brute_force(
             picks in proptest::collection::vec(0usize..12, 0..100),
             places in proptest::collection::vec((-9.9f64..9.9, -9.9f64..9.9), 12),
-            rounds in 1usize..3,
+            rounds in 1usize..3, reversed: bool,
             qx in -9.9f64..9.9, qy in -9.9f64..9.9, radius in 0.1f64..12.0, cell in 0.5f64..4.0,
         ) {
             let points: Vec<_> = picks.iter().map(|&k| places[k]).collect();
@@ -444,7 +474,9 @@ mod tests {
             for r in 0..rounds {
                 let n = if r + 1 == rounds { points.len() } else { points.len() / 2 + 70 };
                 g.clear();
-                for i in 0..n {
+                // Ids rising with the push order (the item grids) or not.
+                for k in 0..n {
+                    let i = if reversed { n - 1 - k } else { k };
                     let (x, y) = points.get(i).copied().unwrap_or((0.5, -0.5));
                     g.push(i as u32, x, y);
                 }
@@ -462,7 +494,10 @@ mod tests {
             g.for_each_within(qx, qy, radius, |id, _, _, _| seen.push(id));
             seen.sort_unstable();
             prop_assert_eq!(&seen, &within);
-            prop_assert!(g.slots().iter().enumerate().all(|(k, &slot)| g.ids()[slot as usize] == k as u32));
+            // The k-th pushed point's slot holds its id.
+            let n = points.len();
+            let pushed = |k: usize| if reversed { n - 1 - k } else { k } as u32;
+            prop_assert!(g.slots().iter().enumerate().all(|(k, &slot)| g.ids()[slot as usize] == pushed(k)));
         }
 
         #[test]
