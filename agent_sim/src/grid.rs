@@ -136,6 +136,28 @@ impl Grid {
         self.staged.push(Staged { cell, id, x, y });
     }
 
+    /// Stages the points of `alive` among (`x`, `y`), their indices as ids,
+    /// as [`Grid::push`] would one by one, with the grid's layout read once
+    /// (pushed one by one, the grid's fields were read again for every
+    /// point, as the staging buffer might have been them).
+    #[inline]
+    pub fn push_alive(&mut self, x: &[f64], y: &[f64], alive: &[bool]) {
+        let (half, inv, dim, defer) = (self.half_extent, self.inv_cell, self.dim, self.defer_cells);
+        // Grid::coord, on the copies.
+        let coord = |v: f64| {
+            let c = ((v + half) * inv) as i32;
+            (c.max(0) as usize).min(dim - 1)
+        };
+        let staged = &mut self.staged;
+        staged.reserve(x.len());
+        for (i, ((&x, &y), &alive)) in x.iter().zip(y).zip(alive).enumerate() {
+            if alive {
+                let cell = if defer { 0 } else { (coord(y) * dim + coord(x)) as u32 };
+                staged.push(Staged { cell, id: i as u32, x, y });
+            }
+        }
+    }
+
     #[inline]
     fn cell_of(&self, x: f64, y: f64) -> u32 {
         (self.coord(y) * self.dim + self.coord(x)) as u32
@@ -498,6 +520,28 @@ mod tests {
             let n = points.len();
             let pushed = |k: usize| if reversed { n - 1 - k } else { k } as u32;
             prop_assert!(g.slots().iter().enumerate().all(|(k, &slot)| g.ids()[slot as usize] == pushed(k)));
+        }
+
+        /// Staging the alive ones of arrays of points is pushing them one by one.
+        #[test]
+        fn pushing_the_alive_is_pushing_them_one_by_one(
+            points in proptest::collection::vec((-9.9f64..9.9, -9.9f64..9.9, proptest::bool::weighted(0.8)), 0..120),
+            cell in 0.3f64..3.0,
+        ) {
+            let (x, y): (Vec<f64>, Vec<f64>) = points.iter().map(|p| (p.0, p.1)).unzip();
+            let alive: Vec<bool> = points.iter().map(|p| p.2).collect();
+            let mut one_by_one = Grid::new(10.0, cell);
+            for i in (0..x.len()).filter(|&i| alive[i]) {
+                one_by_one.push(i as u32, x[i], y[i]);
+            }
+            one_by_one.finish();
+            let mut at_once = Grid::new(10.0, cell);
+            at_once.push_alive(&x, &y, &alive);
+            at_once.finish();
+            prop_assert_eq!(at_once.ids(), one_by_one.ids());
+            prop_assert_eq!(at_once.slots(), one_by_one.slots());
+            prop_assert_eq!(&at_once.pos, &one_by_one.pos);
+            prop_assert_eq!(&at_once.start, &one_by_one.start);
         }
 
         #[test]

@@ -1299,6 +1299,11 @@ fn rebuild_robot_grid(
     *in_ring = [0; MAX_TASKS];
     *of_stage = [0; MAX_TASKS];
     let r = &state.robots;
+    if !count_workers {
+        grid.push_alive(&r.x, &r.y, &r.alive);
+        grid.finish();
+        return;
+    }
     for i in 0..r.len() {
         if r.alive[i] {
             grid.push(i as u32, r.x[i], r.y[i]);
