@@ -50,6 +50,21 @@ struct Staged {
     y: f64,
 }
 
+/// The cell, along one axis, of coordinate `v` on a grid of `dim` cells a
+/// side over [-half, half], `inv` cells a unit.
+#[inline(always)]
+fn coord(v: f64, half: f64, inv: f64, dim: usize) -> usize {
+    // `as` truncates towards zero and saturates (NaN to 0), which is floor
+    // for every coordinate that can land in a cell. Through i32: the
+    // saturating f64 -> u64 conversion cost 8% of a step (callgrind), the
+    // i32 one is a single instruction and a clamp; the grid's side is far
+    // below i32::MAX cells (validation caps the cell count). (Clamping
+    // the float first with `f64::clamp` cost 40% more: it checks its
+    // bounds on every call.)
+    let c = ((v + half) * inv) as i32;
+    (c.max(0) as usize).min(dim - 1)
+}
+
 impl Grid {
     /// A grid covering [-half_extent, half_extent]^2 with cells of side `cell`.
     pub fn new(half_extent: f64, cell: f64) -> Self {
@@ -75,8 +90,8 @@ impl Grid {
     /// with at most [`LINEAR_MAX_CELLS`] cells, while it holds at most
     /// [`LINEAR_MAX`] points they are not sorted into cells at all, since
     /// every query then reads them all anyway (the paper's item grids: the
-    /// counting sort and the cells' coordinates were about 70 of a
-    /// robot-step's 1690 instructions). [`Grid::for_each_within`] and
+    /// counting sort and the cells' coordinates were about 45 of a
+    /// robot-step's 1685 instructions). [`Grid::for_each_within`] and
     /// [`Grid::gather_within`] then visit the points in push order.
     pub fn unordered(mut self) -> Self {
         self.defer_cells = self.dim * self.dim <= LINEAR_MAX_CELLS;
@@ -102,15 +117,7 @@ impl Grid {
 
     #[inline]
     fn coord(&self, v: f64) -> usize {
-        // `as` truncates towards zero and saturates (NaN to 0), which is floor
-        // for every coordinate that can land in a cell. Through i32: the
-        // saturating f64 -> u64 conversion cost 8% of a step (callgrind), the
-        // i32 one is a single instruction and a clamp; the grid's side is far
-        // below i32::MAX cells (validation caps the cell count). (Clamping
-        // the float first with `f64::clamp` cost 40% more: it checks its
-        // bounds on every call.)
-        let c = ((v + self.half_extent) * self.inv_cell) as i32;
-        (c.max(0) as usize).min(self.dim - 1)
+        coord(v, self.half_extent, self.inv_cell, self.dim)
     }
 
     /// The cells (x0, x1, y0, y1) of the square of side 2 `radius` around
@@ -143,11 +150,7 @@ impl Grid {
     #[inline]
     pub fn push_alive(&mut self, x: &[f64], y: &[f64], alive: &[bool]) {
         let (half, inv, dim, defer) = (self.half_extent, self.inv_cell, self.dim, self.defer_cells);
-        // Grid::coord, on the copies.
-        let coord = |v: f64| {
-            let c = ((v + half) * inv) as i32;
-            (c.max(0) as usize).min(dim - 1)
-        };
+        let coord = |v: f64| coord(v, half, inv, dim);
         let staged = &mut self.staged;
         staged.reserve(x.len());
         for (i, ((&x, &y), &alive)) in x.iter().zip(y).zip(alive).enumerate() {
