@@ -3,8 +3,11 @@
 //! of the baseline and of the chains (per robot: a chain should cost no
 //! more than the baseline); every preset once on one thread; and the
 //! paper's whole set (every preset, 20 repeats, 2000 steps) on all cores, as
-//! `forager bench --paper` runs it.
+//! `forager bench --paper` runs it. And the grid's queries one by one: the
+//! nearest item in the paper's arena (a flat item grid) and in a 1000-item
+//! one (sorted), and the IR scan.
 
+use agent_sim::grid::{Grid, GATHER};
 use agent_sim::{CheckedScenario, Scenario, Stepper, SwarmState};
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
 
@@ -85,5 +88,59 @@ fn paper_set(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, step, chains, paper_set);
+/// `n` points spread evenly over the disc of radius `r` (a fixed
+/// sunflower pattern, so the bench needs no random numbers).
+fn disc(n: usize, r: f64) -> Vec<(f64, f64)> {
+    let golden = std::f64::consts::PI * (3.0 - 5f64.sqrt());
+    (0..n)
+        .map(|k| {
+            let rad = r * ((k as f64 + 0.5) / n as f64).sqrt();
+            let phi = golden * k as f64;
+            (rad * phi.cos(), rad * phi.sin())
+        })
+        .collect()
+}
+
+fn grid_queries(c: &mut Criterion) {
+    let mut g = c.benchmark_group("grid");
+    let queries = disc(256, 4.9);
+    g.throughput(Throughput::Elements(queries.len() as u64));
+    // The paper's harvest ring grid: 5 m arena, 1.5 m cells, 40 items.
+    let build = |points: &[(f64, f64)], half: f64, cell: f64, unordered: bool| {
+        let mut grid = Grid::new(half, cell);
+        if unordered {
+            grid = grid.unordered();
+        }
+        for (k, &(x, y)) in points.iter().enumerate() {
+            grid.push(k as u32, x, y);
+        }
+        grid.finish();
+        grid
+    };
+    let items = disc(40, 5.0);
+    let flat = build(&items, 5.04, 1.5, true);
+    g.bench_function("nearest_paper_items", |b| {
+        b.iter(|| queries.iter().filter_map(|&(x, y)| flat.nearest(x, y, 3.0)).count())
+    });
+    // 1000 items over the density-preserving 1000-robot arena (22.4 m).
+    let many = build(&disc(1000, 22.36), 22.4, 1.5, true);
+    let far: Vec<_> = queries.iter().map(|&(x, y)| (4.5 * x, 4.5 * y)).collect();
+    g.bench_function("nearest_1000_items", |b| {
+        b.iter(|| far.iter().filter_map(|&(x, y)| many.nearest(x, y, 3.0)).count())
+    });
+    // The IR scan in the paper's robot grid: 50 robots, 1 m cells.
+    let robots = build(&disc(50, 5.0), 5.04, 1.0, false);
+    g.bench_function("ir_scan_paper_robots", |b| {
+        let mut near = [0; GATHER];
+        b.iter(|| {
+            queries
+                .iter()
+                .filter_map(|&(x, y)| robots.gather_within(x, y, 0.32, u32::MAX, &mut near))
+                .sum::<usize>()
+        })
+    });
+    g.finish();
+}
+
+criterion_group!(benches, step, chains, paper_set, grid_queries);
 criterion_main!(benches);
