@@ -326,7 +326,7 @@ impl Grid {
         // (d2, id, slot) of the best so far; starting at (r2, MAX) admits
         // exactly the points within `radius` (ids are below u32::MAX).
         let mut best = (r2, u32::MAX, usize::MAX);
-        if self.ids.len() <= LINEAR_MAX && self.dim * self.dim <= LINEAR_MAX_CELLS {
+        if self.flat || (self.ids.len() <= LINEAR_MAX && self.dim * self.dim <= LINEAR_MAX_CELLS) {
             self.scan_all(x, y, &mut best);
             return self.answer(x, y, best);
         }
