@@ -644,10 +644,12 @@ const CELL_ORDER_MIN_ROBOTS: usize = 1 << 14;
 /// - in robot order, `plans[i]` is rewritten for every alive robot before
 ///   `apply` reads it, and `apply` skips removed robots, whose stale plans
 ///   are never read;
-/// - in cell order, `plans` (in push order), `plans_in_cell_order`,
-///   `mine_in_cell_order` and `mine_in_robot_order` are resized and
-///   rewritten whole (the records are emptied in robot order);
-/// - `changes` and `claimed` are reset at the start of `apply`.
+/// - in cell order, `plans` (gathered in push order, then spread to robot
+///   order after a kidnap), `plans_in_cell_order`, `mine_in_cell_order`
+///   and `mine_in_robot_order` are resized and rewritten whole (the
+///   records are emptied in robot order);
+/// - `changes` and `claimed` are reset at the start of `apply`, and in
+///   parallel `beyond` is rewritten for every robot in its first pass.
 ///
 /// The snapshot tests (`tests/snapshot.rs`) check it: a resumed repeat, on
 /// a fresh stepper, ends in the bytes of an uninterrupted one.
@@ -663,9 +665,9 @@ pub struct Stepper {
     in_ring: [u32; MAX_TASKS],
     /// Robots of each stage anywhere, for known-target's `all-storers`.
     of_stage: [u32; MAX_TASKS],
-    /// Plans in robot order ([`Layout::Sequential`], [`Layout::Parallel`]),
-    /// or, in cell order, gathered from `plans_in_cell_order` into push
-    /// order (the alive robots in index order).
+    /// Plans in robot order, as `apply` reads them; in cell order gathered
+    /// from `plans_in_cell_order` into push order (the alive robots in
+    /// index order), which is robot order until a kidnap (then spread).
     plans: Vec<Plan>,
     /// Plans in the robot grid's cell order ([`Layout::CellOrder`]).
     plans_in_cell_order: Vec<Plan>,
@@ -929,9 +931,13 @@ impl Stepper {
                     .zip(&slots[k * PART..])
                     .for_each(|(plan, &slot)| *plan = sorted[slot as usize]);
             });
+            // Push order is robot order while no robot is removed.
+            if state.removed > 0 {
+                spread_to_robot_order(&mut self.plans, &state.robots.alive);
+            }
         }
         let t2 = tick();
-        self.apply(params, state, rng, matches!(layout, Layout::CellOrder), parallel);
+        self.apply(params, state, rng, parallel);
         state.step += 1;
         apply_events(params, state);
         let t3 = tick();
@@ -945,14 +951,14 @@ impl Stepper {
         }
     }
 
-    /// Applies this step's plans in robot order; `in_cell_order`: the plans
-    /// are in push order (see [`Stepper::step`]).
+    /// Applies this step's plans (`plans`, robot order), robot by robot; in
+    /// parallel, in two passes that give the same state
+    /// ([`Stepper::apply_in_two_passes`]).
     fn apply<R: Rng + ?Sized>(
         &mut self,
         params: &CheckedScenario,
         state: &mut SwarmState,
         rng: &mut R,
-        in_cell_order: bool,
         parallel: bool,
     ) {
         let c = &self.consts;
@@ -960,9 +966,7 @@ impl Stepper {
         self.changes.clear();
         self.claimed.iter_mut().for_each(|x| *x = false);
         let step = state.step + 1;
-        // In push order the k-th plan is robot k's while no robot is
-        // removed (every robot alive was pushed, in index order).
-        if parallel && (!in_cell_order || state.removed == 0) {
+        if parallel {
             self.apply_in_two_passes(delay, state, rng);
             return;
         }
@@ -975,20 +979,10 @@ impl Stepper {
             avoidance_turns,
             ..
         } = state;
-        // In cell order the plans are in push order: the alive robots were
-        // pushed into the robot grid in index order, the k-th alive one's
-        // plan is `plans[k]`.
-        let mut alive = 0;
-        for i in 0..r.len() {
+        for (i, plan) in self.plans.iter().enumerate() {
             if !r.alive[i] {
                 continue;
             }
-            let plan = if in_cell_order {
-                alive += 1;
-                &self.plans[alive - 1]
-            } else {
-                &self.plans[i]
-            };
             if !plan.active {
                 r.pause[i] = r.pause[i].saturating_sub(1);
                 continue;
@@ -1011,8 +1005,7 @@ impl Stepper {
         }
     }
 
-    /// [`Stepper::apply`] with the plans in robot order, in two passes
-    /// that give the same state: first, on the pool's threads, what each
+    /// [`Stepper::apply`] in two passes that give the same state: first, on the pool's threads, what each
     /// robot's plan does to its own fields alone (its move, pause, timer
     /// and thresholds); then, on this thread in robot order, what reaches
     /// beyond it (grips, drops, deliveries and task changes, which draw on
@@ -1058,6 +1051,21 @@ impl Stepper {
             for to in plan.decisions.iter().flatten().filter_map(|choice| choice.to) {
                 switch(r, items, i, to, delay, (step, task_changes, &mut self.changes));
             }
+        }
+    }
+}
+
+/// Moves the plans in push order (the k-th alive robot's at k) to robot
+/// order (robot i's at i), in place: walking down, robot i's plan comes
+/// from a place at or below i that is not yet overwritten. Removed robots'
+/// places are left stale; their plans are never read.
+fn spread_to_robot_order(plans: &mut Vec<Plan>, alive: &[bool]) {
+    let mut k = plans.len();
+    plans.resize(alive.len(), Plan::default());
+    for i in (0..alive.len()).rev() {
+        if alive[i] {
+            k -= 1;
+            plans[i] = plans[k];
         }
     }
 }
@@ -1751,7 +1759,7 @@ impl<P: Probe> View<'_, P> {
         if policy.kind == PolicyKind::KnownTarget {
             let workers = match policy.known_target_count {
                 Eq19Count::InRing => {
-                    let mine = me.task() == inner && c.ring(norm(me.x(), me.y())) == ring;
+                    let mine = me.task() == inner && c.ring(me.rad()) == ring;
                     self.in_ring[k] - u32::from(mine)
                 }
                 Eq19Count::AllStorers => self.of_stage[k] - u32::from(me.task() == inner),
