@@ -287,10 +287,9 @@ pub fn ceiling(preset: Option<&str>, args: &BenchOptions, rounds: u32) -> Result
             },
         ));
     }
-    let mut by_speedup: Vec<usize> = (0..all.len()).collect();
-    by_speedup.sort_by(|&a, &b| all[a].1.speedup.total_cmp(&all[b].1.speedup));
-    let (wall, median) =
-        (all[by_speedup[(all.len() - 1) / 2]].0, all[by_speedup[(all.len() - 1) / 2]].1.speedup);
+    let speedups: Vec<f64> = all.iter().map(|(_, r)| r.speedup).collect();
+    let m = median_index(&speedups);
+    let (wall, median) = (all[m].0, all[m].1.speedup);
     let total = rs * copies as f64;
     Ok(Report {
         what: format!("{copies} independent one-thread copies of {what}, alone and at once"),
@@ -310,15 +309,21 @@ pub fn ceiling(preset: Option<&str>, args: &BenchOptions, rounds: u32) -> Result
     })
 }
 
+/// The index of the median of `values` (not empty; the lower middle one
+/// for an even count).
+fn median_index(values: &[f64]) -> usize {
+    let mut order: Vec<usize> = (0..values.len()).collect();
+    order.sort_by(|&a, &b| values[a].total_cmp(&values[b]));
+    order[(values.len() - 1) / 2]
+}
+
 /// Runs `measure` `rounds` times (at least once) and returns the round
 /// with the median `ns_per_robot_step` (the lower middle one for an even
 /// count), with every round's figure attached when there are several.
 pub fn median_round(rounds: u32, mut measure: impl FnMut() -> Result<Report>) -> Result<Report> {
     let all: Vec<Report> = (0..rounds.max(1)).map(|_| measure()).collect::<Result<_>>()?;
     let ns: Vec<f64> = all.iter().map(|r| r.ns_per_robot_step).collect();
-    let mut order: Vec<usize> = (0..all.len()).collect();
-    order.sort_by(|&a, &b| ns[a].total_cmp(&ns[b]));
-    let mut median = all[order[(all.len() - 1) / 2]].clone();
+    let mut median = all[median_index(&ns)].clone();
     if all.len() > 1 {
         median.rounds_ns_per_robot_step = Some(ns);
     }

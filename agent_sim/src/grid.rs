@@ -65,6 +65,12 @@ fn coord(v: f64, half: f64, inv: f64, dim: usize) -> usize {
     (c.max(0) as usize).min(dim - 1)
 }
 
+/// The cell (row-major) of point (x, y) on the grid of [`coord`].
+#[inline(always)]
+fn cell(x: f64, y: f64, half: f64, inv: f64, dim: usize) -> u32 {
+    (coord(y, half, inv, dim) * dim + coord(x, half, inv, dim)) as u32
+}
+
 impl Grid {
     /// A grid covering [-half_extent, half_extent]^2 with cells of side `cell`.
     pub fn new(half_extent: f64, cell: f64) -> Self {
@@ -150,12 +156,11 @@ impl Grid {
     #[inline]
     pub fn push_alive(&mut self, x: &[f64], y: &[f64], alive: &[bool]) {
         let (half, inv, dim, defer) = (self.half_extent, self.inv_cell, self.dim, self.defer_cells);
-        let coord = |v: f64| coord(v, half, inv, dim);
         let staged = &mut self.staged;
         staged.reserve(x.len());
         for (i, ((&x, &y), &alive)) in x.iter().zip(y).zip(alive).enumerate() {
             if alive {
-                let cell = if defer { 0 } else { (coord(y) * dim + coord(x)) as u32 };
+                let cell = if defer { 0 } else { cell(x, y, half, inv, dim) };
                 staged.push(Staged { cell, id: i as u32, x, y });
             }
         }
@@ -163,7 +168,7 @@ impl Grid {
 
     #[inline]
     fn cell_of(&self, x: f64, y: f64) -> u32 {
-        (self.coord(y) * self.dim + self.coord(x)) as u32
+        cell(x, y, self.half_extent, self.inv_cell, self.dim)
     }
 
     /// Sorts the staged points into their cells (stable: ids keep their

@@ -1,7 +1,7 @@
 //! `forager bench`: the JSON contract of issue 6 (speed is measured, never
 //! asserted).
 
-use crate::common::{run, stderr, stdout};
+use crate::common::{num, run, stderr, stdout};
 use serde_json::Value;
 
 fn bench(args: &[&str]) -> Value {
@@ -76,17 +76,13 @@ fn a_preset_is_timed_as_it_is() {
 #[test]
 fn rounds_report_the_median_round_and_every_round() {
     let v = bench(&["--robots", "60", "--steps", "10", "--rounds", "3"]);
-    let rounds: Vec<f64> = v["rounds_ns_per_robot_step"]
-        .as_array()
-        .expect("every round")
-        .iter()
-        .map(|x| x.as_f64().unwrap())
-        .collect();
+    let rounds: Vec<f64> =
+        v["rounds_ns_per_robot_step"].as_array().expect("every round").iter().map(num).collect();
     assert_eq!(rounds.len(), 3, "{v}");
     let mut sorted = rounds.clone();
     sorted.sort_by(f64::total_cmp);
     // The report is the median round's, so its own figure is that one.
-    assert_eq!(v["ns_per_robot_step"].as_f64().unwrap(), sorted[1], "{v}");
+    assert_eq!(num(&v["ns_per_robot_step"]), sorted[1], "{v}");
     // One round (the default) adds no key.
     assert!(bench(&["--robots", "60", "--steps", "10"]).get("rounds_ns_per_robot_step").is_none());
 }
@@ -99,19 +95,19 @@ fn the_ceiling_runs_copies_alone_and_at_once() {
     let rounds = c["rounds"].as_array().unwrap();
     assert_eq!(rounds.len(), 2, "{v}");
     for r in rounds {
-        let alone = r["alone_ns_per_robot_step"].as_f64().unwrap();
+        let alone = num(&r["alone_ns_per_robot_step"]);
         let together: Vec<f64> =
-            r["together_ns_per_robot_step"].as_array().unwrap().iter().map(|x| x.as_f64().unwrap()).collect();
+            r["together_ns_per_robot_step"].as_array().unwrap().iter().map(num).collect();
         assert_eq!(together.len(), 2, "{v}");
         let mean = together.iter().sum::<f64>() / 2.0;
-        assert!(alone > 0.0 && (r["speedup"].as_f64().unwrap() - 2.0 * alone / mean).abs() < 1e-9, "{v}");
+        assert!(alone > 0.0 && (num(&r["speedup"]) - 2.0 * alone / mean).abs() < 1e-9, "{v}");
     }
     // The median of two is the lower one.
-    let speedups: Vec<f64> = rounds.iter().map(|r| r["speedup"].as_f64().unwrap()).collect();
-    assert_eq!(c["speedup"].as_f64().unwrap(), speedups[0].min(speedups[1]), "{v}");
+    let speedups: Vec<f64> = rounds.iter().map(|r| num(&r["speedup"])).collect();
+    assert_eq!(num(&c["speedup"]), speedups[0].min(speedups[1]), "{v}");
     // The headline rate is all the copies' robot-steps over the wall time.
-    let rate = v["robot_steps_per_second"].as_f64().unwrap();
-    assert!((rate * v["wall_seconds"].as_f64().unwrap() - 2.0 * 600.0).abs() < 1e-6 * 1200.0, "{v}");
+    let rate = num(&v["robot_steps_per_second"]);
+    assert!((rate * num(&v["wall_seconds"]) - 2.0 * 600.0).abs() < 1e-6 * 1200.0, "{v}");
     assert!(v.get("ns_per_robot_step_by_phase").is_none());
     // A preset as it is.
     let p = bench(&["--ceiling", "--preset", "chain-3", "--steps", "5", "--jobs", "1"]);
