@@ -292,6 +292,36 @@ impl Grid {
     ) -> Option<usize> {
         let r2 = radius * radius;
         let (x0, x1, y0, y1) = self.square(x, y, radius);
+        if y1 <= y0 + 1 {
+            // At most two rows (an IR scan on the robot grid, whose cells are
+            // at least the IR reach: always): one loop over both runs, so
+            // only its end is a data-dependent branch (a loop per row
+            // mispredicted at each row's end and at the rows' end: 2.4 times
+            // a robot-step, callgrind --branch-sim).
+            let row = |cy: usize| {
+                let at = cy * self.dim;
+                (self.start[at + x0] as usize, self.start[at + x1 + 1] as usize)
+            };
+            let (a0, b0) = row(y0);
+            let (a1, b1) = row(y1);
+            let len0 = b0 - a0;
+            // The same row twice (y1 == y0) is read once.
+            let total = len0 + if y1 > y0 { b1 - a1 } else { 0 };
+            if total > GATHER {
+                return None;
+            }
+            // Points k < len0 are row y0's, the rest row y1's.
+            let (off0, off1) = (a0, a1.wrapping_sub(len0));
+            let mut n = 0;
+            for k in 0..total {
+                let slot = k.wrapping_add(if k < len0 { off0 } else { off1 });
+                let [px, py] = self.pos[slot];
+                let (dx, dy) = (px - x, py - y);
+                out[n & (GATHER - 1)] = slot as u32;
+                n += usize::from((dx * dx + dy * dy <= r2) & (self.ids[slot] != skip));
+            }
+            return Some(n);
+        }
         let mut n = 0;
         for cy in y0..=y1 {
             let (a, ids, pos) = self.run(cy, x0, x1);
