@@ -35,7 +35,7 @@ use serde::{Deserialize, Serialize};
 use std::f64::consts::FRAC_PI_2;
 use std::num::NonZeroU8;
 use std::sync::atomic::{
-    AtomicU64, AtomicUsize,
+    AtomicBool, AtomicU64, AtomicUsize,
     Ordering::{Acquire, Relaxed, Release},
 };
 use std::sync::{Mutex, PoisonError};
@@ -844,6 +844,26 @@ impl Stepper {
         rng: &mut R,
         observer: &mut O,
     ) {
+        if state.robots.len() < self.parallel_min || rayon::current_num_threads() == 1 {
+            return self.step_on(params, state, rng, observer);
+        }
+        let stop = AtomicBool::new(false);
+        let caller = rayon::current_thread_index();
+        rayon::in_place_scope(|s| {
+            s.spawn(|_| keep_warm(&stop, caller));
+            self.step_on(params, state, rng, observer);
+            stop.store(true, Release);
+        });
+    }
+
+    /// [`Stepper::step`], in the pool's threads as they come.
+    fn step_on<R: Rng + ?Sized, O: Observer + ?Sized>(
+        &mut self,
+        params: &CheckedScenario,
+        state: &mut SwarmState,
+        rng: &mut R,
+        observer: &mut O,
+    ) {
         let timed = self.clock.is_some();
         let tick = || timed.then(Instant::now);
         let t0 = tick();
@@ -1220,6 +1240,36 @@ fn own_records(r: &crate::state::Robots, order: &[u32], by_index: &mut Vec<Me>, 
     in_parts(mine, |k, part| {
         part.iter_mut().zip(&order[k * PART..]).for_each(|(me, &i)| *me = by_index[i as usize]);
     });
+}
+
+/// Keeps a thread of the pool at hand for the step's parallel phases until
+/// `stop`: it runs the jobs the step hands out as they come (`yield_now`)
+/// and spins between them, where rayon's idle threads soon sleep. On this
+/// 2-core VM a sleeping thread joined each phase about 40 µs late (the
+/// item grids' rebuild a median 39 µs after the robot grid's began, the
+/// plan phase's helper 45 µs after the caller; 10^4 robots, 300 steps), a
+/// tenth of a step spent on one thread; kept at hand, it joined within
+/// 1 µs. Not on the `caller`'s own thread, which would spin inside its
+/// own step (the idle limit below would still end that).
+fn keep_warm(stop: &AtomicBool, caller: Option<usize>) {
+    if caller.is_some() && rayon::current_thread_index() == caller {
+        return;
+    }
+    // Idle for longer than this, it goes back to the pool: a step's serial
+    // parts last less at the sizes where a late thread counts (10^4
+    // robots: 50-100 µs), and a thread of a pool shared by several runs
+    // is not kept from its own for long.
+    const IDLE: Duration = Duration::from_micros(300);
+    let mut idle_since = Instant::now();
+    while !stop.load(Acquire) {
+        if rayon::yield_now() == Some(rayon::Yield::Executed) {
+            idle_since = Instant::now();
+        } else if idle_since.elapsed() > IDLE {
+            return;
+        } else {
+            std::hint::spin_loop();
+        }
+    }
 }
 
 /// Robots per part of the parallel plan phase ([`in_parts`]): about 10 µs

@@ -108,6 +108,32 @@ fn parallel_plan_phase_gives_the_same_run_as_sequential() {
     }
 }
 
+/// Several parallel runs side by side in one pool of two threads, each
+/// step's spare thread kept busy for its own run ([`Stepper::step`]) but
+/// free to run the others' work: every run ends, and each is the run it
+/// gives alone on one thread.
+#[test]
+fn parallel_runs_side_by_side_share_the_pool() {
+    use rayon::prelude::*;
+    let mut s = presets::get("double-both").unwrap().scenario;
+    s.run.steps = 150;
+    let p = s.check().unwrap();
+    let run = |repeat: u32, parallel_min: usize| -> SwarmState {
+        let mut rng = agent_sim::repeat_rng(p.scenario().run.seed, repeat);
+        let mut state = SwarmState::new(&p, &mut rng);
+        let mut stepper = Stepper::new(&p).with_parallel_min(parallel_min).with_apply_part(7);
+        for _ in 0..150 {
+            stepper.step(&p, &mut state, &mut rng, &mut ());
+        }
+        state
+    };
+    let pool = rayon::ThreadPoolBuilder::new().num_threads(2).build().unwrap();
+    let side_by_side: Vec<SwarmState> = pool.install(|| (0..4).into_par_iter().map(|k| run(k, 0)).collect());
+    for (k, state) in side_by_side.iter().enumerate() {
+        assert_eq!(*state, run(k as u32, usize::MAX), "repeat {k}");
+    }
+}
+
 /// A chain works all its rings: by the end every task has robots, every
 /// cache holds items, items reach the nest, and every task change is
 /// between neighbouring tasks (the invariant checker's rule).
