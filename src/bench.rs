@@ -73,7 +73,11 @@ pub struct Ceiling {
     pub copies: usize,
     /// The median of the rounds' speed-ups.
     pub speedup: f64,
-    /// Each round: one copy alone, then every copy at once.
+    /// The median of the rounds' `stepper_speedup`: what the stepper's own
+    /// threads get out of the machine, to read against `speedup`.
+    pub stepper_speedup: f64,
+    /// Each round: one copy alone, then every copy at once, then the
+    /// repeat on one pool of as many threads.
     pub rounds: Vec<CeilingRound>,
 }
 
@@ -87,6 +91,11 @@ pub struct CeilingRound {
     /// copies x alone / the mean of together: the work of all the copies
     /// per unit of time, over that of one alone.
     pub speedup: f64,
+    /// The same repeat stepped on one pool of `copies` threads (in
+    /// parallel from 4096 robots; below, a step runs on one thread).
+    pub stepper_ns_per_robot_step: f64,
+    /// alone / stepper: the stepper's own speed-up on `copies` threads.
+    pub stepper_speedup: f64,
 }
 
 /// Wall nanoseconds per robot-step in each phase of a step
@@ -251,6 +260,7 @@ pub fn ceiling(preset: Option<&str>, args: &BenchOptions, rounds: u32) -> Result
         n => n,
     };
     let pools: Vec<_> = (0..copies).map(|_| pool(1)).collect::<Result<_>>()?;
+    let shared = pool(copies)?;
     let s = params.scenario();
     let rs = (s.swarm.robots * args.steps) as f64;
     let ns = |wall: f64| wall * 1e9 / rs;
@@ -278,18 +288,23 @@ pub fn ceiling(preset: Option<&str>, args: &BenchOptions, rounds: u32) -> Result
         let together: Vec<f64> = walls.iter().map(|&w| ns(w)).collect();
         let mean = together.iter().sum::<f64>() / copies as f64;
         let wall = walls.iter().copied().fold(0.0, f64::max);
+        let stepper = shared.install(|| timed_steps(&params, args.steps, false, || {})).0;
         all.push((
             wall,
             CeilingRound {
                 alone_ns_per_robot_step: ns(alone),
                 together_ns_per_robot_step: together,
                 speedup: copies as f64 * ns(alone) / mean,
+                stepper_ns_per_robot_step: ns(stepper),
+                stepper_speedup: alone / stepper,
             },
         ));
     }
     let speedups: Vec<f64> = all.iter().map(|(_, r)| r.speedup).collect();
     let m = median_index(&speedups);
     let (wall, median) = (all[m].0, all[m].1.speedup);
+    let stepper: Vec<f64> = all.iter().map(|(_, r)| r.stepper_speedup).collect();
+    let stepper_speedup = stepper[median_index(&stepper)];
     let total = rs * copies as f64;
     Ok(Report {
         what: format!("{copies} independent one-thread copies of {what}, alone and at once"),
@@ -305,7 +320,12 @@ pub fn ceiling(preset: Option<&str>, args: &BenchOptions, rounds: u32) -> Result
         ns_per_robot_step_by_phase: None,
         presets: None,
         rounds_ns_per_robot_step: None,
-        ceiling: Some(Ceiling { copies, speedup: median, rounds: all.into_iter().map(|(_, r)| r).collect() }),
+        ceiling: Some(Ceiling {
+            copies,
+            speedup: median,
+            stepper_speedup,
+            rounds: all.into_iter().map(|(_, r)| r).collect(),
+        }),
     })
 }
 

@@ -30,7 +30,9 @@ pub struct Args {
     /// Instead: run --jobs one-thread copies of the repeat chosen (--robots
     /// or --preset) that share nothing, one alone and then all at once; the
     /// speed-up of all at once over one alone is the most that --jobs
-    /// threads can give on this machine ("ceiling" in the JSON).
+    /// threads can give on this machine ("ceiling" in the JSON); then the
+    /// repeat on one pool of --jobs threads, the stepper's own speed-up
+    /// ("stepper_speedup").
     #[arg(long, conflicts_with = "paper")]
     pub ceiling: bool,
     /// Measure this many times and report the round with the median time,

@@ -101,10 +101,15 @@ fn the_ceiling_runs_copies_alone_and_at_once() {
         assert_eq!(together.len(), 2, "{v}");
         let mean = together.iter().sum::<f64>() / 2.0;
         assert!(alone > 0.0 && (num(&r["speedup"]) - 2.0 * alone / mean).abs() < 1e-9, "{v}");
+        // The stepper's own threads, against the same copy alone.
+        let stepper = num(&r["stepper_ns_per_robot_step"]);
+        assert!(stepper > 0.0 && (num(&r["stepper_speedup"]) - alone / stepper).abs() < 1e-9, "{v}");
     }
     // The median of two is the lower one.
     let speedups: Vec<f64> = rounds.iter().map(|r| num(&r["speedup"])).collect();
     assert_eq!(num(&c["speedup"]), speedups[0].min(speedups[1]), "{v}");
+    let stepper: Vec<f64> = rounds.iter().map(|r| num(&r["stepper_speedup"])).collect();
+    assert_eq!(num(&c["stepper_speedup"]), stepper[0].min(stepper[1]), "{v}");
     // The headline rate is all the copies' robot-steps over the wall time.
     let rate = num(&v["robot_steps_per_second"]);
     assert!((rate * num(&v["wall_seconds"]) - 2.0 * 600.0).abs() < 1e-6 * 1200.0, "{v}");
