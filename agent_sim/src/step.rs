@@ -851,8 +851,10 @@ impl Stepper {
         let caller = rayon::current_thread_index();
         rayon::in_place_scope(|s| {
             s.spawn(|_| keep_warm(&stop, caller));
+            // Set even if the step panics, so that the scope's wait for the
+            // helper ends and the panic is passed on.
+            let _stop = Raised(&stop);
             self.step_on(params, state, rng, observer);
-            stop.store(true, Release);
         });
     }
 
@@ -1340,6 +1342,15 @@ struct Counted<'a>(&'a AtomicUsize);
 impl Drop for Counted<'_> {
     fn drop(&mut self) {
         self.0.fetch_add(1, Release);
+    }
+}
+
+/// Raises its flag when dropped (the end of a step, or a panic in it).
+struct Raised<'a>(&'a AtomicBool);
+
+impl Drop for Raised<'_> {
+    fn drop(&mut self) {
+        self.0.store(true, Release);
     }
 }
 

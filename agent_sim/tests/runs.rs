@@ -134,6 +134,42 @@ fn parallel_runs_side_by_side_share_the_pool() {
     }
 }
 
+/// A panic inside a parallel step (here the observer's) reaches the caller:
+/// the thread kept at hand for the step's phases lets go, nothing hangs.
+#[test]
+fn a_panic_in_a_parallel_step_reaches_the_caller() {
+    struct Fails;
+    impl agent_sim::Observer for Fails {
+        fn on_step(
+            &mut self,
+            _: &agent_sim::CheckedScenario,
+            state: &SwarmState,
+            _: &[agent_sim::TaskChange],
+        ) {
+            assert!(state.step < 3, "observer fails at step 3");
+        }
+    }
+    let p = presets::get("double-both").unwrap().scenario.check().unwrap();
+    let pool = rayon::ThreadPoolBuilder::new().num_threads(2).build().unwrap();
+    let caught = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
+        pool.install(|| {
+            let mut rng = agent_sim::repeat_rng(p.scenario().run.seed, 0);
+            let mut state = SwarmState::new(&p, &mut rng);
+            let mut stepper = Stepper::new(&p).with_parallel_min(0);
+            for _ in 0..10 {
+                stepper.step(&p, &mut state, &mut rng, &mut Fails);
+            }
+        })
+    }));
+    let message = caught.expect_err("the panic is passed on");
+    let text = message
+        .downcast_ref::<&str>()
+        .copied()
+        .or_else(|| message.downcast_ref::<String>().map(String::as_str))
+        .unwrap_or_default();
+    assert!(text.contains("observer fails at step 3"), "{text}");
+}
+
 /// A chain works all its rings: by the end every task has robots, every
 /// cache holds items, items reach the nest, and every task change is
 /// between neighbouring tasks (the invariant checker's rule).
