@@ -298,6 +298,10 @@ impl Grid {
             // only its end is a data-dependent branch (a loop per row
             // mispredicted at each row's end and at the rows' end: 2.4 times
             // a robot-step, callgrind --branch-sim).
+            // The runs' bounds alone, not `Grid::run`'s slices: built from
+            // two `run`s this path took 1591 instead of 1575 instructions
+            // and 5.82 instead of 5.70 mispredicts a robot-step (baseline,
+            // callgrind --branch-sim; 6.38 instead of 5.81 at 1000 robots).
             let row = |cy: usize| {
                 let at = cy * self.dim;
                 (self.start[at + x0] as usize, self.start[at + x1 + 1] as usize)
