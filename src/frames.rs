@@ -55,7 +55,9 @@ impl Observer for FrameRecorder {
 pub fn arena_view(params: &CheckedScenario, state: &SwarmState) -> ArenaSnapshot {
     let a = &params.scenario().arena;
     let r = &state.robots;
+    // By robot index, whatever the robots' slots.
     let robots = (0..r.len())
+        .map(|id| r.slot(id))
         .filter(|&i| r.alive[i])
         .map(|i| RobotView {
             x: r.x[i],
@@ -235,5 +237,21 @@ mod tests {
             let storing = f.robots.iter().filter(|r| r.task == RobotTask::Storing).count();
             assert_eq!(storing as u32, rec.series[f.step as usize].n_storing(), "step {}", f.step);
         }
+    }
+
+    /// A swarm kept in spatial order (robots in other slots than their
+    /// indices) is drawn as the same picture: robots by index.
+    #[test]
+    fn a_frame_shows_the_robots_by_index_whatever_their_slots() {
+        let params = agent_sim::presets::get("baseline").unwrap().scenario.check().unwrap();
+        let mut rng = agent_sim::repeat_rng(1, 0);
+        let mut state = SwarmState::new(&params, &mut rng);
+        state.robots.task[3] = Task::STORING;
+        state.robots.alive[7] = false;
+        let view = arena_view(&params, &state);
+        let reversed: Vec<u32> = (0..50).rev().collect();
+        state.robots.reorder(&reversed, 1, &mut agent_sim::state::Robots::default());
+        assert!(!state.robots.in_index_order() && state.robots.x[0] == view.robots.last().unwrap().x);
+        assert_eq!(arena_view(&params, &state), view);
     }
 }

@@ -344,6 +344,69 @@ impl Grid {
         Some(n)
     }
 
+    /// Renames the points by their slots: the point in slot s gets id s, and
+    /// the points count as pushed in slot order (the robots have just been
+    /// moved into the grid's order, see `Stepper`).
+    pub fn rename_by_slot(&mut self) {
+        for (s, id) in self.ids.iter_mut().enumerate() {
+            *id = s as u32;
+        }
+        for (k, slot) in self.slots.iter_mut().enumerate() {
+            *slot = k as u32;
+        }
+        self.ascending = self.flat;
+    }
+
+    /// Puts the slots `hits` of one query's points, in the order in which
+    /// it visits them (cell by cell), in the order in which it would visit
+    /// them had the points been pushed in the order of `key[id]`: by cell,
+    /// then by key (robots kept in spatial order, `key` their indices).
+    pub fn order_visits(&self, hits: &mut [u32], key: &[u32]) {
+        let rank = |slot: u32| {
+            let s = slot as usize;
+            let [x, y] = self.pos[s];
+            let cell = if self.flat { 0 } else { self.cell_of(x, y) };
+            (u64::from(cell) << 32) | u64::from(key[self.ids[s] as usize])
+        };
+        // An IR scan's hits are few (two or three): an insertion sort, each
+        // rank found once; the rare crowd sorts its own way.
+        const FEW: usize = 8;
+        if hits.len() > FEW {
+            hits.sort_unstable_by_key(|&slot| rank(slot));
+            return;
+        }
+        let mut ranked = [(0u64, 0u32); FEW];
+        for (k, &slot) in hits.iter().enumerate() {
+            let r = rank(slot);
+            let mut j = k;
+            while j > 0 && ranked[j - 1].0 > r {
+                ranked[j] = ranked[j - 1];
+                j -= 1;
+            }
+            ranked[j] = (r, slot);
+        }
+        for (hit, &(_, slot)) in hits.iter_mut().zip(&ranked) {
+            *hit = slot;
+        }
+    }
+
+    /// The slots of the points within `radius` of (x, y) other than id
+    /// `skip`, into `out`, in the order in which [`Grid::for_each_within`]
+    /// visits them.
+    pub fn slots_within(&self, x: f64, y: f64, radius: f64, skip: u32, out: &mut Vec<u32>) {
+        let r2 = radius * radius;
+        let (x0, x1, y0, y1) = self.square(x, y, radius);
+        for cy in y0..=y1 {
+            let (a, ids, pos) = self.run(cy, x0, x1);
+            for (k, (&id, p)) in ids.iter().zip(pos).enumerate() {
+                let (dx, dy) = (p[0] - x, p[1] - y);
+                if dx * dx + dy * dy <= r2 && id != skip {
+                    out.push((a + k) as u32);
+                }
+            }
+        }
+    }
+
     /// The id and position of the point in `slot` (from [`Grid::gather_within`]).
     #[inline]
     pub fn slot(&self, slot: u32) -> (u32, f64, f64) {

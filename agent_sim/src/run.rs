@@ -82,11 +82,12 @@ impl ThresholdRecorder {
         }
         let per = params.tasks() - 1;
         let r = &state.robots;
-        for i in (0..r.len()).filter(|&i| r.alive[i]) {
+        // By robot index, whatever the robots' slots.
+        for (id, i) in (0..r.len()).map(|id| (id, r.slot(id))).filter(|&(_, i)| r.alive[i]) {
             for k in 0..per {
                 self.samples.push(ThetaSample {
                     step: state.step,
-                    robot: i as u32,
+                    robot: id as u32,
                     task: r.task[i],
                     cache: (k + 1) as u8,
                     theta: r.theta[i * per + k],
@@ -145,7 +146,7 @@ impl Observer for InvariantChecker {
         let m = params.tasks();
         for c in changes {
             let neighbours = c.from.stage(m).abs_diff(c.to.stage(m)) == 1;
-            if !neighbours || state.robots.task[c.robot as usize] != c.to {
+            if !neighbours || state.robots.task[state.robots.slot(c.robot as usize)] != c.to {
                 self.failure.get_or_insert((state.step, format!("bad task change {c:?}")));
             }
         }
@@ -217,7 +218,8 @@ impl<'a> Repeat<'a> {
         self.index
     }
 
-    /// The state now (at step `state().step`).
+    /// The state now (at step `state().step`). A large swarm's robots may
+    /// be in other slots than their indices ([`crate::state::Robots::order`]).
     pub fn state(&self) -> &SwarmState {
         &self.state
     }
@@ -241,10 +243,14 @@ impl<'a> Repeat<'a> {
         }
     }
 
-    /// Runs to `run.steps`, reporting to `observer`; returns the final state.
+    /// Runs to `run.steps`, reporting to `observer`; returns the final
+    /// state, robot i in slot i.
     pub fn finish<O: Observer + ?Sized>(mut self, observer: &mut O) -> SwarmState {
         self.run_until(self.params.scenario().run.steps, observer);
-        self.state
+        if self.state.robots.in_index_order() {
+            return self.state;
+        }
+        self.state.by_index().into_owned()
     }
 }
 

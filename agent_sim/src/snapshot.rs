@@ -202,7 +202,8 @@ impl<'a> Repeat<'a> {
             scenario: self.params().scenario().clone(),
             repeat: self.index(),
             rng: self.rng().clone(),
-            state: self.state().clone(),
+            // Robot i in slot i, whatever the stepper's slots.
+            state: self.state().by_index().into_owned(),
             record: None,
         }
     }

@@ -11,7 +11,13 @@ pub const NONE: u32 = u32::MAX;
 
 /// Per-robot state, one entry per robot ever in the run (indices are stable:
 /// a removed robot keeps its slot with `alive = false`).
-#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+///
+/// The arrays hold the robots in slots. Robot i is in slot i unless the
+/// stepper has put a large swarm in spatial order ([`Robots::order`]); a
+/// robot's index (its id: its random stream, its rows in `transitions.csv`
+/// and `thresholds.csv`, its place in a snapshot) never changes. Equality
+/// and snapshots see the robots by index, whatever their slots.
+#[derive(Debug, Clone, Default, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Robots {
     /// x position in m.
@@ -41,6 +47,37 @@ pub struct Robots {
     pub timer: Vec<u32>,
     /// False once an event removed the robot.
     pub alive: Vec<bool>,
+    /// The robot in each slot: slot s holds robot `order[s]`. Empty while
+    /// every robot is in its own slot, as in every state built here and
+    /// every state read from a snapshot; the stepper fills it when it puts
+    /// a large swarm in spatial order (`Stepper`). Never serialised: a
+    /// snapshot is taken of [`SwarmState::by_index`].
+    #[serde(skip)]
+    pub order: Vec<u32>,
+    /// Each robot's slot (the inverse of `order`; empty with it).
+    #[serde(skip)]
+    pub slot_of: Vec<u32>,
+}
+
+impl PartialEq for Robots {
+    /// The same robots, each with the same state, whatever their slots.
+    fn eq(&self, other: &Self) -> bool {
+        if !self.order.is_empty() || !other.order.is_empty() {
+            return self.by_index() == other.by_index();
+        }
+        let Robots { x, y, dir_x, dir_y, task, carrying, theta, drop_radius, pause, timer, alive, .. } = self;
+        *x == other.x
+            && *y == other.y
+            && *dir_x == other.dir_x
+            && *dir_y == other.dir_y
+            && *task == other.task
+            && *carrying == other.carrying
+            && *theta == other.theta
+            && *drop_radius == other.drop_radius
+            && *pause == other.pause
+            && *timer == other.timer
+            && *alive == other.alive
+    }
 }
 
 impl Robots {
@@ -57,6 +94,94 @@ impl Robots {
     /// True when there are no robot slots.
     pub fn is_empty(&self) -> bool {
         self.x.is_empty()
+    }
+
+    /// The robot (its index) in slot `slot`.
+    #[inline]
+    pub fn id(&self, slot: usize) -> usize {
+        if self.order.is_empty() {
+            slot
+        } else {
+            self.order[slot] as usize
+        }
+    }
+
+    /// The slot of robot `id`.
+    #[inline]
+    pub fn slot(&self, id: usize) -> usize {
+        if self.slot_of.is_empty() {
+            id
+        } else {
+            self.slot_of[id] as usize
+        }
+    }
+
+    /// True while every robot is in its own slot.
+    pub fn in_index_order(&self) -> bool {
+        self.order.is_empty()
+    }
+
+    /// The robots with robot i in slot i.
+    pub fn by_index(&self) -> std::borrow::Cow<'_, Robots> {
+        if self.order.is_empty() {
+            return std::borrow::Cow::Borrowed(self);
+        }
+        let mut r = self.clone();
+        let slot_of = std::mem::take(&mut r.slot_of);
+        r.order.clear();
+        r.gather(&slot_of, self.theta.len() / self.len().max(1), &mut Robots::default());
+        std::borrow::Cow::Owned(r)
+    }
+
+    /// Puts the robot now in slot `from[s]` into slot s, for every s
+    /// (`from`: a permutation of the slots), `per` thresholds a robot; the
+    /// robots' indices go with them ([`Robots::order`]). `spare`'s arrays
+    /// are the scratch (they end holding the old order's).
+    pub fn reorder(&mut self, from: &[u32], per: usize, spare: &mut Robots) {
+        debug_assert_eq!(from.len(), self.len());
+        spare.order.clear();
+        spare.order.extend(from.iter().map(|&s| self.id(s as usize) as u32));
+        std::mem::swap(&mut self.order, &mut spare.order);
+        self.gather(from, per, spare);
+        if self.order.iter().enumerate().all(|(s, &id)| s == id as usize) {
+            self.order.clear();
+            self.slot_of.clear();
+            return;
+        }
+        self.slot_of.resize(self.order.len(), 0);
+        for (s, &id) in self.order.iter().enumerate() {
+            self.slot_of[id as usize] = s as u32;
+        }
+    }
+
+    /// Moves the robot in slot `from[s]` to slot s, for every s, by way of
+    /// `spare`'s arrays; leaves `order` and `slot_of` as they are.
+    fn gather(&mut self, from: &[u32], per: usize, spare: &mut Robots) {
+        fn take<T: Copy>(v: &mut Vec<T>, spare: &mut Vec<T>, from: &[u32]) {
+            spare.clear();
+            spare.extend(from.iter().map(|&s| v[s as usize]));
+            std::mem::swap(v, spare);
+        }
+        take(&mut self.x, &mut spare.x, from);
+        take(&mut self.y, &mut spare.y, from);
+        take(&mut self.dir_x, &mut spare.dir_x, from);
+        take(&mut self.dir_y, &mut spare.dir_y, from);
+        take(&mut self.task, &mut spare.task, from);
+        take(&mut self.carrying, &mut spare.carrying, from);
+        take(&mut self.drop_radius, &mut spare.drop_radius, from);
+        take(&mut self.pause, &mut spare.pause, from);
+        take(&mut self.timer, &mut spare.timer, from);
+        take(&mut self.alive, &mut spare.alive, from);
+        if per == 1 {
+            take(&mut self.theta, &mut spare.theta, from);
+        } else {
+            spare.theta.clear();
+            for &s in from {
+                let s = s as usize;
+                spare.theta.extend_from_slice(&self.theta[s * per..(s + 1) * per]);
+            }
+            std::mem::swap(&mut self.theta, &mut spare.theta);
+        }
     }
 }
 
@@ -275,6 +400,8 @@ impl SwarmState {
             pause: vec![0; n],
             timer: vec![0; n],
             alive: vec![true; n],
+            order: Vec::new(),
+            slot_of: Vec::new(),
         };
         for _ in 0..n {
             let (x, y) = uniform_in_ring(
@@ -304,6 +431,17 @@ impl SwarmState {
             removed: 0,
             wandering_steps: 0,
             avoidance_turns: 0,
+        }
+    }
+
+    /// This state with robot i in slot i (itself when it is so already):
+    /// what snapshots are taken of.
+    pub fn by_index(&self) -> std::borrow::Cow<'_, SwarmState> {
+        match self.robots.by_index() {
+            std::borrow::Cow::Borrowed(_) => std::borrow::Cow::Borrowed(self),
+            std::borrow::Cow::Owned(robots) => {
+                std::borrow::Cow::Owned(SwarmState { robots, items: self.items.clone(), ..*self })
+            }
         }
     }
 
@@ -386,7 +524,8 @@ impl SwarmState {
         for (k, &c) in self.items.carrier.iter().enumerate() {
             if c != NONE {
                 let c = c as usize;
-                if c >= self.robots.len() || !self.robots.alive[c] || self.robots.carrying[c] != k as u32 {
+                let at = (c < self.robots.len()).then(|| self.robots.slot(c));
+                if at.is_none_or(|at| !self.robots.alive[at] || self.robots.carrying[at] != k as u32) {
                     return Err(format!("item {k} claims carrier {c} which does not carry it"));
                 }
             }
@@ -396,34 +535,40 @@ impl SwarmState {
             return Err(format!("robots: {alive} alive + {} removed != {}", self.removed, s.swarm.robots));
         }
         let wall = s.arena.harvest_outer_radius;
-        for i in 0..self.robots.len() {
-            if !self.robots.alive[i] {
-                if self.robots.carrying[i] != NONE {
+        let r = &self.robots;
+        if !r.order.is_empty() && (r.order.len() != r.len() || r.slot_of.len() != r.len()) {
+            return Err(format!("{} slots in the order of {} robots", r.order.len(), r.len()));
+        }
+        for at in 0..r.len() {
+            // Robot i, in slot `at`: the messages name the robot.
+            let i = r.id(at);
+            if i >= r.len() || r.slot(i) != at {
+                return Err(format!("slot {at} holds robot {i}, which is not there by the robots' order"));
+            }
+            if !r.alive[at] {
+                if r.carrying[at] != NONE {
                     return Err(format!("removed robot {i} still carries an item"));
                 }
                 continue;
             }
-            if !self.robots.task[i].exists_in(tasks) {
-                return Err(format!(
-                    "robot {i} has task {} outside the {tasks}-task chain",
-                    self.robots.task[i].0
-                ));
+            if !r.task[at].exists_in(tasks) {
+                return Err(format!("robot {i} has task {} outside the {tasks}-task chain", r.task[at].0));
             }
-            let c = self.robots.carrying[i];
+            let c = r.carrying[at];
             if c != NONE && self.items.carrier.get(c as usize) != Some(&(i as u32)) {
                 return Err(format!("robot {i} carries item {c} whose carrier is someone else"));
             }
             let per = tasks - 1;
-            for &th in &self.robots.theta[i * per..(i + 1) * per] {
+            for &th in &r.theta[at * per..(at + 1) * per] {
                 if !(s.policy.theta_min..=s.policy.theta_max).contains(&th) {
                     return Err(format!("robot {i} threshold {th} outside [theta_min, theta_max]"));
                 }
             }
-            let r = norm(self.robots.x[i], self.robots.y[i]);
-            if !r.is_finite() || r > wall + 1e-9 {
-                return Err(format!("robot {i} at radius {r} outside the wall at {wall}"));
+            let rad = norm(r.x[at], r.y[at]);
+            if !rad.is_finite() || rad > wall + 1e-9 {
+                return Err(format!("robot {i} at radius {rad} outside the wall at {wall}"));
             }
-            let len = norm(self.robots.dir_x[i], self.robots.dir_y[i]);
+            let len = norm(r.dir_x[at], r.dir_y[at]);
             if !((1.0 - 1e-9)..=(1.0 + 1e-9)).contains(&len) {
                 return Err(format!("robot {i} heading vector has length {len}, not 1"));
             }

@@ -27,7 +27,7 @@ use crate::geometry::{bearing, dir_from, norm, ring_of, rotate, rotate_by, sin_c
 use crate::grid::{Grid, GATHER};
 use crate::params::{CheckedScenario, DropRule, Eq19Count, PolicyKind, SpeedReading};
 use crate::policy::{respond, switches, Observation};
-use crate::state::{SwarmState, NONE};
+use crate::state::{Robots, SwarmState, NONE};
 use crate::task::{Task, MAX_TASKS};
 use rand::{Rng, RngExt};
 use rand_pcg::Pcg64Mcg;
@@ -378,7 +378,7 @@ impl Own for &Me {
 /// Robot `i`'s own state, read from the state's arrays as it is needed.
 #[derive(Clone, Copy)]
 struct Arrays<'a> {
-    r: &'a crate::state::Robots,
+    r: &'a Robots,
     i: usize,
 }
 
@@ -442,7 +442,7 @@ impl Default for Me {
 
 impl Me {
     #[inline(always)]
-    fn of(r: &crate::state::Robots, i: usize) -> Self {
+    fn of(r: &Robots, i: usize) -> Self {
         let a = Arrays { r, i };
         Self {
             x: a.x(),
@@ -629,7 +629,32 @@ const PARALLEL_MIN_ROBOTS: usize = 4096;
 /// 156.6, 116.0 / 111.0): the state no longer fits a core's 4 MiB L2.
 const CELL_ORDER_MIN_ROBOTS: usize = 1 << 14;
 
+/// From this many robots on, every [`RESORT_EVERY`] steps the robots are
+/// moved into the robot grid's order ([`Robots::order`] keeps who is
+/// where), so that the robots planned one after the other (and those of
+/// one thread) are neighbours and share what they read. A robot's stream,
+/// its claims, the order in which its IR scan meets its neighbours and its
+/// rows in the outputs go by its index: results are the same in any slots
+/// (`tests/runs.rs`). Measured against robots in index order
+/// (2026-12-20, `bench --density-preserving`, min of interleaved runs):
+/// 10^4 robots on 2 threads 87.1 -> 79.0 ns, on 1 thread 151.7 -> 137.8
+/// (8 and 6 runs); 10^6 robots on 1 thread 293.2 -> 243.7 (2 runs, 20
+/// steps); 10^5 equal within noise (213.1 / 208.9 on 1 thread, 125.4 /
+/// 124.4 on 2; 4 runs).
+const SPATIAL_MIN_ROBOTS: usize = PARALLEL_MIN_ROBOTS;
+
+/// Steps between two moves into spatial order. A robot moves about
+/// `speed` (10 cm in the paper) a step, a tenth of a robot grid cell, so
+/// the order mostly holds in between; every 4 steps was slower (10^4
+/// robots on 2 threads: min 86.9 against 78.1 ns, 8 interleaved runs).
+const RESORT_EVERY: u64 = 16;
+
 /// Scratch for stepping: spatial grids and plan buffers. Never serialised.
+///
+/// Robots are named by slot inside a step (`i`: the state's arrays, the
+/// robot grid's ids, `plans[i]`); by index ([`Robots::id`]) wherever a
+/// result depends on who a robot is: its stream, its claims, the order in
+/// which the IR scan meets its neighbours, the task changes listed.
 ///
 /// Nothing in a stepper carries information from one step to the next, so
 /// a fresh `Stepper::new(params)` continues any state exactly as the one
@@ -687,6 +712,14 @@ pub struct Stepper {
     /// Robots below which the parallel apply's first pass runs on one
     /// thread ([`OWN_PART`]; tests lower it).
     own_part: usize,
+    /// The slots of the robots whose plans reach beyond them, in robot
+    /// order (the parallel apply's second pass).
+    reaching: Vec<u32>,
+    /// From this many robots on, the robots are kept in spatial order
+    /// ([`SPATIAL_MIN_ROBOTS`]; tests lower it).
+    spatial_min: usize,
+    /// The arrays that robots are moved through into spatial order.
+    spare: Robots,
     /// The phase times, when a benchmark asked for them.
     clock: Option<PhaseTimes>,
     /// Whether `in_ring` and `of_stage` are counted (known-target only;
@@ -778,6 +811,9 @@ impl Stepper {
             count_workers: s.policy.kind == PolicyKind::KnownTarget,
             beyond: Vec::new(),
             own_part: OWN_PART,
+            reaching: Vec::new(),
+            spatial_min: SPATIAL_MIN_ROBOTS,
+            spare: Robots::default(),
             clock: None,
         }
     }
@@ -806,6 +842,13 @@ impl Stepper {
     /// (tests use it to show that the layout does not change results).
     pub fn with_cell_order_min(mut self, n: usize) -> Self {
         self.cell_order_min = n;
+        self
+    }
+
+    /// Keeps the robots in spatial order from `n` robots on (tests use it
+    /// to show that the robots' slots do not change results).
+    pub fn with_spatial_min(mut self, n: usize) -> Self {
+        self.spatial_min = n;
         self
     }
 
@@ -874,6 +917,9 @@ impl Stepper {
         let robots = state.robots.len();
         let parallel = robots >= self.parallel_min;
         self.rebuild_grids(state, parallel);
+        if robots >= self.spatial_min && state.step.is_multiple_of(RESORT_EVERY) {
+            self.put_in_spatial_order(&mut state.robots);
+        }
         let t1 = tick();
         let key: u64 = rng.random();
         let sampler = timed.then(|| Sampler::new(state.step));
@@ -973,7 +1019,20 @@ impl Stepper {
         }
     }
 
-    /// Applies this step's plans (`plans`, robot order), robot by robot; in
+    /// Moves the robots into the robot grid's order (the removed ones after
+    /// them, as they were) and renames the grid's points by their new slots.
+    fn put_in_spatial_order(&mut self, r: &mut Robots) {
+        let mut from = std::mem::take(&mut self.reaching);
+        from.clear();
+        from.extend_from_slice(self.robots_grid.ids());
+        from.extend((0..r.len() as u32).filter(|&i| !r.alive[i as usize]));
+        r.reorder(&from, self.consts.m - 1, &mut self.spare);
+        self.robots_grid.rename_by_slot();
+        self.reaching = from;
+    }
+
+    /// Applies this step's plans (`plans`, slot order), robot by robot in
+    /// index order; in
     /// parallel, in two passes that give the same state
     /// ([`Stepper::apply_in_two_passes`]).
     fn apply<R: Rng + ?Sized>(
@@ -1001,7 +1060,11 @@ impl Stepper {
             avoidance_turns,
             ..
         } = state;
-        for (i, plan) in self.plans.iter().enumerate() {
+        // Robot by robot in index order (first come, first served), whatever
+        // their slots.
+        for id in 0..r.len() {
+            let i = r.slot(id);
+            let plan = &self.plans[i];
             if !r.alive[i] {
                 continue;
             }
@@ -1064,16 +1127,27 @@ impl Stepper {
         let (wandering, avoided) = own.apply(&self.plans, &r.alive, &r.task, c.m - 1, self.own_part);
         *wandering_steps += wandering;
         *avoidance_turns += avoided;
-        for i in 0..r.len() {
-            if !self.beyond[i] {
-                continue;
-            }
+        // In index order, as the serial apply (first come, first served),
+        // whatever the robots' slots.
+        let mut reaching = std::mem::take(&mut self.reaching);
+        reaching.clear();
+        let beyond = &self.beyond;
+        if r.in_index_order() {
+            reaching.extend((0..r.len() as u32).filter(|&i| beyond[i as usize]));
+        } else {
+            reaching.extend((0..r.len()).filter(|&i| beyond[i]).map(|i| r.order[i]));
+            reaching.sort_unstable();
+            reaching.iter_mut().for_each(|id| *id = r.slot_of[*id as usize]);
+        }
+        for &i in &reaching {
+            let i = i as usize;
             let plan = &self.plans[i];
             act(c, r, items, &mut self.claimed, nest_deliveries, rng, i, plan.action);
             for to in plan.decisions.iter().flatten().filter_map(|choice| choice.to) {
                 switch(r, items, i, to, delay, (step, task_changes, &mut self.changes));
             }
         }
+        self.reaching = reaching;
     }
 }
 
@@ -1232,7 +1306,7 @@ fn plan_all(
 /// cache line a robot. Gathered straight from the ten arrays, each record
 /// missed the caches once per array (callgrind --cache-sim, 2 x 10^5
 /// robots: about 5 misses a robot; 10^6 robots on 1 thread 373 -> 336 ns).
-fn own_records(r: &crate::state::Robots, order: &[u32], by_index: &mut Vec<Me>, mine: &mut Vec<Me>) {
+fn own_records(r: &Robots, order: &[u32], by_index: &mut Vec<Me>, mine: &mut Vec<Me>) {
     by_index.resize(r.len(), Me::default());
     in_parts(by_index, |k, part| {
         part.iter_mut().enumerate().for_each(|(j, me)| *me = Me::of(r, k * PART + j));
@@ -1416,7 +1490,7 @@ fn rebuild_item_grids(c: &Consts, state: &SwarmState, grids: &mut [Grid], lying:
 #[inline(always)]
 fn act<R: Rng + ?Sized>(
     c: &Consts,
-    r: &mut crate::state::Robots,
+    r: &mut Robots,
     items: &mut crate::state::Items,
     claimed: &mut [bool],
     nest_deliveries: &mut u64,
@@ -1430,7 +1504,7 @@ fn act<R: Rng + ?Sized>(
             let k = item as usize;
             if items.carrier[k] == NONE && !claimed[k] {
                 claimed[k] = true;
-                items.carrier[k] = i as u32;
+                items.carrier[k] = r.id(i) as u32;
                 r.carrying[i] = item;
                 r.drop_radius[i] = drop_radius;
             }
@@ -1453,7 +1527,7 @@ fn act<R: Rng + ?Sized>(
 /// counted and listed for the observer (`log`: the step, the count and the
 /// list of changes).
 fn switch(
-    r: &mut crate::state::Robots,
+    r: &mut Robots,
     items: &mut crate::state::Items,
     i: usize,
     to: Task,
@@ -1470,10 +1544,10 @@ fn switch(
     r.timer[i] = 0;
     r.pause[i] = delay;
     *task_changes += 1;
-    changes.push(TaskChange { step, robot: i as u32, from, to });
+    changes.push(TaskChange { step, robot: r.id(i) as u32, from, to });
 }
 
-fn drop_item(r: &mut crate::state::Robots, items: &mut crate::state::Items, i: usize) {
+fn drop_item(r: &mut Robots, items: &mut crate::state::Items, i: usize) {
     let k = r.carrying[i] as usize;
     r.carrying[i] = NONE;
     items.carrier[k] = NONE;
@@ -1545,7 +1619,8 @@ impl<P: Probe> View<'_, P> {
         }
         let c = self.c;
         let m = c.m;
-        let mut rng = robot_rng(self.key, i);
+        // Keyed by the robot, not its slot ([`Robots::order`]).
+        let mut rng = robot_rng(self.key, self.s.robots.id(i));
         let (x, y, h, rad) = (me.x(), me.y(), me.dir(), me.rad());
         let ring = c.ring(rad);
         let stage = me.task().stage(m);
@@ -1767,8 +1842,17 @@ impl<P: Probe> View<'_, P> {
             sense(dx, dy, dist, dist - c.diameter, sym(rng));
         };
         let mut near = [0; GATHER];
+        // The robots are met cell by cell, each cell's in index order, so
+        // that which draw of the stream goes to which neighbour does not
+        // depend on their slots: kept in spatial order
+        // ([`Robots::order`]), a cell's robots are in slot order, which two
+        // or more neighbours in one cell put back in index order.
+        let order = &self.s.robots.order;
         match self.robots.gather_within(x, y, c.ir_reach, i as u32, &mut near) {
             Some(n) => {
+                if n > 1 && !order.is_empty() {
+                    self.robots.order_visits(&mut near[..n], order);
+                }
                 for &slot in &near[..n] {
                     let (_, px, py) = self.robots.slot(slot);
                     let (dx, dy) = (px - x, py - y);
@@ -1776,11 +1860,21 @@ impl<P: Probe> View<'_, P> {
                 }
             }
             // A crowd of more than GATHER robots in the cells read.
-            None => self.robots.for_each_within(x, y, c.ir_reach, |j, dx, dy, d2| {
+            None if order.is_empty() => self.robots.for_each_within(x, y, c.ir_reach, |j, dx, dy, d2| {
                 if j as usize != i {
                     robot(dx, dy, d2);
                 }
             }),
+            None => {
+                let mut crowd = Vec::new();
+                self.robots.slots_within(x, y, c.ir_reach, i as u32, &mut crowd);
+                self.robots.order_visits(&mut crowd, order);
+                for &slot in &crowd {
+                    let (_, px, py) = self.robots.slot(slot);
+                    let (dx, dy) = (px - x, py - y);
+                    robot(dx, dy, dx * dx + dy * dy);
+                }
+            }
         }
         let rad = me.rad();
         let gap_wall = c.wall - rad;

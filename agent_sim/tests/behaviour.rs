@@ -50,6 +50,8 @@ fn state(p: &CheckedScenario, robots: &[R], items: &[(f64, f64, u32)]) -> SwarmS
         pause: vec![0; n],
         timer: vec![0; n],
         alive: vec![true; n],
+        order: Vec::new(),
+        slot_of: Vec::new(),
     };
     let it = Items {
         x: items.iter().map(|i| i.0).collect(),

@@ -108,6 +108,75 @@ fn parallel_plan_phase_gives_the_same_run_as_sequential() {
     }
 }
 
+/// Robots kept in spatial order (moved into the robot grid's order every
+/// few steps, [`Stepper::with_spatial_min`]) give the very run of robots
+/// each in its own slot: the same counts, task changes (by robot index),
+/// thresholds, invariants on every step and final state, and the same
+/// snapshot bytes; on one thread and on two, in robot and in cell order,
+/// through a kidnap (dead robots keep slots) and known-target's counts.
+#[test]
+fn robots_in_spatial_order_give_the_same_run() {
+    use agent_sim::{Observer, ThresholdRecorder};
+    let cases = [
+        ("double-both", 200),
+        ("kidnap-1000", 1100),
+        ("chain-4", 300),
+        ("known-target", 150),
+        ("crowd", 300),
+    ];
+    for (name, steps) in cases {
+        let mut s = presets::get(if name == "crowd" { "baseline" } else { name }).unwrap().scenario;
+        if name == "crowd" {
+            // Crowds of more than `GATHER` robots near an IR scan (the nest).
+            s.swarm.robots = 600;
+            s.swarm.objects = 600;
+        }
+        s.run.steps = steps;
+        let p = s.check().unwrap();
+        type Seen = ((Recorder, ThresholdRecorder), InvariantChecker);
+        let run = |spatial_min: usize, parallel_min: usize, cell_order_min: usize| -> (SwarmState, Seen) {
+            let mut rng = agent_sim::repeat_rng(p.scenario().run.seed, 0);
+            let mut state = SwarmState::new(&p, &mut rng);
+            let mut seen: Seen =
+                ((Recorder::default(), ThresholdRecorder::new(7)), InvariantChecker::default());
+            seen.on_start(&p, &state);
+            let mut stepper = Stepper::new(&p)
+                .with_spatial_min(spatial_min)
+                .with_parallel_min(parallel_min)
+                .with_cell_order_min(cell_order_min)
+                .with_apply_part(7);
+            let mut moved = false;
+            for _ in 0..steps {
+                stepper.step(&p, &mut state, &mut rng, &mut seen);
+                moved |= !state.robots.in_index_order();
+            }
+            assert_eq!(moved, spatial_min == 0, "{name}: the robots left their slots");
+            (state, seen)
+        };
+        let (base, base_seen) = run(usize::MAX, usize::MAX, usize::MAX);
+        base_seen.1.result().unwrap();
+        assert!(base_seen.0 .0.transitions.len() > 10 && base_seen.0 .1.samples.len() > 1000, "{name}");
+        if name == "kidnap-1000" {
+            assert!(base.removed > 0, "the kidnap happened");
+        }
+        let pool = rayon::ThreadPoolBuilder::new().num_threads(2).build().unwrap();
+        for (what, (state, seen)) in [
+            ("sequential", run(0, usize::MAX, usize::MAX)),
+            ("parallel, robot order", pool.install(|| run(0, 0, usize::MAX))),
+            ("parallel, cell order", pool.install(|| run(0, 0, 0))),
+        ] {
+            seen.1.result().unwrap_or_else(|e| panic!("{name}, {what}: {e}"));
+            assert_eq!(seen.0, base_seen.0, "{name}, {what}: records");
+            assert_eq!(state, base, "{name}, {what}: final state");
+            assert_eq!(
+                serde_json::to_string(&*state.by_index()).unwrap(),
+                serde_json::to_string(&base).unwrap(),
+                "{name}, {what}: snapshot bytes"
+            );
+        }
+    }
+}
+
 /// Several parallel runs side by side in one pool of two threads, each
 /// step's spare thread kept busy for its own run ([`Stepper::step`]) but
 /// free to run the others' work: every run ends, and each is the run it
