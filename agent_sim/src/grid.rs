@@ -27,8 +27,6 @@ pub struct Grid {
     ids: Vec<u32>,
     /// Positions in cell order, beside `ids`, so a query reads them contiguously.
     pos: Vec<[f64; 2]>,
-    /// The slot of each point, in push order, as of the last [`Grid::finish`].
-    slots: Vec<u32>,
     staged: Vec<Staged>,
     /// Set by [`Grid::unordered`]: its points' cells are found only when it
     /// must be sorted (it holds more than [`LINEAR_MAX`] points).
@@ -83,7 +81,6 @@ impl Grid {
             start: vec![0; dim * dim + 2],
             ids: Vec::new(),
             pos: Vec::new(),
-            slots: Vec::new(),
             staged: Vec::new(),
             defer_cells: false,
             flat: false,
@@ -113,12 +110,6 @@ impl Grid {
     /// order), as of the last [`Grid::finish`].
     pub fn ids(&self) -> &[u32] {
         &self.ids
-    }
-
-    /// The slot (see [`Grid::slot`]) of each point in push order: the k-th
-    /// point pushed since the last [`Grid::clear`] is `ids()[slots()[k]]`.
-    pub fn slots(&self) -> &[u32] {
-        &self.slots
     }
 
     #[inline]
@@ -189,8 +180,6 @@ impl Grid {
             self.ascending = self.ids.windows(2).all(|w| w[0] < w[1]);
             self.pos.clear();
             self.pos.extend(self.staged.iter().map(|s| [s.x, s.y]));
-            self.slots.clear();
-            self.slots.extend(0..n as u32);
             // Every query's square is then cell 0 (`Grid::square`), which
             // these starts make the whole list.
             self.start[0] = 0;
@@ -215,14 +204,12 @@ impl Grid {
         }
         self.ids.resize(n, 0);
         self.pos.resize(n, [0.0; 2]);
-        self.slots.resize(n, 0);
-        for (s, at) in self.staged.iter().zip(&mut self.slots) {
+        for s in &self.staged {
             let cursor = &mut start[s.cell as usize + 1];
             let slot = *cursor as usize;
             *cursor += 1;
             self.ids[slot] = s.id;
             self.pos[slot] = [s.x, s.y];
-            *at = slot as u32;
         }
     }
 
@@ -344,15 +331,12 @@ impl Grid {
         Some(n)
     }
 
-    /// Renames the points by their slots: the point in slot s gets id s, and
-    /// the points count as pushed in slot order (the robots have just been
-    /// moved into the grid's order, see `Stepper`).
+    /// Renames the points by their slots: the point in slot s gets id s
+    /// (the robots have just been moved into the grid's order, see
+    /// `Stepper`).
     pub fn rename_by_slot(&mut self) {
         for (s, id) in self.ids.iter_mut().enumerate() {
             *id = s as u32;
-        }
-        for (k, slot) in self.slots.iter_mut().enumerate() {
-            *slot = k as u32;
         }
         self.ascending = self.flat;
     }
@@ -569,8 +553,6 @@ mod tests {
             brute.sort();
             prop_assert_eq!(&seen, &brute);
             prop_assert_eq!(g.count_within(qx, qy, radius, |_, _| true) as usize, brute.len());
-            // The k-th point pushed (id k here) sits in slot slots()[k].
-            prop_assert!(g.slots().iter().enumerate().all(|(k, &slot)| g.ids()[slot as usize] == k as u32));
             let even = brute.iter().filter(|&&id| id % 2 == 0).count();
             prop_assert_eq!(g.count_within(qx, qy, radius, |_, id| id % 2 == 0) as usize, even);
             // The slot handed to `keep` holds that id.
@@ -621,10 +603,48 @@ mod tests {
             g.for_each_within(qx, qy, radius, |id, _, _, _| seen.push(id));
             seen.sort_unstable();
             prop_assert_eq!(&seen, &within);
-            // The k-th pushed point's slot holds its id.
-            let n = points.len();
-            let pushed = |k: usize| if reversed { n - 1 - k } else { k } as u32;
-            prop_assert!(g.slots().iter().enumerate().all(|(k, &slot)| g.ids()[slot as usize] == pushed(k)));
+        }
+
+        /// Points pushed in any order (`slot_order`: robots kept in spatial
+        /// order), their visits put in key order (`order_visits`), are met
+        /// as pushed in key order: cell by cell (row by row), each cell's
+        /// by key; from `gather_within` (when the cells hold few enough)
+        /// and from `slots_within`.
+        #[test]
+        fn visits_in_key_order_are_those_of_points_pushed_by_key(
+            points in proptest::collection::vec((-2.9f64..2.9, -2.9f64..2.9), 1..90),
+            shuffle in proptest::collection::vec(0u32..1000, 90),
+            qx in -2.9f64..2.9, qy in -2.9f64..2.9, radius in 0.1f64..1.0, cell in 1.0f64..2.0,
+        ) {
+            // Point p is pushed as the k-th, id k, where slot_order[k] = p;
+            // key[k] = p.
+            let mut slot_order: Vec<u32> = (0..points.len() as u32).collect();
+            slot_order.sort_by_key(|&p| shuffle[p as usize]);
+            let key = slot_order.clone();
+            let mut g = Grid::new(3.0, cell);
+            for &p in &slot_order {
+                g.push(g.staged.len() as u32, points[p as usize].0, points[p as usize].1);
+            }
+            g.finish();
+            // Pushed by key: point p as id p, on the same cells.
+            let mut by_key = Grid::new(3.0, cell);
+            for (p, &(x, y)) in points.iter().enumerate() {
+                by_key.push(p as u32, x, y);
+            }
+            by_key.finish();
+            let skip = 0;
+            let mut expected = Vec::new();
+            by_key.for_each_within(qx, qy, radius, |p, _, _, _| if p != key[skip as usize] { expected.push(p) });
+            let mut crowd = Vec::new();
+            g.slots_within(qx, qy, radius, skip, &mut crowd);
+            g.order_visits(&mut crowd, &key);
+            let met = |slots: &[u32]| slots.iter().map(|&s| key[g.slot(s).0 as usize]).collect::<Vec<u32>>();
+            prop_assert_eq!(met(&crowd), expected.clone());
+            let mut near = [0; GATHER];
+            if let Some(n) = g.gather_within(qx, qy, radius, skip, &mut near) {
+                g.order_visits(&mut near[..n], &key);
+                prop_assert_eq!(met(&near[..n]), expected);
+            }
         }
 
         /// Staging the alive ones of arrays of points is pushing them one by one.
@@ -644,7 +664,6 @@ mod tests {
             at_once.push_alive(&x, &y, &alive);
             at_once.finish();
             prop_assert_eq!(at_once.ids(), one_by_one.ids());
-            prop_assert_eq!(at_once.slots(), one_by_one.slots());
             prop_assert_eq!(&at_once.pos, &one_by_one.pos);
             prop_assert_eq!(&at_once.start, &one_by_one.start);
         }

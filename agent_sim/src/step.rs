@@ -297,33 +297,10 @@ impl Plan {
     }
 }
 
-/// What robot `i`'s plan reads of its own state, in one record: the plan
-/// phase in cell order ([`Layout::CellOrder`]) reads these records in the
-/// robot grid's slot order, contiguously, where reading the robot's fields
-/// from the state's arrays in that order missed the caches once per array
-/// (10^5 robots and more).
-///
-/// 61 bytes, aligned to a cache line of 64 so that each record is one line.
-#[derive(Debug, Clone, Copy)]
-#[repr(align(64))]
-struct Me {
-    x: f64,
-    y: f64,
-    /// `norm(x, y)`, the distance from the centre.
-    rad: f64,
-    dir: Dir,
-    drop_radius: f64,
-    carrying: u32,
-    pause: u32,
-    timer: u32,
-    task: Task,
-}
-
-/// A robot's own state as the plan reads it: from a [`Me`] record (cell
-/// order), or field by field from the state's arrays when it is needed
-/// ([`Arrays`], robot order). Building the record in robot order, where
-/// the arrays are read in order anyway, made the paper's 50 robots 10-15 %
-/// slower (bench, interleaved runs).
+/// A robot's own state as the plan reads it: field by field from the
+/// state's arrays when it is needed ([`Arrays`]). (Read from a record of
+/// each robot's fields built first, the paper's 50 robots were 10-15 %
+/// slower: bench, interleaved runs.)
 trait Own: Copy {
     fn x(self) -> f64;
     fn y(self) -> f64;
@@ -334,45 +311,6 @@ trait Own: Copy {
     fn pause(self) -> u32;
     fn timer(self) -> u32;
     fn task(self) -> Task;
-}
-
-impl Own for &Me {
-    #[inline(always)]
-    fn x(self) -> f64 {
-        self.x
-    }
-    #[inline(always)]
-    fn y(self) -> f64 {
-        self.y
-    }
-    #[inline(always)]
-    fn rad(self) -> f64 {
-        self.rad
-    }
-    #[inline(always)]
-    fn dir(self) -> Dir {
-        self.dir
-    }
-    #[inline(always)]
-    fn drop_radius(self) -> f64 {
-        self.drop_radius
-    }
-    #[inline(always)]
-    fn carrying(self) -> u32 {
-        self.carrying
-    }
-    #[inline(always)]
-    fn pause(self) -> u32 {
-        self.pause
-    }
-    #[inline(always)]
-    fn timer(self) -> u32 {
-        self.timer
-    }
-    #[inline(always)]
-    fn task(self) -> Task {
-        self.task
-    }
 }
 
 /// Robot `i`'s own state, read from the state's arrays as it is needed.
@@ -418,43 +356,6 @@ impl Own for Arrays<'_> {
     #[inline(always)]
     fn task(self) -> Task {
         self.r.task[self.i]
-    }
-}
-
-// One line, not two: a field more would double the record.
-const _: () = assert!(std::mem::size_of::<Me>() == 64);
-
-impl Default for Me {
-    fn default() -> Self {
-        Self {
-            x: 0.0,
-            y: 0.0,
-            rad: 0.0,
-            dir: (1.0, 0.0),
-            drop_radius: 0.0,
-            carrying: NONE,
-            pause: 0,
-            timer: 0,
-            task: Task::HARVESTING,
-        }
-    }
-}
-
-impl Me {
-    #[inline(always)]
-    fn of(r: &Robots, i: usize) -> Self {
-        let a = Arrays { r, i };
-        Self {
-            x: a.x(),
-            y: a.y(),
-            rad: a.rad(),
-            dir: a.dir(),
-            drop_radius: a.drop_radius(),
-            carrying: a.carrying(),
-            pause: a.pause(),
-            timer: a.timer(),
-            task: a.task(),
-        }
     }
 }
 
@@ -608,26 +509,11 @@ const SENSOR_BOUNDARY_SINES: [f64; 7] = [
     0.974_927_912_181_823_6,
 ];
 
-/// Below this many robots the plan phase runs on one thread in robot order
-/// (rayon's overhead would dominate). From this many on it runs in parallel
-/// (in cell order from [`CELL_ORDER_MIN_ROBOTS`]). A plan depends only on
-/// the previous state and the robot's index, so the results are the same
-/// either way.
+/// Below this many robots the plan phase runs on one thread (rayon's
+/// overhead would dominate). From this many on it runs in parallel. A plan
+/// depends only on the previous state and the robot, so the results are
+/// the same either way.
 const PARALLEL_MIN_ROBOTS: usize = 4096;
-
-/// From this many robots on, the parallel plan phase runs in the robot
-/// grid's cell order; below it, in robot order. Cell order keeps the grid
-/// queries of neighbours together when the state outgrows the caches (at
-/// 10^6 robots, in index order, each query missed them), but it costs two
-/// passes that put the robots' own state into cell order first
-/// ([`own_records`]). Measured when plans were still put back in robot
-/// order after the plan phase (2026-12-20, `bench --density-preserving`,
-/// min of 3-4 interleaved runs, robot order / cell order): at 10^4 robots equal
-/// (1 thread 154.6 / 156.8 ns for the plan phase, 2 threads 103.8 /
-/// 108.2), at 2 x 10^4 cell order ahead on one thread (149.8 / 139.8) and
-/// equal on two (100.2 / 103.9), at 4 x 10^4 ahead on both (175.3 /
-/// 156.6, 116.0 / 111.0): the state no longer fits a core's 4 MiB L2.
-const CELL_ORDER_MIN_ROBOTS: usize = 1 << 14;
 
 /// From this many robots on, every [`RESORT_EVERY`] steps the robots are
 /// moved into the robot grid's order ([`Robots::order`] keeps who is
@@ -639,8 +525,15 @@ const CELL_ORDER_MIN_ROBOTS: usize = 1 << 14;
 /// (2026-12-20, `bench --density-preserving`, min of interleaved runs):
 /// 10^4 robots on 2 threads 87.1 -> 79.0 ns, on 1 thread 151.7 -> 137.8
 /// (8 and 6 runs); 10^6 robots on 1 thread 293.2 -> 243.7 (2 runs, 20
-/// steps); 10^5 equal within noise (213.1 / 208.9 on 1 thread, 125.4 /
-/// 124.4 on 2; 4 runs).
+/// steps).
+///
+/// It replaced the plan phase in cell order from 2^14 robots on, which
+/// visited the robots in the robot grid's order through a copy of their
+/// own state gathered into it, and gathered the plans back. In spatial
+/// order the robots are planned where they are stored, so both gathers
+/// went: 10^5 robots 204.9 -> 183.1 ns on 1 thread and 111.1 -> 99.3 on
+/// 2 (4 runs), 10^6 robots 269.4 -> 261.1 on 1 and 171.3 -> 125.4 on 2 (2
+/// runs, 20 steps).
 const SPATIAL_MIN_ROBOTS: usize = PARALLEL_MIN_ROBOTS;
 
 /// Steps between two moves into spatial order. A robot moves about
@@ -666,13 +559,10 @@ const RESORT_EVERY: u64 = 16;
 ///   `lying` and `in_ring` are cleared and refilled from the state at the
 ///   start of every step (`rebuild_grids`; `Grid::finish` rewrites every
 ///   cell start and every slot it reads);
-/// - in robot order, `plans[i]` is rewritten for every alive robot before
-///   `apply` reads it, and `apply` skips removed robots, whose stale plans
-///   are never read;
-/// - in cell order, `plans` (gathered in push order, then spread to robot
-///   order after a kidnap), `plans_in_cell_order`, `mine_in_cell_order`
-///   and `mine_in_robot_order` are resized and rewritten whole (the
-///   records are emptied in robot order);
+/// - `plans[i]` is rewritten for every alive robot before `apply` reads
+///   it, and `apply` skips removed robots, whose stale plans are never
+///   read;
+/// - `reaching` and `spare` are scratch, rewritten whole where used;
 /// - `changes` and `claimed` are reset at the start of `apply`, and in
 ///   parallel `beyond` is rewritten for every robot in its first pass.
 ///
@@ -690,22 +580,11 @@ pub struct Stepper {
     in_ring: [u32; MAX_TASKS],
     /// Robots of each stage anywhere, for known-target's `all-storers`.
     of_stage: [u32; MAX_TASKS],
-    /// Plans in robot order, as `apply` reads them; in cell order gathered
-    /// from `plans_in_cell_order` into push order (the alive robots in
-    /// index order), which is robot order until a kidnap (then spread).
+    /// Plans in slot order, as `apply` reads them.
     plans: Vec<Plan>,
-    /// Plans in the robot grid's cell order ([`Layout::CellOrder`]).
-    plans_in_cell_order: Vec<Plan>,
-    /// The robots' own state in the robot grid's slot order
-    /// ([`Layout::CellOrder`]; resized and rewritten whole each step).
-    mine_in_cell_order: Vec<Me>,
-    /// The same records in robot order, on the way ([`Layout::CellOrder`]).
-    mine_in_robot_order: Vec<Me>,
     changes: Vec<TaskChange>,
     claimed: Vec<bool>,
     parallel_min: usize,
-    /// From this many robots on, the parallel plan phase runs in cell order.
-    cell_order_min: usize,
     /// Per robot, whether this step's plan reaches beyond the robot's own
     /// fields (the parallel apply's second pass).
     beyond: Vec<bool>,
@@ -742,9 +621,6 @@ struct View<'a, P> {
     lying: &'a [u32; MAX_TASKS + 1],
     in_ring: &'a [u32; MAX_TASKS],
     of_stage: &'a [u32; MAX_TASKS],
-    /// Every alive robot's own state in the robot grid's slot order, with
-    /// [`Layout::CellOrder`] (empty otherwise).
-    mine: &'a [Me],
     key: u64,
 }
 
@@ -800,14 +676,10 @@ impl Stepper {
             in_ring: [0; MAX_TASKS],
             of_stage: [0; MAX_TASKS],
             plans: Vec::new(),
-            plans_in_cell_order: Vec::new(),
-            mine_in_cell_order: Vec::new(),
-            mine_in_robot_order: Vec::new(),
             // At most one change per robot per step: never grows.
             changes: Vec::with_capacity(s.swarm.robots as usize),
             claimed: vec![false; s.swarm.objects as usize],
             parallel_min: PARALLEL_MIN_ROBOTS,
-            cell_order_min: CELL_ORDER_MIN_ROBOTS,
             count_workers: s.policy.kind == PolicyKind::KnownTarget,
             beyond: Vec::new(),
             own_part: OWN_PART,
@@ -835,13 +707,6 @@ impl Stepper {
     /// use it to show that threading does not change results).
     pub fn with_parallel_min(mut self, n: usize) -> Self {
         self.parallel_min = n;
-        self
-    }
-
-    /// Makes the parallel plan phase run in cell order from `n` robots on
-    /// (tests use it to show that the layout does not change results).
-    pub fn with_cell_order_min(mut self, n: usize) -> Self {
-        self.cell_order_min = n;
         self
     }
 
@@ -923,24 +788,9 @@ impl Stepper {
         let t1 = tick();
         let key: u64 = rng.random();
         let sampler = timed.then(|| Sampler::new(state.step));
-        let layout = match (parallel, robots >= self.cell_order_min) {
-            (false, _) => Layout::Sequential,
-            (true, false) => Layout::Parallel,
-            (true, true) => Layout::CellOrder,
-        };
-        if !matches!(layout, Layout::CellOrder) {
-            self.plans.resize(robots, Plan::default());
-        }
+        self.plans.resize(robots, Plan::default());
         {
-            let order = self.robots_grid.ids();
-            let (mine, by_index) = (&mut self.mine_in_cell_order, &mut self.mine_in_robot_order);
-            if let Layout::CellOrder = layout {
-                own_records(&state.robots, order, by_index, mine);
-            } else {
-                mine.clear();
-                by_index.clear();
-            }
-            let (plans, sorted) = (&mut self.plans, &mut self.plans_in_cell_order);
+            let plans = &mut self.plans;
             let view = View {
                 probe: &(),
                 p: params,
@@ -951,7 +801,6 @@ impl Stepper {
                 lying: &self.lying,
                 in_ring: &self.in_ring,
                 of_stage: &self.of_stage,
-                mine,
                 key,
             };
             // Only the sample's plans go through the timed view, so every
@@ -963,45 +812,9 @@ impl Stepper {
             match &sampler {
                 Some(sampler) => {
                     let timed = view.with_probe(sampler);
-                    plan_all(
-                        |i| if sampler.picks(i) { timed.plan(i) } else { view.plan(i) },
-                        |i, me| if sampler.picks(i) { timed.plan_of(i, me) } else { view.plan_of(i, me) },
-                        plans,
-                        sorted,
-                        order,
-                        mine,
-                        layout,
-                    )
+                    plan_all(|i| if sampler.picks(i) { timed.plan(i) } else { view.plan(i) }, plans, parallel)
                 }
-                None => plan_all(
-                    |i| view.plan(i),
-                    |i, me| view.plan_of(i, me),
-                    plans,
-                    sorted,
-                    order,
-                    mine,
-                    layout,
-                ),
-            }
-        }
-        if let Layout::CellOrder = layout {
-            // The plans gathered from slot order into push order (the
-            // alive robots in index order) on the pool's threads, so that
-            // the serial apply reads them as a stream. Read through the
-            // slots in apply instead, each was a random read on the serial
-            // path: 10^6 robots on 2 threads, apply 67 -> 23 ns a
-            // robot-step, the step 206.3 -> 196.0 (min, p25 228.3 ->
-            // 198.5; 4 interleaved runs), for 88 MB more.
-            let (slots, sorted) = (self.robots_grid.slots(), &self.plans_in_cell_order[..]);
-            self.plans.resize(slots.len(), Plan::default());
-            in_parts(&mut self.plans, |k, part| {
-                part.iter_mut()
-                    .zip(&slots[k * PART..])
-                    .for_each(|(plan, &slot)| *plan = sorted[slot as usize]);
-            });
-            // Push order is robot order while no robot is removed.
-            if state.removed > 0 {
-                spread_to_robot_order(&mut self.plans, &state.robots.alive);
+                None => plan_all(|i| view.plan(i), plans, parallel),
             }
         }
         let t2 = tick();
@@ -1151,21 +964,6 @@ impl Stepper {
     }
 }
 
-/// Moves the plans in push order (the k-th alive robot's at k) to robot
-/// order (robot i's at i), in place: walking down, robot i's plan comes
-/// from a place at or below i that is not yet overwritten. Removed robots'
-/// places are left stale; their plans are never read.
-fn spread_to_robot_order(plans: &mut Vec<Plan>, alive: &[bool]) {
-    let mut k = plans.len();
-    plans.resize(alive.len(), Plan::default());
-    for i in (0..alive.len()).rev() {
-        if alive[i] {
-            k -= 1;
-            plans[i] = plans[k];
-        }
-    }
-}
-
 /// The fields of robots `first..` that only their own plans change, for
 /// [`Stepper::apply_in_two_passes`]'s first pass, and where it marks the
 /// robots whose plans reach beyond them.
@@ -1257,65 +1055,16 @@ impl OwnFields<'_> {
     }
 }
 
-/// How the plan phase runs through the robots.
-#[derive(Debug, Clone, Copy)]
-enum Layout {
-    /// On this thread, in robot order.
-    Sequential,
-    /// In parallel, in robot order.
-    Parallel,
-    /// In parallel, in the robot grid's cell order.
-    CellOrder,
-}
-
-/// Every alive robot's plan into `plans` (index order); with
-/// [`Layout::CellOrder`] into `sorted` instead, in the robot grid's cell
-/// order (`order`: every alive robot once), so that neighbours' grid
-/// queries share the cache (`apply` reads them there through the grid's
-/// slots). The plans of removed robots are never read.
-fn plan_all(
-    plan: impl Fn(usize) -> Plan + Sync,
-    plan_of: impl Fn(usize, &Me) -> Plan + Sync,
-    plans: &mut [Plan],
-    sorted: &mut Vec<Plan>,
-    order: &[u32],
-    mine: &[Me],
-    layout: Layout,
-) {
-    match layout {
-        Layout::Sequential => plans.iter_mut().enumerate().for_each(|(i, p)| *p = plan(i)),
-        Layout::Parallel => in_parts(plans, |k, part| {
+/// Every alive robot's plan into `plans` (slot order): on this thread, or
+/// in `parallel` on the pool's. The plans of removed robots are never read.
+fn plan_all(plan: impl Fn(usize) -> Plan + Sync, plans: &mut [Plan], parallel: bool) {
+    if parallel {
+        in_parts(plans, |k, part| {
             part.iter_mut().enumerate().for_each(|(j, p)| *p = plan(k * PART + j));
-        }),
-        Layout::CellOrder => {
-            sorted.resize(order.len(), Plan::default());
-            in_parts(sorted, |k, part| {
-                let (ids, mine) = (&order[k * PART..], &mine[k * PART..]);
-                part.iter_mut()
-                    .zip(ids.iter().zip(mine))
-                    .for_each(|(p, (&i, me))| *p = plan_of(i as usize, me));
-            });
-        }
+        });
+    } else {
+        plans.iter_mut().enumerate().for_each(|(i, p)| *p = plan(i));
     }
-}
-
-/// Every robot's own state as a record in `mine`, in the slot order
-/// `order` of the robot grid, by way of `by_index` (robot order), on the
-/// pool's threads. First the records in robot order, reading the state's
-/// arrays in order, as streams; then each gathered into slot order, one
-/// cache line a robot. Gathered straight from the ten arrays, each record
-/// missed the caches once per array (callgrind --cache-sim, 2 x 10^5
-/// robots: about 5 misses a robot; 10^6 robots on 1 thread 373 -> 336 ns).
-fn own_records(r: &Robots, order: &[u32], by_index: &mut Vec<Me>, mine: &mut Vec<Me>) {
-    by_index.resize(r.len(), Me::default());
-    in_parts(by_index, |k, part| {
-        part.iter_mut().enumerate().for_each(|(j, me)| *me = Me::of(r, k * PART + j));
-    });
-    let by_index = &by_index[..];
-    mine.resize(order.len(), Me::default());
-    in_parts(mine, |k, part| {
-        part.iter_mut().zip(&order[k * PART..]).for_each(|(me, &i)| *me = by_index[i as usize]);
-    });
 }
 
 /// Keeps a thread of the pool at hand for the step's parallel phases until
@@ -1592,8 +1341,8 @@ pub fn apply_events(params: &CheckedScenario, state: &mut SwarmState) {
 impl<'a> View<'a, ()> {
     /// The same view, its sensing timed by `probe`.
     fn with_probe<Q>(self, probe: &'a Q) -> View<'a, Q> {
-        let View { probe: (), p, c, s, robots, items, lying, in_ring, of_stage, mine, key } = self;
-        View { probe, p, c, s, robots, items, lying, in_ring, of_stage, mine, key }
+        let View { probe: (), p, c, s, robots, items, lying, in_ring, of_stage, key } = self;
+        View { probe, p, c, s, robots, items, lying, in_ring, of_stage, key }
     }
 }
 
@@ -1923,15 +1672,9 @@ impl<P: Probe> View<'_, P> {
         }
         let (x, y) = (me.x(), me.y());
         let demand = self.items[ring - 1].count_within(x, y, c.camera, |_, _| true);
-        // A neighbour's task from the records in slot order when the plan
-        // phase has them (cell order: they are local there, the state's
-        // array is not), else from the state.
-        let workers = if self.mine.is_empty() {
-            self.robots.count_within(x, y, c.camera, |_, j| (j as usize != i) & (r.task[j as usize] == inner))
-        } else {
-            let mine = self.mine;
-            self.robots.count_within(x, y, c.camera, |slot, j| (j as usize != i) & (mine[slot].task == inner))
-        };
+        let workers = self
+            .robots
+            .count_within(x, y, c.camera, |_, j| (j as usize != i) & (r.task[j as usize] == inner));
         Observation { demand, workers }
     }
 

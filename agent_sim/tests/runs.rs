@@ -73,9 +73,8 @@ fn same_seed_same_run_different_seed_different_run() {
     assert_ne!(a, d);
 }
 
-/// The parallel path plans on two threads, in the robot grid's cell order
-/// (large swarms) or in robot order, and applies the plans in two passes
-/// (split here into parts of 7 robots); either must give the very run of
+/// The parallel path plans on two threads and applies the plans in two
+/// passes (split here into parts of 7 robots): it must give the very run of
 /// the sequential path, also after a kidnap leaves dead robots out of the
 /// grid.
 #[test]
@@ -84,27 +83,22 @@ fn parallel_plan_phase_gives_the_same_run_as_sequential() {
         let mut s = presets::get(name).unwrap().scenario;
         s.run.steps = steps;
         let p = s.check().unwrap();
-        let run = |parallel_min: usize, cell_order_min: usize| -> SwarmState {
+        let run = |parallel_min: usize| -> SwarmState {
             let mut rng = agent_sim::repeat_rng(p.scenario().run.seed, 0);
             let mut state = SwarmState::new(&p, &mut rng);
-            let mut stepper = Stepper::new(&p)
-                .with_parallel_min(parallel_min)
-                .with_cell_order_min(cell_order_min)
-                .with_apply_part(7);
+            let mut stepper = Stepper::new(&p).with_parallel_min(parallel_min).with_apply_part(7);
             for _ in 0..steps {
                 stepper.step(&p, &mut state, &mut rng, &mut ());
             }
             state
         };
         let pool = rayon::ThreadPoolBuilder::new().num_threads(2).build().unwrap();
-        let in_cell_order = pool.install(|| run(0, 0));
-        let in_robot_order = pool.install(|| run(0, usize::MAX));
-        let sequential = run(usize::MAX, usize::MAX);
+        let parallel = pool.install(|| run(0));
+        let sequential = run(usize::MAX);
         if name == "kidnap-1000" {
             assert!(sequential.removed > 0, "the kidnap happened");
         }
-        assert_eq!(in_cell_order, sequential, "{name}: cell order");
-        assert_eq!(in_robot_order, sequential, "{name}: robot order");
+        assert_eq!(parallel, sequential, "{name}");
     }
 }
 
@@ -112,8 +106,9 @@ fn parallel_plan_phase_gives_the_same_run_as_sequential() {
 /// few steps, [`Stepper::with_spatial_min`]) give the very run of robots
 /// each in its own slot: the same counts, task changes (by robot index),
 /// thresholds, invariants on every step and final state, and the same
-/// snapshot bytes; on one thread and on two, in robot and in cell order,
-/// through a kidnap (dead robots keep slots) and known-target's counts.
+/// snapshot bytes; on one thread and on two, through a kidnap (dead robots
+/// keep slots), known-target's counts and crowds around an IR scan (more
+/// robots in its cells than `gather_within` takes).
 #[test]
 fn robots_in_spatial_order_give_the_same_run() {
     use agent_sim::{Observer, ThresholdRecorder};
@@ -134,7 +129,7 @@ fn robots_in_spatial_order_give_the_same_run() {
         s.run.steps = steps;
         let p = s.check().unwrap();
         type Seen = ((Recorder, ThresholdRecorder), InvariantChecker);
-        let run = |spatial_min: usize, parallel_min: usize, cell_order_min: usize| -> (SwarmState, Seen) {
+        let run = |spatial_min: usize, parallel_min: usize| -> (SwarmState, Seen) {
             let mut rng = agent_sim::repeat_rng(p.scenario().run.seed, 0);
             let mut state = SwarmState::new(&p, &mut rng);
             let mut seen: Seen =
@@ -143,7 +138,6 @@ fn robots_in_spatial_order_give_the_same_run() {
             let mut stepper = Stepper::new(&p)
                 .with_spatial_min(spatial_min)
                 .with_parallel_min(parallel_min)
-                .with_cell_order_min(cell_order_min)
                 .with_apply_part(7);
             let mut moved = false;
             for _ in 0..steps {
@@ -153,18 +147,16 @@ fn robots_in_spatial_order_give_the_same_run() {
             assert_eq!(moved, spatial_min == 0, "{name}: the robots left their slots");
             (state, seen)
         };
-        let (base, base_seen) = run(usize::MAX, usize::MAX, usize::MAX);
+        let (base, base_seen) = run(usize::MAX, usize::MAX);
         base_seen.1.result().unwrap();
         assert!(base_seen.0 .0.transitions.len() > 10 && base_seen.0 .1.samples.len() > 1000, "{name}");
         if name == "kidnap-1000" {
             assert!(base.removed > 0, "the kidnap happened");
         }
         let pool = rayon::ThreadPoolBuilder::new().num_threads(2).build().unwrap();
-        for (what, (state, seen)) in [
-            ("sequential", run(0, usize::MAX, usize::MAX)),
-            ("parallel, robot order", pool.install(|| run(0, 0, usize::MAX))),
-            ("parallel, cell order", pool.install(|| run(0, 0, 0))),
-        ] {
+        for (what, (state, seen)) in
+            [("sequential", run(0, usize::MAX)), ("parallel", pool.install(|| run(0, 0)))]
+        {
             seen.1.result().unwrap_or_else(|e| panic!("{name}, {what}: {e}"));
             assert_eq!(seen.0, base_seen.0, "{name}, {what}: records");
             assert_eq!(state, base, "{name}, {what}: final state");
