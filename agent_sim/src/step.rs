@@ -1392,7 +1392,8 @@ impl<P: Probe> View<'_, P> {
         };
         // Without partitioning every task's carrier is the last: it carries
         // straight to the nest, never drops in a cache nor decides.
-        let delivers = stage == m - 1 || !c.partition;
+        // Not short-circuited: the stage is a coin toss for the predictor.
+        let delivers = (stage == m - 1) | !c.partition;
         if laden & delivers & (ring == 0) {
             return stay(Action::Deliver).decided(periodic, None);
         }
@@ -1599,7 +1600,8 @@ impl<P: Probe> View<'_, P> {
         let order = &self.s.robots.order;
         match self.robots.gather_within(x, y, c.ir_reach, i as u32, &mut near) {
             Some(n) => {
-                if n > 1 && !order.is_empty() {
+                // The flag first: it is the same for the whole step.
+                if !order.is_empty() && n > 1 {
                     self.robots.order_visits(&mut near[..n], order);
                 }
                 for &slot in &near[..n] {
