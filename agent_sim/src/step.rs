@@ -538,8 +538,10 @@ const SPATIAL_MIN_ROBOTS: usize = PARALLEL_MIN_ROBOTS;
 
 /// Steps between two moves into spatial order. A robot moves about
 /// `speed` (10 cm in the paper) a step, a tenth of a robot grid cell, so
-/// the order mostly holds in between; every 4 steps was slower (10^4
-/// robots on 2 threads: min 86.9 against 78.1 ns, 8 interleaved runs).
+/// the order mostly holds in between. Every 4 steps was slower (10^4
+/// robots on 2 threads: min 86.9 against 78.1 ns, 8 interleaved runs),
+/// every 8 the same (79.2 against 79.6; 10^5 robots on 1 thread over 64
+/// steps 165.9 against 167.3), every 32 slower (82.5; 191.9).
 const RESORT_EVERY: u64 = 16;
 
 /// Scratch for stepping: spatial grids and plan buffers. Never serialised.
