@@ -846,10 +846,10 @@ impl Stepper {
         self.reaching = from;
     }
 
-    /// Applies this step's plans (`plans`, slot order), robot by robot in
-    /// index order; in
-    /// parallel, in two passes that give the same state
-    /// ([`Stepper::apply_in_two_passes`]).
+    /// Applies this step's plans (`plans`, slot order), in two passes that
+    /// give the state of applying them robot by robot in index order
+    /// ([`Stepper::apply_in_two_passes`]); the first on the pool's threads
+    /// when the step is `parallel`.
     fn apply<R: Rng + ?Sized>(
         &mut self,
         params: &CheckedScenario,
@@ -857,55 +857,19 @@ impl Stepper {
         rng: &mut R,
         parallel: bool,
     ) {
-        let c = &self.consts;
         let delay = params.scenario().policy.task_change_delay as u32;
         self.changes.clear();
         self.claimed.iter_mut().for_each(|x| *x = false);
-        let step = state.step + 1;
-        if parallel {
-            self.apply_in_two_passes(delay, state, rng);
-            return;
-        }
-        let SwarmState {
-            robots: r,
-            items,
-            task_changes,
-            nest_deliveries,
-            wandering_steps,
-            avoidance_turns,
-            ..
-        } = state;
-        // Robot by robot in index order (first come, first served), whatever
-        // their slots.
-        for id in 0..r.len() {
-            let i = r.slot(id);
-            let plan = &self.plans[i];
-            if !r.alive[i] {
-                continue;
-            }
-            if !plan.active {
-                r.pause[i] = r.pause[i].saturating_sub(1);
-                continue;
-            }
-            *wandering_steps += u64::from(plan.wandering);
-            *avoidance_turns += u64::from(plan.avoided);
-            r.x[i] = plan.x;
-            r.y[i] = plan.y;
-            r.dir_x[i] = plan.dir.0;
-            r.dir_y[i] = plan.dir.1;
-            act(c, r, items, &mut self.claimed, nest_deliveries, rng, i, plan.action);
-            // Without a branch (the tasks come in no order).
-            r.timer[i] += u32::from(r.task[i] != Task::HARVESTING);
-            for choice in plan.decisions.iter().flatten() {
-                r.theta[i * (c.m - 1) + usize::from(choice.ring.get()) - 1] = choice.theta;
-                if let Some(to) = choice.to {
-                    switch(r, items, i, to, delay, (step, task_changes, &mut self.changes));
-                }
-            }
-        }
+        // One pass robot by robot, acting as it went, took 4 more
+        // instructions a robot-step in the paper's arena and 11 more at
+        // 10^3 robots (callgrind): its indexing into the state was checked
+        // at every robot, the first pass's slices are checked once.
+        let part = if parallel { self.own_part } else { usize::MAX };
+        self.apply_in_two_passes(delay, state, rng, part);
     }
 
-    /// [`Stepper::apply`] in two passes that give the same state: first, on the pool's threads, what each
+    /// [`Stepper::apply`] in two passes that give the same state: first, on
+    /// the pool's threads (in parts down to `part` robots), what each
     /// robot's plan does to its own fields alone (its move, pause, timer
     /// and thresholds); then, on this thread in robot order, what reaches
     /// beyond it (grips, drops, deliveries and task changes, which draw on
@@ -915,7 +879,13 @@ impl Stepper {
     /// no part of the second pass reads what the first wrote but the
     /// position a drop leaves its item at, and thresholds are read only by
     /// their own robot's next plan.
-    fn apply_in_two_passes<R: Rng + ?Sized>(&mut self, delay: u32, state: &mut SwarmState, rng: &mut R) {
+    fn apply_in_two_passes<R: Rng + ?Sized>(
+        &mut self,
+        delay: u32,
+        state: &mut SwarmState,
+        rng: &mut R,
+        part: usize,
+    ) {
         let c = &self.consts;
         let step = state.step + 1;
         let SwarmState {
@@ -939,7 +909,7 @@ impl Stepper {
             theta: &mut r.theta,
             beyond: &mut self.beyond,
         };
-        let (wandering, avoided) = own.apply(&self.plans, &r.alive, &r.task, c.m - 1, self.own_part);
+        let (wandering, avoided) = own.apply(&self.plans, &r.alive, &r.task, c.m - 1, part);
         *wandering_steps += wandering;
         *avoidance_turns += avoided;
         // In index order, as the serial apply (first come, first served),
@@ -1002,29 +972,36 @@ impl OwnFields<'_> {
             return (u.0 + v.0, u.1 + v.1);
         }
         let (mut wandering, mut avoided) = (0, 0);
+        // The lengths checked once, so that the loop's indexing needs no
+        // bounds checks.
+        let (plans, alive, task) =
+            (&plans[self.first..][..n], &alive[self.first..][..n], &task[self.first..][..n]);
+        let (x, y) = (&mut self.x[..n], &mut self.y[..n]);
+        let (dir_x, dir_y) = (&mut self.dir_x[..n], &mut self.dir_y[..n]);
+        let (pause, timer, beyond) = (&mut self.pause[..n], &mut self.timer[..n], &mut self.beyond[..n]);
+        let theta = &mut self.theta[..n * per];
         for j in 0..n {
-            let i = self.first + j;
-            self.beyond[j] = false;
-            if !alive[i] {
+            beyond[j] = false;
+            if !alive[j] {
                 continue;
             }
-            let plan = &plans[i];
+            let plan = &plans[j];
             if !plan.active {
-                self.pause[j] = self.pause[j].saturating_sub(1);
+                pause[j] = pause[j].saturating_sub(1);
                 continue;
             }
             wandering += u64::from(plan.wandering);
             avoided += u64::from(plan.avoided);
-            self.x[j] = plan.x;
-            self.y[j] = plan.y;
-            self.dir_x[j] = plan.dir.0;
-            self.dir_y[j] = plan.dir.1;
+            x[j] = plan.x;
+            y[j] = plan.y;
+            dir_x[j] = plan.dir.0;
+            dir_y[j] = plan.dir.1;
             // Without a branch (the tasks come in no order).
-            self.timer[j] += u32::from(task[i] != Task::HARVESTING);
+            timer[j] += u32::from(task[j] != Task::HARVESTING);
             for choice in plan.decisions.iter().flatten() {
-                self.theta[j * per + usize::from(choice.ring.get()) - 1] = choice.theta;
+                theta[j * per + usize::from(choice.ring.get()) - 1] = choice.theta;
             }
-            self.beyond[j] = plan.action != Action::None
+            beyond[j] = plan.action != Action::None
                 || plan.decisions.iter().flatten().any(|choice| choice.to.is_some());
         }
         (wandering, avoided)
