@@ -576,3 +576,61 @@ impl SwarmState {
         Ok(())
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Robots moved to other slots are the same robots: equal to the
+    /// unmoved ones, the same by index, the same snapshot bytes, their
+    /// invariants whole; moved back, in index order again. A broken order
+    /// is caught.
+    #[test]
+    fn robots_in_other_slots_are_the_same_robots() {
+        let mut s = crate::presets::get("chain-3").unwrap().scenario;
+        s.swarm.robots = 9;
+        s.swarm.objects = 9;
+        let params = s.check().unwrap();
+        let mut rng = crate::run::repeat_rng(7, 0);
+        let mut state = SwarmState::new(&params, &mut rng);
+        // Distinct thresholds (two a robot), a carrier, a removed robot.
+        for (k, th) in state.robots.theta.iter_mut().enumerate() {
+            *th = 1.0 + k as f64;
+        }
+        state.robots.carrying[4] = 2;
+        state.items.carrier[2] = 4;
+        state.robots.alive[6] = false;
+        state.removed = 1;
+        let before = state.clone();
+        let from = [3u32, 8, 0, 6, 1, 7, 2, 5, 4];
+        let mut spare = Robots::default();
+        state.robots.reorder(&from, 2, &mut spare);
+        let r = &state.robots;
+        assert!(!r.in_index_order());
+        for (s, &f) in from.iter().enumerate() {
+            assert_eq!((r.id(s), r.slot(f as usize)), (f as usize, s));
+            assert_eq!(r.x[s], before.robots.x[f as usize]);
+            assert_eq!(r.theta[2 * s..2 * s + 2], before.robots.theta[2 * f as usize..2 * f as usize + 2]);
+        }
+        assert_eq!(state, before);
+        assert_eq!(*state.by_index(), before);
+        assert_eq!(
+            serde_json::to_string(&*state.by_index()).unwrap(),
+            serde_json::to_string(&before).unwrap()
+        );
+        state.check_invariants(&params).unwrap();
+        // Robot 4 carries item 2 from slot 8.
+        assert_eq!((r.carrying[8], state.items.carrier[2]), (2, 4));
+        // Moved again, back into index order: the order is dropped.
+        let back: Vec<u32> = (0..9).map(|i| state.robots.slot(i) as u32).collect();
+        state.robots.reorder(&back, 2, &mut spare);
+        assert!(state.robots.in_index_order());
+        assert_eq!(state.robots.x, before.robots.x);
+        // A slot that does not hold the robot its order says.
+        let mut broken = state.clone();
+        broken.robots.reorder(&from, 2, &mut spare);
+        broken.robots.slot_of.swap(0, 1);
+        let err = broken.check_invariants(&params).unwrap_err();
+        assert!(err.contains("not there by the robots' order"), "{err}");
+    }
+}
