@@ -297,30 +297,17 @@ impl Plan {
     }
 }
 
-/// A robot's own state as the plan reads it: field by field from the
-/// state's arrays when it is needed ([`Arrays`]). (Read from a record of
-/// each robot's fields built first, the paper's 50 robots were 10-15 %
-/// slower: bench, interleaved runs.)
-trait Own: Copy {
-    fn x(self) -> f64;
-    fn y(self) -> f64;
-    fn rad(self) -> f64;
-    fn dir(self) -> Dir;
-    fn drop_radius(self) -> f64;
-    fn carrying(self) -> u32;
-    fn pause(self) -> u32;
-    fn timer(self) -> u32;
-    fn task(self) -> Task;
-}
-
-/// Robot `i`'s own state, read from the state's arrays as it is needed.
+/// Robot `i`'s own state as the plan reads it: field by field from the
+/// state's arrays, as it is needed. (Read from a record of each robot's
+/// fields built first, the paper's 50 robots were 10-15 % slower: bench,
+/// interleaved runs.)
 #[derive(Clone, Copy)]
 struct Arrays<'a> {
     r: &'a Robots,
     i: usize,
 }
 
-impl Own for Arrays<'_> {
+impl Arrays<'_> {
     #[inline(always)]
     fn x(self) -> f64 {
         self.r.x[self.i]
@@ -1341,7 +1328,7 @@ impl<P: Probe> View<'_, P> {
 
     /// [`View::plan`] of alive robot `i`, whose own state is `me`.
     #[inline(always)]
-    fn plan_of(&self, i: usize, me: impl Own) -> Plan {
+    fn plan_of(&self, i: usize, me: Arrays) -> Plan {
         if me.pause() > 0 {
             return Plan::default();
         }
@@ -1447,7 +1434,7 @@ impl<P: Probe> View<'_, P> {
     fn drive(
         &self,
         i: usize,
-        me: impl Own,
+        me: Arrays,
         goal: (Dir, f64, bool),
         speed: f64,
         stage: usize,
@@ -1462,7 +1449,7 @@ impl<P: Probe> View<'_, P> {
     fn drive_to(
         &self,
         i: usize,
-        me: impl Own,
+        me: Arrays,
         goal: (Dir, f64, bool),
         arrive: Arrive,
         speed: f64,
@@ -1533,7 +1520,7 @@ impl<P: Probe> View<'_, P> {
     /// Eight IR sensors over the front 180 deg see robots and the wall within
     /// `ir_range` of the robot's edge; the robot turns away from the side
     /// that sees more (Section IV-B). True when it turned (an avoidance turn).
-    fn avoid(&self, i: usize, me: impl Own, heading: Dir, rng: &mut Pcg64Mcg) -> (Dir, bool) {
+    fn avoid(&self, i: usize, me: Arrays, heading: Dir, rng: &mut Pcg64Mcg) -> (Dir, bool) {
         let c = self.c;
         if c.ir_range <= 0.0 {
             return (heading, false);
@@ -1635,7 +1622,7 @@ impl<P: Probe> View<'_, P> {
     /// The camera's view of cache ring `k` (Section IV-B): d items lying in
     /// it, n robots of its inner task (the task at stage k: storers for two
     /// tasks); with `known-target` the whole ring is seen.
-    fn observe(&self, i: usize, me: impl Own, k: usize) -> Observation {
+    fn observe(&self, i: usize, me: Arrays, k: usize) -> Observation {
         let c = self.c;
         let r = &self.s.robots;
         let ring = c.m - k;
@@ -1663,7 +1650,7 @@ impl<P: Probe> View<'_, P> {
     /// (`inner`, the periodic decision) or of its outer task (after a
     /// drop): the threshold update (Eq 6 / Eq 19), P of the inner task (Eq 4
     /// / Eq 18) and whether the robot switches to the ring's other task.
-    fn decide(&self, i: usize, me: impl Own, k: usize, inner: bool, rng: &mut Pcg64Mcg) -> Choice {
+    fn decide(&self, i: usize, me: Arrays, k: usize, inner: bool, rng: &mut Pcg64Mcg) -> Choice {
         let (p, m) = (self.p, self.c.m);
         let policy = &p.scenario().policy;
         let theta = self.s.robots.theta[i * (m - 1) + k - 1];
