@@ -551,9 +551,10 @@ const RESORT_EVERY: u64 = 16;
 /// - `plans[i]` is rewritten for every alive robot before `apply` reads
 ///   it, and `apply` skips removed robots, whose stale plans are never
 ///   read;
-/// - `reaching` and `spare` are scratch, rewritten whole where used;
-/// - `changes` and `claimed` are reset at the start of `apply`, and in
-///   parallel `beyond` is rewritten for every robot in its first pass.
+/// - `reaching`, `spare` and `moved_from` are scratch, rewritten whole
+///   where used;
+/// - `changes` and `claimed` are reset at the start of `apply`, and
+///   `beyond` is rewritten for every robot in its first pass.
 ///
 /// The snapshot tests (`tests/snapshot.rs`) check it: a resumed repeat, on
 /// a fresh stepper, ends in the bytes of an uninterrupted one.
@@ -575,19 +576,21 @@ pub struct Stepper {
     claimed: Vec<bool>,
     parallel_min: usize,
     /// Per robot, whether this step's plan reaches beyond the robot's own
-    /// fields (the parallel apply's second pass).
+    /// fields (`apply`'s second pass).
     beyond: Vec<bool>,
-    /// Robots below which the parallel apply's first pass runs on one
-    /// thread ([`OWN_PART`]; tests lower it).
+    /// Robots below which `apply`'s first pass runs a part on one thread
+    /// ([`OWN_PART`]; tests lower it).
     own_part: usize,
-    /// The slots of the robots whose plans reach beyond them, in robot
-    /// order (the parallel apply's second pass).
+    /// The slots of the robots whose plans reach beyond them, in index
+    /// order (`apply`'s second pass).
     reaching: Vec<u32>,
     /// From this many robots on, the robots are kept in spatial order
     /// ([`SPATIAL_MIN_ROBOTS`]; tests lower it).
     spatial_min: usize,
-    /// The arrays that robots are moved through into spatial order.
+    /// The arrays that robots are moved through into spatial order, and
+    /// the slot each new slot's robot comes from.
     spare: Robots,
+    moved_from: Vec<u32>,
     /// The phase times, when a benchmark asked for them.
     clock: Option<PhaseTimes>,
     /// Whether `in_ring` and `of_stage` are counted (known-target only;
@@ -675,6 +678,7 @@ impl Stepper {
             reaching: Vec::new(),
             spatial_min: SPATIAL_MIN_ROBOTS,
             spare: Robots::default(),
+            moved_from: Vec::new(),
             clock: None,
         }
     }
@@ -824,19 +828,30 @@ impl Stepper {
     /// Moves the robots into the robot grid's order (the removed ones after
     /// them, as they were) and renames the grid's points by their new slots.
     fn put_in_spatial_order(&mut self, r: &mut Robots) {
-        let mut from = std::mem::take(&mut self.reaching);
+        let from = &mut self.moved_from;
         from.clear();
         from.extend_from_slice(self.robots_grid.ids());
         from.extend((0..r.len() as u32).filter(|&i| !r.alive[i as usize]));
-        r.reorder(&from, self.consts.m - 1, &mut self.spare);
+        r.reorder(from, self.consts.m - 1, &mut self.spare);
         self.robots_grid.rename_by_slot();
-        self.reaching = from;
     }
 
-    /// Applies this step's plans (`plans`, slot order), in two passes that
-    /// give the state of applying them robot by robot in index order
-    /// ([`Stepper::apply_in_two_passes`]); the first on the pool's threads
-    /// when the step is `parallel`.
+    /// Applies this step's plans (`plans`, slot order) in two passes that
+    /// give the state of applying them robot by robot in index order: first,
+    /// on the pool's threads when the step is `parallel` (in parts down to
+    /// `own_part` robots), what each robot's plan does to its own fields
+    /// alone (its move, pause, timer and thresholds); then, on this thread
+    /// in index order, what reaches beyond it (grips, drops, deliveries and
+    /// task changes, which draw on the step's stream and claim items first
+    /// come, first served), for the few robots whose plans have any. Within
+    /// one robot the order is the serial one's: its timer counts before a
+    /// task change resets it, no part of the second pass reads what the
+    /// first wrote but the position a drop leaves its item at, and
+    /// thresholds are read only by their own robot's next plan. (One pass
+    /// robot by robot, acting as it went, took 4 more instructions a
+    /// robot-step in the paper's arena and 11 more at 10^3 robots,
+    /// callgrind: its indexing into the state was checked at every robot,
+    /// the first pass's slices are checked once.)
     fn apply<R: Rng + ?Sized>(
         &mut self,
         params: &CheckedScenario,
@@ -847,32 +862,7 @@ impl Stepper {
         let delay = params.scenario().policy.task_change_delay as u32;
         self.changes.clear();
         self.claimed.iter_mut().for_each(|x| *x = false);
-        // One pass robot by robot, acting as it went, took 4 more
-        // instructions a robot-step in the paper's arena and 11 more at
-        // 10^3 robots (callgrind): its indexing into the state was checked
-        // at every robot, the first pass's slices are checked once.
         let part = if parallel { self.own_part } else { usize::MAX };
-        self.apply_in_two_passes(delay, state, rng, part);
-    }
-
-    /// [`Stepper::apply`] in two passes that give the same state: first, on
-    /// the pool's threads (in parts down to `part` robots), what each
-    /// robot's plan does to its own fields alone (its move, pause, timer
-    /// and thresholds); then, on this thread in robot order, what reaches
-    /// beyond it (grips, drops, deliveries and task changes, which draw on
-    /// the step's stream and claim items first come, first served), for
-    /// the few robots whose plans have any. Within one robot the order is
-    /// the serial one's: its timer counts before a task change resets it,
-    /// no part of the second pass reads what the first wrote but the
-    /// position a drop leaves its item at, and thresholds are read only by
-    /// their own robot's next plan.
-    fn apply_in_two_passes<R: Rng + ?Sized>(
-        &mut self,
-        delay: u32,
-        state: &mut SwarmState,
-        rng: &mut R,
-        part: usize,
-    ) {
         let c = &self.consts;
         let step = state.step + 1;
         let SwarmState {
@@ -899,8 +889,8 @@ impl Stepper {
         let (wandering, avoided) = own.apply(&self.plans, &r.alive, &r.task, c.m - 1, part);
         *wandering_steps += wandering;
         *avoidance_turns += avoided;
-        // In index order, as the serial apply (first come, first served),
-        // whatever the robots' slots.
+        // In index order (first come, first served), whatever the robots'
+        // slots.
         let mut reaching = std::mem::take(&mut self.reaching);
         reaching.clear();
         let beyond = &self.beyond;
@@ -924,7 +914,7 @@ impl Stepper {
 }
 
 /// The fields of robots `first..` that only their own plans change, for
-/// [`Stepper::apply_in_two_passes`]'s first pass, and where it marks the
+/// [`Stepper::apply`]'s first pass, and where it marks the
 /// robots whose plans reach beyond them.
 struct OwnFields<'a> {
     first: usize,
