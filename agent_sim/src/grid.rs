@@ -226,16 +226,22 @@ impl Grid {
     /// (x, y), where (dx, dy) is the point minus (x, y).
     #[inline]
     pub fn for_each_within(&self, x: f64, y: f64, radius: f64, mut f: impl FnMut(u32, f64, f64, f64)) {
+        self.visit_within(x, y, radius, |_, id, dx, dy, d2| f(id, dx, dy, d2));
+    }
+
+    /// [`Grid::for_each_within`], the point's slot first.
+    #[inline]
+    fn visit_within(&self, x: f64, y: f64, radius: f64, mut f: impl FnMut(usize, u32, f64, f64, f64)) {
         let r2 = radius * radius;
         let (x0, x1, y0, y1) = self.square(x, y, radius);
         for cy in y0..=y1 {
-            let (_, ids, pos) = self.run(cy, x0, x1);
-            for (&id, p) in ids.iter().zip(pos) {
+            let (a, ids, pos) = self.run(cy, x0, x1);
+            for (k, (&id, p)) in ids.iter().zip(pos).enumerate() {
                 let dx = p[0] - x;
                 let dy = p[1] - y;
                 let d2 = dx * dx + dy * dy;
                 if d2 <= r2 {
-                    f(id, dx, dy, d2);
+                    f(a + k, id, dx, dy, d2);
                 }
             }
         }
@@ -378,17 +384,11 @@ impl Grid {
     /// `skip`, into `out`, in the order in which [`Grid::for_each_within`]
     /// visits them.
     pub fn slots_within(&self, x: f64, y: f64, radius: f64, skip: u32, out: &mut Vec<u32>) {
-        let r2 = radius * radius;
-        let (x0, x1, y0, y1) = self.square(x, y, radius);
-        for cy in y0..=y1 {
-            let (a, ids, pos) = self.run(cy, x0, x1);
-            for (k, (&id, p)) in ids.iter().zip(pos).enumerate() {
-                let (dx, dy) = (p[0] - x, p[1] - y);
-                if dx * dx + dy * dy <= r2 && id != skip {
-                    out.push((a + k) as u32);
-                }
+        self.visit_within(x, y, radius, |slot, id, _, _, _| {
+            if id != skip {
+                out.push(slot as u32);
             }
-        }
+        });
     }
 
     /// The id and position of the point in `slot` (from [`Grid::gather_within`]).

@@ -1554,6 +1554,12 @@ impl<P: Probe> View<'_, P> {
         // ([`Robots::order`]), a cell's robots are in slot order, which two
         // or more neighbours in one cell put back in index order.
         let order = &self.s.robots.order;
+        // The neighbour in `slot`, as (dx, dy, d2) from this robot.
+        let at = |slot: u32| {
+            let (_, px, py) = self.robots.slot(slot);
+            let (dx, dy) = (px - x, py - y);
+            (dx, dy, dx * dx + dy * dy)
+        };
         match self.robots.gather_within(x, y, c.ir_reach, i as u32, &mut near) {
             Some(n) => {
                 // The flag first: it is the same for the whole step.
@@ -1561,9 +1567,8 @@ impl<P: Probe> View<'_, P> {
                     self.robots.order_visits(&mut near[..n], order);
                 }
                 for &slot in &near[..n] {
-                    let (_, px, py) = self.robots.slot(slot);
-                    let (dx, dy) = (px - x, py - y);
-                    robot(dx, dy, dx * dx + dy * dy);
+                    let (dx, dy, d2) = at(slot);
+                    robot(dx, dy, d2);
                 }
             }
             // A crowd of more than GATHER robots in the cells read.
@@ -1577,9 +1582,8 @@ impl<P: Probe> View<'_, P> {
                 self.robots.slots_within(x, y, c.ir_reach, i as u32, &mut crowd);
                 self.robots.order_visits(&mut crowd, order);
                 for &slot in &crowd {
-                    let (_, px, py) = self.robots.slot(slot);
-                    let (dx, dy) = (px - x, py - y);
-                    robot(dx, dy, dx * dx + dy * dy);
+                    let (dx, dy, d2) = at(slot);
+                    robot(dx, dy, d2);
                 }
             }
         }
