@@ -805,9 +805,13 @@ impl Stepper {
             match &sampler {
                 Some(sampler) => {
                     let timed = view.with_probe(sampler);
-                    plan_all(|i| if sampler.picks(i) { timed.plan(i) } else { view.plan(i) }, plans, parallel)
+                    plan_all(
+                        |i, near| if sampler.picks(i) { timed.plan(i, near) } else { view.plan(i, near) },
+                        plans,
+                        parallel,
+                    )
                 }
-                None => plan_all(|i| view.plan(i), plans, parallel),
+                None => plan_all(|i, near| view.plan(i, near), plans, parallel),
             }
         }
         let t2 = tick();
@@ -1011,15 +1015,22 @@ impl OwnFields<'_> {
     }
 }
 
+/// Scratch for an IR scan's hits ([`Grid::gather_within`]), one for all the
+/// plans of a thread's part: a fresh one for every scan was cleared every
+/// time (17 instructions a robot-step in the paper's arena, callgrind).
+type Near = [u32; GATHER];
+
 /// Every alive robot's plan into `plans` (slot order): on this thread, or
 /// in `parallel` on the pool's. The plans of removed robots are never read.
-fn plan_all(plan: impl Fn(usize) -> Plan + Sync, plans: &mut [Plan], parallel: bool) {
+fn plan_all(plan: impl Fn(usize, &mut Near) -> Plan + Sync, plans: &mut [Plan], parallel: bool) {
     if parallel {
         in_parts(plans, |k, part| {
-            part.iter_mut().enumerate().for_each(|(j, p)| *p = plan(k * PART + j));
+            let mut near = [0; GATHER];
+            part.iter_mut().enumerate().for_each(|(j, p)| *p = plan(k * PART + j, &mut near));
         });
     } else {
-        plans.iter_mut().enumerate().for_each(|(i, p)| *p = plan(i));
+        let mut near = [0; GATHER];
+        plans.iter_mut().enumerate().for_each(|(i, p)| *p = plan(i, &mut near));
     }
 }
 
@@ -1308,17 +1319,17 @@ impl<P: Probe> View<'_, P> {
     /// Draws from the robot's stream in the order of the two-task model:
     /// an inner-task robot's periodic decision first, then its move; a
     /// dropping robot's decision after its move.
-    fn plan(&self, i: usize) -> Plan {
+    fn plan(&self, i: usize, near: &mut Near) -> Plan {
         let r = &self.s.robots;
         if !r.alive[i] {
             return Plan::default();
         }
-        self.plan_of(i, Arrays { r, i })
+        self.plan_of(i, Arrays { r, i }, near)
     }
 
     /// [`View::plan`] of alive robot `i`, whose own state is `me`.
     #[inline(always)]
-    fn plan_of(&self, i: usize, me: Arrays) -> Plan {
+    fn plan_of(&self, i: usize, me: Arrays, near: &mut Near) -> Plan {
         if me.pause() > 0 {
             return Plan::default();
         }
@@ -1376,7 +1387,8 @@ impl<P: Probe> View<'_, P> {
                 DropRule::OnEntry => Arrive::Inside(me.drop_radius()),
             };
             let heading = self.sense_bearing(inward(), &mut rng);
-            let plan = self.drive_to(i, me, (heading, f64::INFINITY, false), arrive, speed, stage, &mut rng);
+            let goal = (heading, f64::INFINITY, false);
+            let plan = self.drive_to(i, me, goal, arrive, speed, stage, &mut rng, near);
             let dropped =
                 (plan.action == Action::Drop).then(|| self.decide(i, me, stage + 1, false, &mut rng));
             return plan.decided(periodic, dropped);
@@ -1409,7 +1421,7 @@ impl<P: Probe> View<'_, P> {
                 None => (h, f64::INFINITY, true),
             }
         };
-        self.drive(i, me, goal, speed, stage, &mut rng).decided(periodic, None)
+        self.drive_to(i, me, goal, Arrive::Never, speed, stage, &mut rng, near).decided(periodic, None)
     }
 
     /// A bearing as the robot measures it: off by up to noise x
@@ -1420,21 +1432,8 @@ impl<P: Probe> View<'_, P> {
     }
 
     /// Turns the goal into a move: wander turn, ring keeping, obstacle
-    /// avoidance, then noisy differential-drive motion and the wall.
-    fn drive(
-        &self,
-        i: usize,
-        me: Arrays,
-        goal: (Dir, f64, bool),
-        speed: f64,
-        stage: usize,
-        rng: &mut Pcg64Mcg,
-    ) -> Plan {
-        self.drive_to(i, me, goal, Arrive::Never, speed, stage, rng)
-    }
-
-    /// [`View::drive`], ending the step with [`Action::Drop`] when the move
-    /// reaches `arrive`.
+    /// avoidance, then noisy differential-drive motion and the wall; ends
+    /// the step with [`Action::Drop`] when the move reaches `arrive`.
     #[allow(clippy::too_many_arguments)]
     fn drive_to(
         &self,
@@ -1445,6 +1444,7 @@ impl<P: Probe> View<'_, P> {
         speed: f64,
         stage: usize,
         rng: &mut Pcg64Mcg,
+        near: &mut Near,
     ) -> Plan {
         let c = self.c;
         let (x, y) = (me.x(), me.y());
@@ -1464,7 +1464,7 @@ impl<P: Probe> View<'_, P> {
                 heading = rotate(back, FRAC_PI_2 * sym(rng));
             }
         }
-        let (heading, avoided) = self.probe.time(i, Sensing::Avoid, || self.avoid(i, me, heading, rng));
+        let (heading, avoided) = self.probe.time(i, Sensing::Avoid, || self.avoid(i, me, heading, rng, near));
         // Differential drive with wheel speeds off by up to noise (Section
         // IV-B); the wheel base is the robot's diameter. The robot moves
         // along its heading turned by half the step's turn (the midpoint
@@ -1510,7 +1510,7 @@ impl<P: Probe> View<'_, P> {
     /// Eight IR sensors over the front 180 deg see robots and the wall within
     /// `ir_range` of the robot's edge; the robot turns away from the side
     /// that sees more (Section IV-B). True when it turned (an avoidance turn).
-    fn avoid(&self, i: usize, me: Arrays, heading: Dir, rng: &mut Pcg64Mcg) -> (Dir, bool) {
+    fn avoid(&self, i: usize, me: Arrays, heading: Dir, rng: &mut Pcg64Mcg, near: &mut Near) -> (Dir, bool) {
         let c = self.c;
         if c.ir_range <= 0.0 {
             return (heading, false);
@@ -1547,7 +1547,6 @@ impl<P: Probe> View<'_, P> {
             let dist = d2.sqrt();
             sense(dx, dy, dist, dist - c.diameter, sym(rng));
         };
-        let mut near = [0; GATHER];
         // The robots are met cell by cell, each cell's in index order, so
         // that which draw of the stream goes to which neighbour does not
         // depend on their slots: kept in spatial order
@@ -1560,7 +1559,7 @@ impl<P: Probe> View<'_, P> {
             let (dx, dy) = (px - x, py - y);
             (dx, dy, dx * dx + dy * dy)
         };
-        match self.robots.gather_within(x, y, c.ir_reach, i as u32, &mut near) {
+        match self.robots.gather_within(x, y, c.ir_reach, i as u32, near) {
             Some(n) => {
                 // The flag first: it is the same for the whole step.
                 if !order.is_empty() && n > 1 {
