@@ -49,18 +49,30 @@ struct Staged {
 }
 
 /// The cell, along one axis, of coordinate `v` on a grid of `dim` cells a
-/// side over [-half, half], `inv` cells a unit.
+/// side over [-half, half], `inv` cells a unit: (v + half) inv truncated
+/// towards zero, clamped to 0..dim (NaN to 0), which is floor for every
+/// coordinate that can land in a cell.
 #[inline(always)]
 fn coord(v: f64, half: f64, inv: f64, dim: usize) -> usize {
-    // `as` truncates towards zero and saturates (NaN to 0), which is floor
-    // for every coordinate that can land in a cell. Through i32: the
-    // saturating f64 -> u64 conversion cost 8% of a step (callgrind), the
-    // i32 one is a single instruction and a clamp; the grid's side is far
-    // below i32::MAX cells (validation caps the cell count). (Clamping
-    // the float first with `f64::clamp` cost 40% more: it checks its
-    // bounds on every call.)
-    let c = ((v + half) * inv) as i32;
-    (c.max(0) as usize).min(dim - 1)
+    let t = (v + half) * inv;
+    // Clamped as a float first (maxsd, minsd: a NaN gives 0), so the
+    // truncation (cvttsd2si) cannot overflow: 6 instructions, where `as`'s
+    // saturating conversion and an integer clamp took 12. The grid's side
+    // is far below i32::MAX cells (validation caps the cell count). The
+    // cells are those of the portable form below, which other targets use.
+    // (Clamping with `f64::clamp` cost 40% more: it checks its bounds on
+    // every call.)
+    #[cfg(target_arch = "x86_64")]
+    {
+        use safe_arch::{max_m128d_s, min_m128d_s, set_m128d_s, truncate_to_i32_m128d_s};
+        let top = set_m128d_s((dim - 1) as u32 as f64);
+        let t = min_m128d_s(max_m128d_s(set_m128d_s(t), set_m128d_s(0.0)), top);
+        truncate_to_i32_m128d_s(t) as usize
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    {
+        ((t as i32).max(0) as usize).min(dim - 1)
+    }
 }
 
 /// The cell (row-major) of point (x, y) on the grid of [`coord`].
@@ -703,6 +715,42 @@ mod tests {
                 }
                 // Only when the cells read hold more than GATHER points.
                 None => prop_assert!(points.len() > GATHER),
+            }
+        }
+    }
+
+    /// The cell of a coordinate is the portable form's (`as`, saturating,
+    /// then an integer clamp) on every target: at cell edges, outside the
+    /// grid, far outside it, at infinities and NaN.
+    #[test]
+    fn coord_is_truncation_clamped_to_the_grid() {
+        let portable = |v: f64, half: f64, inv: f64, dim: usize| {
+            ((((v + half) * inv) as i32).max(0) as usize).min(dim - 1)
+        };
+        for (half, cell) in [(5.2, 1.0), (5.2, 1.0 / 3.0), (707.3, 1.5), (0.5, 2.0)] {
+            let g = Grid::new(half, cell);
+            let (inv, dim) = (g.inv_cell, g.dim);
+            let edges = (0..=dim + 1).map(|k| k as f64 * cell - half);
+            let near_edges = edges.flat_map(|e| [e, e.next_up(), e.next_down(), e + 0.5 * cell]);
+            let special = [
+                0.0,
+                -0.0,
+                -half,
+                half,
+                1e300,
+                -1e300,
+                3e9,
+                -3e9,
+                f64::INFINITY,
+                f64::NEG_INFINITY,
+                f64::NAN,
+            ];
+            for v in near_edges.chain(special) {
+                assert_eq!(
+                    coord(v, half, inv, dim),
+                    portable(v, half, inv, dim),
+                    "v {v}, half {half}, cell {cell}"
+                );
             }
         }
     }
