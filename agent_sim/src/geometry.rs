@@ -25,6 +25,28 @@ pub fn norm(x: f64, y: f64) -> f64 {
     (x * x + y * y).sqrt()
 }
 
+/// The larger of `a` and `b`, neither of them NaN: one instruction
+/// (maxsd), where `f64::max`'s handling of NaN takes four more. (Of two
+/// zeros it may give either sign, as `f64::max` may.)
+#[inline(always)]
+pub fn larger(a: f64, b: f64) -> f64 {
+    if a > b {
+        a
+    } else {
+        b
+    }
+}
+
+/// The smaller of `a` and `b`, neither of them NaN (see [`larger`]).
+#[inline(always)]
+pub fn smaller(a: f64, b: f64) -> f64 {
+    if a < b {
+        a
+    } else {
+        b
+    }
+}
+
 /// Wraps an angle into (-pi, pi].
 #[inline]
 pub fn wrap_angle(a: f64) -> f64 {
@@ -184,6 +206,17 @@ pub fn uniform_in_ring(r_in: f64, r_out: f64, u_r: f64, u_phi: f64) -> (f64, f64
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn larger_and_smaller_are_max_and_min_of_numbers() {
+        let vs = [-f64::INFINITY, -3.5, -1e-300, 0.0, 1e-300, 2.0, 2.0f64.next_up(), f64::MAX, f64::INFINITY];
+        for a in vs {
+            for b in vs {
+                assert_eq!(larger(a, b), a.max(b), "{a} {b}");
+                assert_eq!(smaller(a, b), a.min(b), "{a} {b}");
+            }
+        }
+    }
 
     #[test]
     fn rings_follow_the_papers_radii_and_chains() {

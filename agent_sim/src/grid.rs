@@ -1,6 +1,8 @@
 //! A uniform grid over the arena's bounding square, rebuilt each step by a
 //! counting sort: linear in the number of points, no allocation once warm.
 
+use crate::geometry::{larger, smaller};
+
 /// The most points [`Grid::gather_within`] reads in one query (a power of two).
 pub const GATHER: usize = 64;
 
@@ -435,7 +437,7 @@ impl Grid {
         // Distance from (x, y) to the edge of its own cell (0 if outside it).
         let fx = x + self.half_extent - cx as f64 * self.cell;
         let fy = y + self.half_extent - cy as f64 * self.cell;
-        let margin = fx.min(self.cell - fx).min(fy).min(self.cell - fy).max(0.0);
+        let margin = larger(smaller(smaller(fx, self.cell - fx), smaller(fy, self.cell - fy)), 0.0);
         let sure = self.cell + margin;
         let sure2 = sure * sure;
         let found = best.2 != usize::MAX;

@@ -23,7 +23,9 @@
 //! `policy.storing_update_period` active steps, about its own pick-up ring
 //! (to go back to the task that drops there).
 
-use crate::geometry::{bearing, dir_from, norm, ring_of, rotate, rotate_by, sin_cos, uniform_in_ring, Dir};
+use crate::geometry::{
+    bearing, dir_from, larger, norm, ring_of, rotate, rotate_by, sin_cos, smaller, uniform_in_ring, Dir,
+};
 use crate::grid::{Grid, GATHER};
 use crate::params::{CheckedScenario, DropRule, Eq19Count, PolicyKind, SpeedReading};
 use crate::policy::{respond, switches, Observation};
@@ -241,7 +243,7 @@ fn crossing(x: f64, y: f64, d: Dir, r: f64) -> Option<f64> {
     if disc < 0.0 || b >= 0.0 {
         return None;
     }
-    Some((-b - disc.sqrt()).max(0.0))
+    Some(larger(-b - disc.sqrt(), 0.0))
 }
 
 /// One decision about cache ring `ring` (k = 1..M-1, from the outside in).
@@ -1471,7 +1473,7 @@ impl<P: Probe> View<'_, P> {
         // rule) and ends the step turned by all of it.
         let vl = speed * (1.0 + c.noise * sym(rng));
         let vr = speed * (1.0 + c.noise * sym(rng));
-        let mut forward = (0.5 * (vl + vr)).min(max_step);
+        let mut forward = smaller(0.5 * (vl + vr), max_step);
         let turn = (vr - vl) / c.diameter;
         let (s, co) = sin_cos(0.5 * turn);
         let mid = rotate_by(heading, s, co);
@@ -1524,7 +1526,7 @@ impl<P: Probe> View<'_, P> {
         // comparing sin b with the sines of the sensors' boundaries (no atan2).
         let mut sense = |dx: f64, dy: f64, dist: f64, gap: f64, noise: f64| {
             let ahead = dx * cos_h + dy * sin_h;
-            let gap = (gap * (1.0 + c.noise * noise)).max(0.0);
+            let gap = larger(gap * (1.0 + c.noise * noise), 0.0);
             // Seen: ahead, not on top, within range. Masked rather than
             // returned early: whether a neighbour is ahead is a coin toss
             // for the branch predictor (callgrind --branch-sim), and an
@@ -1538,7 +1540,7 @@ impl<P: Probe> View<'_, P> {
             let k: usize = SENSOR_BOUNDARY_SINES.iter().map(|&s| usize::from(sin_b > s)).sum();
             let a = if seen { 1.0 - gap / c.ir_range } else { 0.0 };
             let slot = &mut sensors[k.min(7)];
-            *slot = slot.max(a);
+            *slot = larger(*slot, a);
         };
         let mut any = false;
         // Another robot within IR reach, at (dx, dy), d2 away squared.
