@@ -323,13 +323,16 @@ impl Grid {
             }
             // Points k < len0 are row y0's, the rest row y1's.
             let (off0, off1) = (a0, a1.wrapping_sub(len0));
+            // The ids cut to the positions' length, so that one bounds
+            // check a point covers both.
+            let (pos, ids) = (&self.pos[..], &self.ids[..self.pos.len()]);
             let mut n = 0;
             for k in 0..total {
                 let slot = k.wrapping_add(if k < len0 { off0 } else { off1 });
-                let [px, py] = self.pos[slot];
+                let [px, py] = pos[slot];
                 let (dx, dy) = (px - x, py - y);
                 out[n & (GATHER - 1)] = slot as u32;
-                n += usize::from((dx * dx + dy * dy <= r2) & (self.ids[slot] != skip));
+                n += usize::from((dx * dx + dy * dy <= r2) & (ids[slot] != skip));
             }
             return Some(n);
         }

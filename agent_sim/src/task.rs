@@ -69,15 +69,14 @@ impl Task {
     /// inner, 0 for harvesting, m - 1 for storing, k for relay_k.
     #[inline]
     pub fn stage(self, m: usize) -> usize {
-        // As selects, not a match: loops over robots meet the tasks in no
-        // order, and the match's jump mispredicted (callgrind --branch-sim).
+        // A select, not a match nor a branch: loops over robots meet the
+        // tasks in no order, and the match's jump mispredicted (callgrind
+        // --branch-sim), as did the `if` that the compiler had made a
+        // branch (0.43 times a robot-step in the paper's arena; in the plan
+        // phase the branch on the task moves to the task's own work, but
+        // elsewhere, at 1000 robots, mispredicts fell 6.36 -> 6.15).
         let k = usize::from(self.0);
-        let relay = k.saturating_sub(1);
-        if k == 1 {
-            m - 1
-        } else {
-            relay
-        }
+        std::hint::select_unpredictable(k == 1, m - 1, k.saturating_sub(1))
     }
 
     /// The task at stage `stage` (0..m) of a chain of `m` tasks.
