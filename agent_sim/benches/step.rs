@@ -7,7 +7,7 @@
 //! nearest item in the paper's arena (a flat item grid) and in a 1000-item
 //! one (sorted), and the IR scan.
 
-use agent_sim::grid::{Grid, GATHER};
+use agent_sim::grid::Grid;
 use agent_sim::{CheckedScenario, Scenario, Stepper, SwarmState};
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
 
@@ -128,16 +128,12 @@ fn grid_queries(c: &mut Criterion) {
     g.bench_function("nearest_1000_items", |b| {
         b.iter(|| far.iter().filter_map(|&(x, y)| many.nearest(x, y, 3.0)).count())
     });
-    // The IR scan in the paper's robot grid: 50 robots, 1 m cells.
+    // The IR scans' neighbours in the paper's robot grid: 50 robots, 1 m
+    // cells, every pair within IR reach once (as a step finds them).
     let robots = build(&disc(50, 5.0), 5.04, 1.0, false);
-    g.bench_function("ir_scan_paper_robots", |b| {
-        let mut near = [0; GATHER];
-        b.iter(|| {
-            queries
-                .iter()
-                .filter_map(|&(x, y)| robots.gather_within(x, y, 0.32, u32::MAX, &mut near))
-                .sum::<usize>()
-        })
+    g.bench_function("ir_pairs_paper_robots", |b| {
+        let mut pairs = Vec::new();
+        b.iter(|| robots.close_pairs(0.32, 0..robots.dim(), &mut pairs, 0))
     });
     g.finish();
 }

@@ -3,9 +3,6 @@
 
 use crate::geometry::{larger, smaller};
 
-/// The most points [`Grid::gather_within`] reads in one query (a power of two).
-pub const GATHER: usize = 64;
-
 /// On a grid of at most [`LINEAR_MAX_CELLS`] cells holding at most this
 /// many points, [`Grid::nearest`] reads them all rather than cell by cell:
 /// the paper's 5 m arena (7 x 7 item cells, 20 to 60 items a ring). There
@@ -27,6 +24,12 @@ pub struct Grid {
     /// entries than cells: the counting sort's cursors, see [`Grid::finish`]).
     start: Vec<u32>,
     ids: Vec<u32>,
+    /// The cell of each slot, beside `ids` (for [`Grid::close_pairs`]).
+    cells: Vec<u32>,
+    /// ceil(2^64 / dim) (0 for one cell a side): a cell's row is its index
+    /// times this, the high word (Lemire, Kaser and Kurz 2019: exact for
+    /// 32-bit indices), without a division.
+    row_of: u64,
     /// Positions in cell order, beside `ids`, so a query reads them contiguously.
     pos: Vec<[f64; 2]>,
     staged: Vec<Staged>,
@@ -77,6 +80,25 @@ fn coord(v: f64, half: f64, inv: f64, dim: usize) -> usize {
     }
 }
 
+/// [`Grid`]'s `row_of` for `dim` cells a side: ceil(2^64 / dim), or 0 for
+/// one cell (whose index is always 0).
+fn row_of(dim: usize) -> u64 {
+    if dim > 1 {
+        u64::MAX / dim as u64 + 1
+    } else {
+        0
+    }
+}
+
+/// Cell c's column and row on a grid of `dim` cells a side, `row_of` its
+/// [`row_of`]: the row is the high word of c times it, exact for indices
+/// below 2^32 (Lemire, Kaser and Kurz 2019), with no division.
+#[inline(always)]
+fn column_row(c: usize, dim: usize, row_of: u64) -> (usize, usize) {
+    let cy = ((c as u128 * u128::from(row_of)) >> 64) as usize;
+    (c - cy * dim, cy)
+}
+
 /// The cell (row-major) of point (x, y) on the grid of [`coord`].
 #[inline(always)]
 fn cell(x: f64, y: f64, half: f64, inv: f64, dim: usize) -> u32 {
@@ -94,6 +116,8 @@ impl Grid {
             dim,
             start: vec![0; dim * dim + 2],
             ids: Vec::new(),
+            cells: Vec::new(),
+            row_of: row_of(dim),
             pos: Vec::new(),
             staged: Vec::new(),
             defer_cells: false,
@@ -108,8 +132,8 @@ impl Grid {
     /// [`LINEAR_MAX`] points they are not sorted into cells at all, since
     /// every query then reads them all anyway (the paper's item grids: the
     /// counting sort and the cells' coordinates were about 45 of a
-    /// robot-step's 1685 instructions). [`Grid::for_each_within`] and
-    /// [`Grid::gather_within`] then visit the points in push order.
+    /// robot-step's 1685 instructions). [`Grid::for_each_within`] then
+    /// visits the points in push order.
     pub fn unordered(mut self) -> Self {
         self.defer_cells = self.dim * self.dim <= LINEAR_MAX_CELLS;
         self
@@ -217,12 +241,14 @@ impl Grid {
             *v = acc;
         }
         self.ids.resize(n, 0);
+        self.cells.resize(n, 0);
         self.pos.resize(n, [0.0; 2]);
         for s in &self.staged {
             let cursor = &mut start[s.cell as usize + 1];
             let slot = *cursor as usize;
             *cursor += 1;
             self.ids[slot] = s.id;
+            self.cells[slot] = s.cell;
             self.pos[slot] = [s.x, s.y];
         }
     }
@@ -281,77 +307,122 @@ impl Grid {
         n
     }
 
-    /// Writes to `out` the slots (see [`Grid::slot`]) of the points within
-    /// `radius` of (x, y) other than id `skip`, in the order in which
-    /// [`Grid::for_each_within`] visits them, and returns how many; `None`
-    /// when the cells read hold more than [`GATHER`] points (then use
-    /// `for_each_within`). Without a branch per point: every robot's IR
-    /// scan at every step goes through it, and its data-dependent branches
-    /// (in range? itself?) mispredicted.
-    #[inline]
-    pub fn gather_within(
+    /// Cell c's column and row.
+    #[inline(always)]
+    fn column_row(&self, c: usize) -> (usize, usize) {
+        column_row(c, self.dim, self.row_of)
+    }
+
+    /// The number of rows of cells (and of cells a row).
+    pub fn dim(&self) -> usize {
+        self.dim
+    }
+
+    /// Writes to `out[from..]` every pair (a, b) of slots (see
+    /// [`Grid::slot`]), a < b, whose points are within `radius` of each
+    /// other (the test of [`Grid::for_each_within`], which gives the same
+    /// bits from either point), for the points a of the cells of rows
+    /// `rows`, by a, then by b, and returns where they end. `out` grows as
+    /// needed and keeps its length (its tail past the end is scratch), so
+    /// that a warm caller neither allocates nor clears it.
+    ///
+    /// Each pair is tested once, from the point of the two that comes
+    /// first in cell order, against the points that follow it within
+    /// `radius` of its cell: the rest of its own cell and of the cells to
+    /// its right, and the cells of the rows below. A robot's neighbours are
+    /// then found once a step for the whole swarm, not by a query of each
+    /// robot's own (see `Stepper`'s IR scan).
+    pub fn close_pairs(
         &self,
-        x: f64,
-        y: f64,
         radius: f64,
-        skip: u32,
-        out: &mut [u32; GATHER],
-    ) -> Option<usize> {
+        rows: std::ops::Range<usize>,
+        out: &mut Vec<(u32, u32)>,
+        from: usize,
+    ) -> usize {
         let r2 = radius * radius;
-        let (x0, x1, y0, y1) = self.square(x, y, radius);
-        if y1 <= y0 + 1 {
-            // At most two rows (an IR scan on the robot grid, whose cells are
-            // at least the IR reach: always): one loop over both runs, so
-            // only its end is a data-dependent branch (a loop per row
-            // mispredicted at each row's end and at the rows' end: 2.4 times
-            // a robot-step, callgrind --branch-sim).
-            // The runs' bounds alone, not `Grid::run`'s slices: built from
-            // two `run`s this path took 1591 instead of 1575 instructions
-            // and 5.82 instead of 5.70 mispredicts a robot-step (baseline,
-            // callgrind --branch-sim; 6.38 instead of 5.81 at 1000 robots).
-            let row = |cy: usize| {
-                let at = cy * self.dim;
-                (self.start[at + x0] as usize, self.start[at + x1 + 1] as usize)
+        let pos = &self.pos[..];
+        let mut n = from;
+        let test = |a: usize, run: std::ops::Range<usize>, out: &mut Vec<(u32, u32)>, n: &mut usize| {
+            let [x, y] = pos[a];
+            for (b, p) in pos[run.clone()].iter().enumerate() {
+                let (dx, dy) = (p[0] - x, p[1] - y);
+                if dx * dx + dy * dy <= r2 {
+                    if out.len() <= *n {
+                        out.resize(2 * *n + 1, (0, 0));
+                    }
+                    out[*n] = (a as u32, (run.start + b) as u32);
+                    *n += 1;
+                }
+            }
+        };
+        if self.flat {
+            // Every point is in "cell 0" (see `finish`).
+            if rows.contains(&0) {
+                (0..pos.len()).for_each(|a| test(a, a + 1..pos.len(), out, &mut n));
+            }
+            return n;
+        }
+        let dim = self.dim;
+        let rows = rows.start.min(dim)..rows.end.min(dim);
+        // The band's points, in slot order.
+        let band = self.start[rows.start * dim] as usize..self.start[rows.end * dim] as usize;
+        if radius > self.cell {
+            // Neighbours up to `reach` cells away, row by row.
+            let reach = ((radius * self.inv_cell).ceil() as usize).min(dim);
+            for a in band {
+                let c = self.cells[a] as usize;
+                let (cx, cy) = self.column_row(c);
+                let (x0, x1) = (cx.saturating_sub(reach), (cx + reach).min(dim - 1));
+                test(a, a + 1..self.start[cy * dim + x1 + 1] as usize, out, &mut n);
+                for gy in cy + 1..(cy + 1 + reach).min(dim) {
+                    let run = self.start[gy * dim + x0] as usize..self.start[gy * dim + x1 + 1] as usize;
+                    test(a, run, out, &mut n);
+                }
+            }
+            return n;
+        }
+        // Within one cell: the rest of a's cell and the next one in its
+        // row, and the three cells below, read as one loop (a loop a run
+        // mispredicted at each run's end). (Only the cells of a's square
+        // of side 2 `radius`, as a query from a reads, took 1440 instead of
+        // 1471 instructions a robot-step in the paper's arena, but 2 %
+        // more time at 50 and 10^3 robots: the square's bounds are a chain
+        // of dependent reads, the candidates' tests are not.)
+        let cells = &self.cells[..pos.len()];
+        let below_last = (dim - 1) * dim;
+        for a in band {
+            let c = cells[a] as usize;
+            let (cx, _) = self.column_row(c);
+            let right = self.start[c + 1 + usize::from(cx + 1 < dim)] as usize;
+            let (b0, b1) = if c < below_last {
+                let below = c + dim;
+                (
+                    self.start[below - usize::from(cx > 0)] as usize,
+                    self.start[below + usize::from(cx + 1 < dim) + 1] as usize,
+                )
+            } else {
+                (right, right)
             };
-            let (a0, b0) = row(y0);
-            let (a1, b1) = row(y1);
-            let len0 = b0 - a0;
-            // The same row twice (y1 == y0) is read once.
-            let total = len0 + if y1 > y0 { b1 - a1 } else { 0 };
-            if total > GATHER {
-                return None;
+            let len0 = right - (a + 1);
+            let total = len0 + (b1 - b0);
+            let (off0, off1) = (a + 1, b0.wrapping_sub(len0));
+            let [x, y] = pos[a];
+            // Every candidate is written and only a pair kept (`n` advances
+            // past it): a branch a pair mispredicted 0.4 times a robot-step
+            // in the paper's arena (callgrind --branch-sim). `out` is kept
+            // long enough for all of a's candidates, its tail unused.
+            if out.len() < n + total {
+                out.resize(2 * (n + total), (0, 0));
             }
-            // Points k < len0 are row y0's, the rest row y1's.
-            let (off0, off1) = (a0, a1.wrapping_sub(len0));
-            // The ids cut to the positions' length, so that one bounds
-            // check a point covers both.
-            let (pos, ids) = (&self.pos[..], &self.ids[..self.pos.len()]);
-            let mut n = 0;
             for k in 0..total {
-                let slot = k.wrapping_add(if k < len0 { off0 } else { off1 });
-                let [px, py] = pos[slot];
+                let b = k.wrapping_add(if k < len0 { off0 } else { off1 });
+                let [px, py] = pos[b];
                 let (dx, dy) = (px - x, py - y);
-                out[n & (GATHER - 1)] = slot as u32;
-                n += usize::from((dx * dx + dy * dy <= r2) & (ids[slot] != skip));
-            }
-            return Some(n);
-        }
-        let mut n = 0;
-        for cy in y0..=y1 {
-            let (a, ids, pos) = self.run(cy, x0, x1);
-            if n + ids.len() > GATHER {
-                return None;
-            }
-            for (k, (&id, p)) in ids.iter().zip(pos).enumerate() {
-                let dx = p[0] - x;
-                let dy = p[1] - y;
-                // n < GATHER here (checked per row), so the mask only drops
-                // the bounds check.
-                out[n & (GATHER - 1)] = (a + k) as u32;
-                n += usize::from((dx * dx + dy * dy <= r2) & (id != skip));
+                out[n] = (a as u32, b as u32);
+                n += usize::from(dx * dx + dy * dy <= r2);
             }
         }
-        Some(n)
+        n
     }
 
     /// Renames the points by their slots: the point in slot s gets id s
@@ -397,18 +468,7 @@ impl Grid {
         }
     }
 
-    /// The slots of the points within `radius` of (x, y) other than id
-    /// `skip`, into `out`, in the order in which [`Grid::for_each_within`]
-    /// visits them.
-    pub fn slots_within(&self, x: f64, y: f64, radius: f64, skip: u32, out: &mut Vec<u32>) {
-        self.visit_within(x, y, radius, |slot, id, _, _, _| {
-            if id != skip {
-                out.push(slot as u32);
-            }
-        });
-    }
-
-    /// The id and position of the point in `slot` (from [`Grid::gather_within`]).
+    /// The id and position of the point in `slot` (from [`Grid::close_pairs`]).
     #[inline]
     pub fn slot(&self, slot: u32) -> (u32, f64, f64) {
         let s = slot as usize;
@@ -625,8 +685,7 @@ mod tests {
         /// Points pushed in any order (`slot_order`: robots kept in spatial
         /// order), their visits put in key order (`order_visits`), are met
         /// as pushed in key order: cell by cell (row by row), each cell's
-        /// by key; from `gather_within` (when the cells hold few enough)
-        /// and from `slots_within`.
+        /// by key.
         #[test]
         fn visits_in_key_order_are_those_of_points_pushed_by_key(
             points in proptest::collection::vec((-2.9f64..2.9, -2.9f64..2.9), 1..90),
@@ -653,15 +712,40 @@ mod tests {
             let mut expected = Vec::new();
             by_key.for_each_within(qx, qy, radius, |p, _, _, _| if p != key[skip as usize] { expected.push(p) });
             let mut crowd = Vec::new();
-            g.slots_within(qx, qy, radius, skip, &mut crowd);
+            g.visit_within(qx, qy, radius, |slot, id, _, _, _| if id != skip { crowd.push(slot as u32) });
             g.order_visits(&mut crowd, &key);
             let met = |slots: &[u32]| slots.iter().map(|&s| key[g.slot(s).0 as usize]).collect::<Vec<u32>>();
-            prop_assert_eq!(met(&crowd), expected.clone());
-            let mut near = [0; GATHER];
-            if let Some(n) = g.gather_within(qx, qy, radius, skip, &mut near) {
-                g.order_visits(&mut near[..n], &key);
-                prop_assert_eq!(met(&near[..n]), expected);
+            prop_assert_eq!(met(&crowd), expected);
+        }
+
+        /// The close pairs of the grid, row band by row band, are the pairs
+        /// that `for_each_within` finds from each point, once each, in the
+        /// order of their first point's slot, then their second's.
+        #[test]
+        fn close_pairs_are_the_pairs_for_each_within_finds(
+            points in proptest::collection::vec((-9.9f64..9.9, -9.9f64..9.9), 0..120),
+            radius in 0.05f64..4.0, cell in 0.3f64..3.0, split in 0usize..40, flat in proptest::bool::ANY,
+        ) {
+            let g = if flat {
+                let mut g = Grid::new(10.0, 4.0).unordered();
+                points.iter().take(LINEAR_MAX).enumerate().for_each(|(i, &(x, y))| g.push(i as u32, x, y));
+                g.finish();
+                prop_assert!(g.flat);
+                g
+            } else {
+                build(&points, cell)
+            };
+            let mut expected = Vec::new();
+            for a in 0..g.ids().len() {
+                let (_, x, y) = g.slot(a as u32);
+                g.visit_within(x, y, radius, |b, _, _, _, _| if b > a { expected.push((a as u32, b as u32)) });
             }
+            expected.sort_unstable();
+            let split = split.min(g.dim());
+            let mut pairs = Vec::new();
+            let mid = g.close_pairs(radius, 0..split, &mut pairs, 0);
+            let end = g.close_pairs(radius, split..g.dim(), &mut pairs, mid);
+            prop_assert_eq!(&pairs[..end], &expected[..]);
         }
 
         /// Staging the alive ones of arrays of points is pushing them one by one.
@@ -700,28 +784,6 @@ mod tests {
             prop_assert_eq!(g.nearest(qx, qy, radius).map(|b| b.0), best);
         }
 
-        #[test]
-        fn gather_within_visits_as_for_each_within_does(
-            points in proptest::collection::vec((-9.9f64..9.9, -9.9f64..9.9), 0..120),
-            qx in -9.9f64..9.9, qy in -9.9f64..9.9, radius in 0.1f64..3.0, cell in 0.3f64..3.0,
-            skip in 0u32..130,
-        ) {
-            let g = build(&points, cell);
-            let mut visited = Vec::new();
-            g.for_each_within(qx, qy, radius, |id, dx, dy, _| if id != skip { visited.push((id, dx, dy)) });
-            let mut out = [0; GATHER];
-            match g.gather_within(qx, qy, radius, skip, &mut out) {
-                Some(n) => {
-                    let gathered: Vec<_> = out[..n].iter().map(|&s| {
-                        let (id, px, py) = g.slot(s);
-                        (id, px - qx, py - qy)
-                    }).collect();
-                    prop_assert_eq!(gathered, visited);
-                }
-                // Only when the cells read hold more than GATHER points.
-                None => prop_assert!(points.len() > GATHER),
-            }
-        }
     }
 
     /// The cell of a coordinate is the portable form's (`as`, saturating,
@@ -758,6 +820,21 @@ mod tests {
                 );
             }
         }
+    }
+
+    /// A cell's column and row by the multiply are its remainder and
+    /// quotient, for grids of 1 to 600 cells a side and up to the largest
+    /// that validation allows (25 million cells: 5000 a side), and beyond.
+    #[test]
+    fn column_and_row_are_remainder_and_quotient() {
+        for dim in (1..=600).chain([4095, 4999, 5000, 65_535, 1 << 16]) {
+            let cells = dim * dim;
+            let every = (cells / 5000).max(1);
+            for c in (0..cells).step_by(every).chain([cells - 1]) {
+                assert_eq!(column_row(c, dim, row_of(dim)), (c % dim, c / dim), "dim {dim}, cell {c}");
+            }
+        }
+        assert_eq!(Grid::new(5.2, 1.0).row_of, row_of(11));
     }
 
     #[test]

@@ -26,7 +26,7 @@
 use crate::geometry::{
     bearing, dir_from, larger, norm, ring_of, rotate, rotate_by, sin_cos, smaller, uniform_in_ring, Dir,
 };
-use crate::grid::{Grid, GATHER};
+use crate::grid::Grid;
 use crate::params::{CheckedScenario, DropRule, Eq19Count, PolicyKind, SpeedReading};
 use crate::policy::{respond, switches, Observation};
 use crate::state::{Robots, SwarmState, NONE};
@@ -109,12 +109,15 @@ impl<A: Observer, B: Observer> Observer for (A, B) {
 /// read by the clock at the existing phase boundaries, once per phase.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
 pub struct PhaseTimes {
-    /// Rebuilding the robot and item grids and the known-target counts.
+    /// Rebuilding the robot and item grids and the known-target counts,
+    /// and finding every robot's neighbours within IR reach (each pair
+    /// once, from the robot grid).
     pub grids: Duration,
     /// The plan phase: every robot's decisions, obstacle avoidance and
     /// camera observations.
     pub step: Duration,
-    /// Of `step`, the IR scans (obstacle avoidance), estimated from a
+    /// Of `step`, the IR scans (obstacle avoidance: the sensors' reading of
+    /// the neighbours found in `grids`, and of the wall), estimated from a
     /// sample of robots ([`SAMPLE_EVERY`]), less the clock's own cost.
     pub avoid: Duration,
     /// Of `step`, the camera's queries (the nearest item; d and n at a
@@ -555,6 +558,9 @@ const RESORT_EVERY: u64 = 16;
 ///   read;
 /// - `reaching`, `spare` and `moved_from` are scratch, rewritten whole
 ///   where used;
+/// - `near_start` and `neighbours` are rebuilt at the start of every step
+///   from that step's robot grid (`find_neighbours`), and `pairs` is
+///   scratch read only up to where that step's pairs end;
 /// - `changes` and `claimed` are reset at the start of `apply`, and
 ///   `beyond` is rewritten for every robot in its first pass.
 ///
@@ -593,6 +599,14 @@ pub struct Stepper {
     /// the slot each new slot's robot comes from.
     spare: Robots,
     moved_from: Vec<u32>,
+    /// The pairs of robots within IR reach of each other this step (robot
+    /// grid slots, [`Grid::close_pairs`]), found in two bands of rows.
+    pairs: [Vec<(u32, u32)>; 2],
+    /// Each robot's neighbours within IR reach (robot grid slots, in the
+    /// order in which its IR scan meets them): robot i's are
+    /// `neighbours[near_start[i]..near_start[i + 1]]` (i its slot).
+    near_start: Vec<u32>,
+    neighbours: Vec<u32>,
     /// The phase times, when a benchmark asked for them.
     clock: Option<PhaseTimes>,
     /// Whether `in_ring` and `of_stage` are counted (known-target only;
@@ -615,6 +629,9 @@ struct View<'a, P> {
     lying: &'a [u32; MAX_TASKS + 1],
     in_ring: &'a [u32; MAX_TASKS],
     of_stage: &'a [u32; MAX_TASKS],
+    /// Each robot's neighbours within IR reach ([`Stepper`]'s
+    /// `near_start` and `neighbours`).
+    near: (&'a [u32], &'a [u32]),
     key: u64,
 }
 
@@ -681,6 +698,12 @@ impl Stepper {
             spatial_min: SPATIAL_MIN_ROBOTS,
             spare: Robots::default(),
             moved_from: Vec::new(),
+            // A step's pairs are fewer than its robots but in crowds:
+            // reserved so that warm steps do not allocate (`pairs` grow
+            // as needed and keep their length).
+            pairs: [Vec::new(), Vec::new()],
+            near_start: Vec::with_capacity(s.swarm.robots as usize + 2),
+            neighbours: Vec::with_capacity(2 * s.swarm.robots as usize),
             clock: None,
         }
     }
@@ -780,6 +803,7 @@ impl Stepper {
         if robots >= self.spatial_min && state.step.is_multiple_of(RESORT_EVERY) {
             self.put_in_spatial_order(&mut state.robots);
         }
+        self.find_neighbours(robots, parallel);
         let t1 = tick();
         let key: u64 = rng.random();
         let sampler = timed.then(|| Sampler::new(state.step));
@@ -796,6 +820,7 @@ impl Stepper {
                 lying: &self.lying,
                 in_ring: &self.in_ring,
                 of_stage: &self.of_stage,
+                near: (&self.near_start, &self.neighbours),
                 key,
             };
             // Only the sample's plans go through the timed view, so every
@@ -807,13 +832,9 @@ impl Stepper {
             match &sampler {
                 Some(sampler) => {
                     let timed = view.with_probe(sampler);
-                    plan_all(
-                        |i, near| if sampler.picks(i) { timed.plan(i, near) } else { view.plan(i, near) },
-                        plans,
-                        parallel,
-                    )
+                    plan_all(|i| if sampler.picks(i) { timed.plan(i) } else { view.plan(i) }, plans, parallel)
                 }
-                None => plan_all(|i, near| view.plan(i, near), plans, parallel),
+                None => plan_all(|i| view.plan(i), plans, parallel),
             }
         }
         let t2 = tick();
@@ -827,6 +848,57 @@ impl Stepper {
             if let Some(sampler) = &sampler {
                 let threads = if parallel { rayon::current_num_threads() } else { 1 };
                 times.add_sensing(sampler, threads);
+            }
+        }
+    }
+
+    /// Finds every robot's neighbours within IR reach for this step's IR
+    /// scans, from the robot grid (whose ids are the robots' slots, after
+    /// any move into spatial order): each pair once ([`Grid::close_pairs`],
+    /// in two bands of rows on two threads when the step is `parallel`),
+    /// then listed under both of its robots by a counting sort in the order
+    /// the pairs were found. So a robot's list is in the grid's slot order:
+    /// the order in which a query of its own, row by row, each row's cells
+    /// left to right, met them.
+    fn find_neighbours(&mut self, robots: usize, parallel: bool) {
+        let Self { consts: c, robots_grid: grid, pairs, near_start: start, neighbours, .. } = self;
+        let [upper, lower] = pairs;
+        let (mut ends, dim) = ([0, 0], grid.dim());
+        if c.ir_range > 0.0 {
+            let reach = c.ir_reach;
+            if parallel {
+                let half = dim / 2;
+                let (u, l) = rayon::join(
+                    || grid.close_pairs(reach, 0..half, upper, 0),
+                    || grid.close_pairs(reach, half..dim, lower, 0),
+                );
+                ends = [u, l];
+            } else {
+                ends = [grid.close_pairs(reach, 0..dim, upper, 0), 0];
+            }
+        }
+        let found = || upper[..ends[0]].iter().chain(&lower[..ends[1]]);
+        // Robot i's count goes to start[i + 2]; the prefix sum makes
+        // start[i + 1] the first place of robot i, and placing its
+        // neighbours advances it to robot i + 1's (as `Grid::finish`).
+        let ids = grid.ids();
+        start.clear();
+        start.resize(robots + 2, 0);
+        for &(a, b) in found() {
+            start[ids[a as usize] as usize + 2] += 1;
+            start[ids[b as usize] as usize + 2] += 1;
+        }
+        let mut acc = 0;
+        for v in &mut start[2..] {
+            acc += *v;
+            *v = acc;
+        }
+        neighbours.resize(acc as usize, 0);
+        for &(a, b) in found() {
+            for (me, other) in [(a, b), (b, a)] {
+                let cursor = &mut start[ids[me as usize] as usize + 1];
+                neighbours[*cursor as usize] = other;
+                *cursor += 1;
             }
         }
     }
@@ -1017,22 +1089,15 @@ impl OwnFields<'_> {
     }
 }
 
-/// Scratch for an IR scan's hits ([`Grid::gather_within`]), one for all the
-/// plans of a thread's part: a fresh one for every scan was cleared every
-/// time (17 instructions a robot-step in the paper's arena, callgrind).
-type Near = [u32; GATHER];
-
 /// Every alive robot's plan into `plans` (slot order): on this thread, or
 /// in `parallel` on the pool's. The plans of removed robots are never read.
-fn plan_all(plan: impl Fn(usize, &mut Near) -> Plan + Sync, plans: &mut [Plan], parallel: bool) {
+fn plan_all(plan: impl Fn(usize) -> Plan + Sync, plans: &mut [Plan], parallel: bool) {
     if parallel {
         in_parts(plans, |k, part| {
-            let mut near = [0; GATHER];
-            part.iter_mut().enumerate().for_each(|(j, p)| *p = plan(k * PART + j, &mut near));
+            part.iter_mut().enumerate().for_each(|(j, p)| *p = plan(k * PART + j));
         });
     } else {
-        let mut near = [0; GATHER];
-        plans.iter_mut().enumerate().for_each(|(i, p)| *p = plan(i, &mut near));
+        plans.iter_mut().enumerate().for_each(|(i, p)| *p = plan(i));
     }
 }
 
@@ -1310,8 +1375,8 @@ pub fn apply_events(params: &CheckedScenario, state: &mut SwarmState) {
 impl<'a> View<'a, ()> {
     /// The same view, its sensing timed by `probe`.
     fn with_probe<Q>(self, probe: &'a Q) -> View<'a, Q> {
-        let View { probe: (), p, c, s, robots, items, lying, in_ring, of_stage, key } = self;
-        View { probe, p, c, s, robots, items, lying, in_ring, of_stage, key }
+        let View { probe: (), p, c, s, robots, items, lying, in_ring, of_stage, near, key } = self;
+        View { probe, p, c, s, robots, items, lying, in_ring, of_stage, near, key }
     }
 }
 
@@ -1321,17 +1386,17 @@ impl<P: Probe> View<'_, P> {
     /// Draws from the robot's stream in the order of the two-task model:
     /// an inner-task robot's periodic decision first, then its move; a
     /// dropping robot's decision after its move.
-    fn plan(&self, i: usize, near: &mut Near) -> Plan {
+    fn plan(&self, i: usize) -> Plan {
         let r = &self.s.robots;
         if !r.alive[i] {
             return Plan::default();
         }
-        self.plan_of(i, Arrays { r, i }, near)
+        self.plan_of(i, Arrays { r, i })
     }
 
     /// [`View::plan`] of alive robot `i`, whose own state is `me`.
     #[inline(always)]
-    fn plan_of(&self, i: usize, me: Arrays, near: &mut Near) -> Plan {
+    fn plan_of(&self, i: usize, me: Arrays) -> Plan {
         if me.pause() > 0 {
             return Plan::default();
         }
@@ -1390,7 +1455,7 @@ impl<P: Probe> View<'_, P> {
             };
             let heading = self.sense_bearing(inward(), &mut rng);
             let goal = (heading, f64::INFINITY, false);
-            let plan = self.drive_to(i, me, goal, arrive, speed, stage, &mut rng, near);
+            let plan = self.drive_to(i, me, goal, arrive, speed, stage, &mut rng);
             let dropped =
                 (plan.action == Action::Drop).then(|| self.decide(i, me, stage + 1, false, &mut rng));
             return plan.decided(periodic, dropped);
@@ -1423,7 +1488,7 @@ impl<P: Probe> View<'_, P> {
                 None => (h, f64::INFINITY, true),
             }
         };
-        self.drive_to(i, me, goal, Arrive::Never, speed, stage, &mut rng, near).decided(periodic, None)
+        self.drive_to(i, me, goal, Arrive::Never, speed, stage, &mut rng).decided(periodic, None)
     }
 
     /// A bearing as the robot measures it: off by up to noise x
@@ -1446,7 +1511,6 @@ impl<P: Probe> View<'_, P> {
         speed: f64,
         stage: usize,
         rng: &mut Pcg64Mcg,
-        near: &mut Near,
     ) -> Plan {
         let c = self.c;
         let (x, y) = (me.x(), me.y());
@@ -1466,7 +1530,7 @@ impl<P: Probe> View<'_, P> {
                 heading = rotate(back, FRAC_PI_2 * sym(rng));
             }
         }
-        let (heading, avoided) = self.probe.time(i, Sensing::Avoid, || self.avoid(i, me, heading, rng, near));
+        let (heading, avoided) = self.probe.time(i, Sensing::Avoid, || self.avoid(i, me, heading, rng));
         // Differential drive with wheel speeds off by up to noise (Section
         // IV-B); the wheel base is the robot's diameter. The robot moves
         // along its heading turned by half the step's turn (the midpoint
@@ -1512,7 +1576,7 @@ impl<P: Probe> View<'_, P> {
     /// Eight IR sensors over the front 180 deg see robots and the wall within
     /// `ir_range` of the robot's edge; the robot turns away from the side
     /// that sees more (Section IV-B). True when it turned (an avoidance turn).
-    fn avoid(&self, i: usize, me: Arrays, heading: Dir, rng: &mut Pcg64Mcg, near: &mut Near) -> (Dir, bool) {
+    fn avoid(&self, i: usize, me: Arrays, heading: Dir, rng: &mut Pcg64Mcg) -> (Dir, bool) {
         let c = self.c;
         if c.ir_range <= 0.0 {
             return (heading, false);
@@ -1549,11 +1613,12 @@ impl<P: Probe> View<'_, P> {
             let dist = d2.sqrt();
             sense(dx, dy, dist, dist - c.diameter, sym(rng));
         };
-        // The robots are met cell by cell, each cell's in index order, so
-        // that which draw of the stream goes to which neighbour does not
-        // depend on their slots: kept in spatial order
-        // ([`Robots::order`]), a cell's robots are in slot order, which two
-        // or more neighbours in one cell put back in index order.
+        // The neighbours within IR reach, found for the whole swarm before
+        // the plan phase ([`Stepper`]'s `find_neighbours`), are met cell by
+        // cell, each cell's in index order, so that which draw of the
+        // stream goes to which neighbour does not depend on their slots:
+        // kept in spatial order ([`Robots::order`]), a cell's robots are in
+        // slot order, which two or more neighbours put back in index order.
         let order = &self.s.robots.order;
         // The neighbour in `slot`, as (dx, dy, d2) from this robot.
         let at = |slot: u32| {
@@ -1561,31 +1626,29 @@ impl<P: Probe> View<'_, P> {
             let (dx, dy) = (px - x, py - y);
             (dx, dy, dx * dx + dy * dy)
         };
-        match self.robots.gather_within(x, y, c.ir_reach, i as u32, near) {
-            Some(n) => {
-                // The flag first: it is the same for the whole step.
-                if !order.is_empty() && n > 1 {
-                    self.robots.order_visits(&mut near[..n], order);
-                }
-                for &slot in &near[..n] {
-                    let (dx, dy, d2) = at(slot);
-                    robot(dx, dy, d2);
-                }
+        let (start, neighbours) = self.near;
+        let hits = &neighbours[start[i] as usize..start[i + 1] as usize];
+        // The flag first: it is the same for the whole step.
+        if !order.is_empty() && hits.len() > 1 {
+            // A few neighbours (robots do not overlap much) on the stack.
+            const FEW: usize = 16;
+            let (mut few, mut crowd) = ([0; FEW], Vec::new());
+            let hits = if hits.len() <= FEW {
+                few[..hits.len()].copy_from_slice(hits);
+                &mut few[..hits.len()]
+            } else {
+                crowd.extend_from_slice(hits);
+                &mut crowd[..]
+            };
+            self.robots.order_visits(hits, order);
+            for &slot in hits.iter() {
+                let (dx, dy, d2) = at(slot);
+                robot(dx, dy, d2);
             }
-            // A crowd of more than GATHER robots in the cells read.
-            None if order.is_empty() => self.robots.for_each_within(x, y, c.ir_reach, |j, dx, dy, d2| {
-                if j as usize != i {
-                    robot(dx, dy, d2);
-                }
-            }),
-            None => {
-                let mut crowd = Vec::new();
-                self.robots.slots_within(x, y, c.ir_reach, i as u32, &mut crowd);
-                self.robots.order_visits(&mut crowd, order);
-                for &slot in &crowd {
-                    let (dx, dy, d2) = at(slot);
-                    robot(dx, dy, d2);
-                }
+        } else {
+            for &slot in hits {
+                let (dx, dy, d2) = at(slot);
+                robot(dx, dy, d2);
             }
         }
         let rad = me.rad();

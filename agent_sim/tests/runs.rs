@@ -108,7 +108,7 @@ fn parallel_plan_phase_gives_the_same_run_as_sequential() {
 /// thresholds, invariants on every step and final state, and the same
 /// snapshot bytes; on one thread and on two, through a kidnap (dead robots
 /// keep slots), known-target's counts and crowds around an IR scan (more
-/// robots in its cells than `gather_within` takes).
+/// neighbours, up to 18 here, than the IR scan sorts on the stack).
 #[test]
 fn robots_in_spatial_order_give_the_same_run() {
     use agent_sim::{Observer, ThresholdRecorder};
@@ -122,7 +122,7 @@ fn robots_in_spatial_order_give_the_same_run() {
     for (name, steps) in cases {
         let mut s = presets::get(if name == "crowd" { "baseline" } else { name }).unwrap().scenario;
         if name == "crowd" {
-            // Crowds of more than `GATHER` robots near an IR scan (the nest).
+            // Crowds of more than 16 robots within IR reach (the nest).
             s.swarm.robots = 600;
             s.swarm.objects = 600;
         }
