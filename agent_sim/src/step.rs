@@ -310,24 +310,37 @@ impl Plan {
 struct Arrays<'a> {
     r: &'a Robots,
     i: usize,
+    /// The position, its distance from the centre and the heading, which a
+    /// plan reads in several places: read (and the distance computed) once,
+    /// where each read of the arrays checked its index (-24 instructions a
+    /// robot-step in the paper's arena, callgrind).
+    x: f64,
+    y: f64,
+    rad: f64,
+    dir: Dir,
 }
 
-impl Arrays<'_> {
+impl<'a> Arrays<'a> {
+    #[inline(always)]
+    fn new(r: &'a Robots, i: usize) -> Self {
+        let (x, y) = (r.x[i], r.y[i]);
+        Self { r, i, x, y, rad: norm(x, y), dir: (r.dir_x[i], r.dir_y[i]) }
+    }
     #[inline(always)]
     fn x(self) -> f64 {
-        self.r.x[self.i]
+        self.x
     }
     #[inline(always)]
     fn y(self) -> f64 {
-        self.r.y[self.i]
+        self.y
     }
     #[inline(always)]
     fn rad(self) -> f64 {
-        norm(self.x(), self.y())
+        self.rad
     }
     #[inline(always)]
     fn dir(self) -> Dir {
-        (self.r.dir_x[self.i], self.r.dir_y[self.i])
+        self.dir
     }
     #[inline(always)]
     fn drop_radius(self) -> f64 {
@@ -336,10 +349,6 @@ impl Arrays<'_> {
     #[inline(always)]
     fn carrying(self) -> u32 {
         self.r.carrying[self.i]
-    }
-    #[inline(always)]
-    fn pause(self) -> u32 {
-        self.r.pause[self.i]
     }
     #[inline(always)]
     fn timer(self) -> u32 {
@@ -1388,18 +1397,15 @@ impl<P: Probe> View<'_, P> {
     /// dropping robot's decision after its move.
     fn plan(&self, i: usize) -> Plan {
         let r = &self.s.robots;
-        if !r.alive[i] {
+        if !r.alive[i] || r.pause[i] > 0 {
             return Plan::default();
         }
-        self.plan_of(i, Arrays { r, i })
+        self.plan_of(i, Arrays::new(r, i))
     }
 
-    /// [`View::plan`] of alive robot `i`, whose own state is `me`.
+    /// [`View::plan`] of alive, active robot `i`, whose own state is `me`.
     #[inline(always)]
     fn plan_of(&self, i: usize, me: Arrays) -> Plan {
-        if me.pause() > 0 {
-            return Plan::default();
-        }
         let c = self.c;
         let m = c.m;
         // Keyed by the robot, not its slot ([`Robots::order`]).
@@ -1455,10 +1461,10 @@ impl<P: Probe> View<'_, P> {
             };
             let heading = self.sense_bearing(inward(), &mut rng);
             let goal = (heading, f64::INFINITY, false);
-            let plan = self.drive_to(i, me, goal, arrive, speed, stage, &mut rng);
+            let plan = self.drive_to(i, me, goal, arrive, speed, stage, &mut rng, periodic);
             let dropped =
                 (plan.action == Action::Drop).then(|| self.decide(i, me, stage + 1, false, &mut rng));
-            return plan.decided(periodic, dropped);
+            return Plan { decisions: [periodic, dropped], ..plan };
         }
         let goal = if laden {
             (self.sense_bearing(inward(), &mut rng), f64::INFINITY, false)
@@ -1488,7 +1494,7 @@ impl<P: Probe> View<'_, P> {
                 None => (h, f64::INFINITY, true),
             }
         };
-        self.drive_to(i, me, goal, Arrive::Never, speed, stage, &mut rng).decided(periodic, None)
+        self.drive_to(i, me, goal, Arrive::Never, speed, stage, &mut rng, periodic)
     }
 
     /// A bearing as the robot measures it: off by up to noise x
@@ -1500,7 +1506,9 @@ impl<P: Probe> View<'_, P> {
 
     /// Turns the goal into a move: wander turn, ring keeping, obstacle
     /// avoidance, then noisy differential-drive motion and the wall; ends
-    /// the step with [`Action::Drop`] when the move reaches `arrive`.
+    /// the step with [`Action::Drop`] when the move reaches `arrive`. The
+    /// plan's first decision is `decided` (the periodic one, made before
+    /// the move), written with the rest of the plan rather than after it.
     #[allow(clippy::too_many_arguments)]
     fn drive_to(
         &self,
@@ -1511,6 +1519,7 @@ impl<P: Probe> View<'_, P> {
         speed: f64,
         stage: usize,
         rng: &mut Pcg64Mcg,
+        decided: Option<Choice>,
     ) -> Plan {
         let c = self.c;
         let (x, y) = (me.x(), me.y());
@@ -1570,7 +1579,7 @@ impl<P: Probe> View<'_, P> {
             nd = (-(c2 * nd.0 + s2 * nd.1), -(s2 * nd.0 - c2 * nd.1));
         }
         let action = if arrived { Action::Drop } else { Action::None };
-        Plan { x: nx, y: ny, dir: nd, action, decisions: [None; 2], active: true, wandering, avoided }
+        Plan { x: nx, y: ny, dir: nd, action, decisions: [decided, None], active: true, wandering, avoided }
     }
 
     /// Eight IR sensors over the front 180 deg see robots and the wall within
