@@ -366,9 +366,14 @@ impl Grid {
         let rows = rows.start.min(dim)..rows.end.min(dim);
         // The band's points, in slot order.
         let band = self.start[rows.start * dim] as usize..self.start[rows.end * dim] as usize;
-        if radius > self.cell {
+        // The cells a point's neighbours can be in, along each axis: up to
+        // radius / cell away, and one more for a coordinate that rounds
+        // into the next cell (a radius of a whole number of cells, 1 when
+        // the IR reach is the robot grid's cell, would otherwise miss a
+        // neighbour one rounding across the far edge).
+        let reach = (((radius * self.inv_cell) * (1.0 + 1e-9)).floor() as usize + 1).min(dim);
+        if reach > 1 {
             // Neighbours up to `reach` cells away, row by row.
-            let reach = ((radius * self.inv_cell).ceil() as usize).min(dim);
             for a in band {
                 let c = self.cells[a] as usize;
                 let (cx, cy) = self.column_row(c);
@@ -716,6 +721,46 @@ mod tests {
             g.order_visits(&mut crowd, &key);
             let met = |slots: &[u32]| slots.iter().map(|&s| key[g.slot(s).0 as usize]).collect::<Vec<u32>>();
             prop_assert_eq!(met(&crowd), expected);
+        }
+
+        /// The close pairs of a radius of a whole number of cells, among
+        /// points one rounding either side of the cells' edges, are all
+        /// the pairs within the radius (by brute force).
+        #[test]
+        fn close_pairs_at_a_radius_of_whole_cells_miss_none(
+            points in proptest::collection::vec((0i32..8, 0i32..8, -3i32..=3, -3i32..=3), 0..60),
+            cells in 1u32..3, cell in prop_oneof![Just(1.0), Just(0.1), Just(1.0 / 3.0)],
+        ) {
+            // Grid edges at k cell - 4: points at them and 1-3 ulps off.
+            let half = 4.0;
+            let at = |k: i32, ulps: i32| {
+                let mut v = f64::from(k) * cell - half;
+                for _ in 0..ulps.abs() {
+                    v = if ulps > 0 { v.next_up() } else { v.next_down() };
+                }
+                v
+            };
+            let pts: Vec<(f64, f64)> = points.iter().map(|&(i, j, u, w)| (at(i, u), at(j, w))).collect();
+            let radius = f64::from(cells) * cell;
+            let mut g = Grid::new(half, cell);
+            pts.iter().enumerate().for_each(|(i, &(x, y))| g.push(i as u32, x, y));
+            g.finish();
+            let mut expected = Vec::new();
+            for a in 0..pts.len() {
+                for b in a + 1..pts.len() {
+                    let (_, xa, ya) = g.slot(a as u32);
+                    let (_, xb, yb) = g.slot(b as u32);
+                    let (dx, dy) = (xb - xa, yb - ya);
+                    if dx * dx + dy * dy <= radius * radius {
+                        expected.push((a as u32, b as u32));
+                    }
+                }
+            }
+            let mut pairs = Vec::new();
+            let end = g.close_pairs(radius, 0..g.dim(), &mut pairs, 0);
+            let mut found = pairs[..end].to_vec();
+            found.sort_unstable();
+            prop_assert_eq!(found, expected);
         }
 
         /// The close pairs of the grid, row band by row band, are the pairs
