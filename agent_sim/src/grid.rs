@@ -24,7 +24,8 @@ pub struct Grid {
     /// entries than cells: the counting sort's cursors, see [`Grid::finish`]).
     start: Vec<u32>,
     ids: Vec<u32>,
-    /// The cell of each slot, beside `ids` (for [`Grid::close_pairs`]).
+    /// The cell of each slot, beside `ids` (for [`Grid::close_pairs`] and
+    /// [`Grid::order_visits`]; not kept for a flat grid, all "cell 0").
     cells: Vec<u32>,
     /// ceil(2^64 / dim) (0 for one cell a side): a cell's row is its index
     /// times this, the high word (Lemire, Kaser and Kurz 2019: exact for
@@ -76,8 +77,16 @@ fn coord(v: f64, half: f64, inv: f64, dim: usize) -> usize {
     }
     #[cfg(not(target_arch = "x86_64"))]
     {
-        ((t as i32).max(0) as usize).min(dim - 1)
+        coord_portable(t, dim)
     }
+}
+
+/// [`coord`] from `t` = (v + half) inv, in portable form: `as` truncates
+/// towards zero and saturates (NaN to 0), then an integer clamp.
+#[cfg_attr(target_arch = "x86_64", allow(dead_code))]
+#[inline(always)]
+fn coord_portable(t: f64, dim: usize) -> usize {
+    ((t as i32).max(0) as usize).min(dim - 1)
 }
 
 /// [`Grid`]'s `row_of` for `dim` cells a side: ceil(2^64 / dim), or 0 for
@@ -447,8 +456,7 @@ impl Grid {
     pub fn order_visits(&self, hits: &mut [u32], key: &[u32]) {
         let rank = |slot: u32| {
             let s = slot as usize;
-            let [x, y] = self.pos[s];
-            let cell = if self.flat { 0 } else { self.cell_of(x, y) };
+            let cell = if self.flat { 0 } else { self.cells[s] };
             (u64::from(cell) << 32) | u64::from(key[self.ids[s] as usize])
         };
         // An IR scan's hits are few (two or three): an insertion sort, each
@@ -836,9 +844,6 @@ mod tests {
     /// grid, far outside it, at infinities and NaN.
     #[test]
     fn coord_is_truncation_clamped_to_the_grid() {
-        let portable = |v: f64, half: f64, inv: f64, dim: usize| {
-            ((((v + half) * inv) as i32).max(0) as usize).min(dim - 1)
-        };
         for (half, cell) in [(5.2, 1.0), (5.2, 1.0 / 3.0), (707.3, 1.5), (0.5, 2.0)] {
             let g = Grid::new(half, cell);
             let (inv, dim) = (g.inv_cell, g.dim);
@@ -860,7 +865,7 @@ mod tests {
             for v in near_edges.chain(special) {
                 assert_eq!(
                     coord(v, half, inv, dim),
-                    portable(v, half, inv, dim),
+                    coord_portable((v + half) * inv, dim),
                     "v {v}, half {half}, cell {cell}"
                 );
             }

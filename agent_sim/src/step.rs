@@ -302,10 +302,11 @@ impl Plan {
     }
 }
 
-/// Robot `i`'s own state as the plan reads it: field by field from the
-/// state's arrays, as it is needed. (Read from a record of each robot's
-/// fields built first, the paper's 50 robots were 10-15 % slower: bench,
-/// interleaved runs.)
+/// Robot `i`'s own state as the plan reads it: its position, heading and
+/// distance from the centre read once, the rest field by field from the
+/// state's arrays as it is needed. (Read from a record of all of each
+/// robot's fields built first, the paper's 50 robots were 10-15 % slower:
+/// bench, interleaved runs.)
 #[derive(Clone, Copy)]
 struct Arrays<'a> {
     r: &'a Robots,
@@ -707,9 +708,9 @@ impl Stepper {
             spatial_min: SPATIAL_MIN_ROBOTS,
             spare: Robots::default(),
             moved_from: Vec::new(),
-            // A step's pairs are fewer than its robots but in crowds:
-            // reserved so that warm steps do not allocate (`pairs` grow
-            // as needed and keep their length).
+            // Reserved so that warm steps do not allocate: a step's
+            // neighbours are fewer than its robots but in crowds (`pairs`
+            // grow as needed and keep their length).
             pairs: [Vec::new(), Vec::new()],
             near_start: Vec::with_capacity(s.swarm.robots as usize + 2),
             neighbours: Vec::with_capacity(2 * s.swarm.robots as usize),
@@ -1464,7 +1465,7 @@ impl<P: Probe> View<'_, P> {
             let plan = self.drive_to(i, me, goal, arrive, speed, stage, &mut rng, periodic);
             let dropped =
                 (plan.action == Action::Drop).then(|| self.decide(i, me, stage + 1, false, &mut rng));
-            return Plan { decisions: [periodic, dropped], ..plan };
+            return plan.decided(periodic, dropped);
         }
         let goal = if laden {
             (self.sense_bearing(inward(), &mut rng), f64::INFINITY, false)
@@ -1655,6 +1656,8 @@ impl<P: Probe> View<'_, P> {
                 robot(dx, dy, d2);
             }
         } else {
+            // One loop for both (the ordered hits chosen as a slice) took 5
+            // more instructions a robot-step in the paper's arena.
             for &slot in hits {
                 let (dx, dy, d2) = at(slot);
                 robot(dx, dy, d2);
