@@ -263,11 +263,16 @@ struct Choice {
 
 #[derive(Debug, Clone, Copy, PartialEq)]
 struct Plan {
-    x: f64,
-    y: f64,
-    /// The new heading, as a unit vector.
-    dir: Dir,
+    /// A move's heading (after any wander turn and avoidance), its length
+    /// and half its turn: the differential drive's noisy wheel speeds, the
+    /// move still to be made ([`finish_move`]). Unused unless `moved`: a
+    /// robot that does not move keeps its position and heading.
+    heading: Dir,
+    forward: f64,
+    half_turn: f64,
     action: Action,
+    /// Whether the robot moves ([`View::drive_to`]).
+    moved: bool,
     /// The robot's decisions this step, in the order they are applied: the
     /// periodic one about its pick-up ring, then one about the ring it
     /// dropped in (only a relay robot can make both in one step).
@@ -283,10 +288,11 @@ struct Plan {
 impl Default for Plan {
     fn default() -> Self {
         Self {
-            x: 0.0,
-            y: 0.0,
-            dir: (1.0, 0.0),
+            heading: (1.0, 0.0),
+            forward: 0.0,
+            half_turn: 0.0,
             action: Action::None,
+            moved: false,
             decisions: [None; 2],
             active: false,
             wandering: false,
@@ -974,7 +980,7 @@ impl Stepper {
             theta: &mut r.theta,
             beyond: &mut self.beyond,
         };
-        let (wandering, avoided) = own.apply(&self.plans, &r.alive, &r.task, c.m - 1, part);
+        let (wandering, avoided) = own.apply(&self.plans, &r.alive, &r.task, (c.m - 1, c.wall), part);
         *wandering_steps += wandering;
         *avoidance_turns += avoided;
         // In index order (first come, first served), whatever the robots'
@@ -1026,13 +1032,20 @@ impl OwnFields<'_> {
     /// robots ([`OWN_PART`]; `rayon::join`: a thread that comes late leaves
     /// its half to the caller); returns the wandering steps and avoidance
     /// turns counted.
-    fn apply(self, plans: &[Plan], alive: &[bool], task: &[Task], per: usize, part: usize) -> (u64, u64) {
+    fn apply(
+        self,
+        plans: &[Plan],
+        alive: &[bool],
+        task: &[Task],
+        (per, wall): (usize, f64),
+        part: usize,
+    ) -> (u64, u64) {
         let n = self.x.len();
         if n > part && rayon::current_num_threads() > 1 {
             let (a, b) = self.split_at(n / 2, per);
             let (u, v) = rayon::join(
-                || a.apply(plans, alive, task, per, part),
-                || b.apply(plans, alive, task, per, part),
+                || a.apply(plans, alive, task, (per, wall), part),
+                || b.apply(plans, alive, task, (per, wall), part),
             );
             return (u.0 + v.0, u.1 + v.1);
         }
@@ -1057,10 +1070,10 @@ impl OwnFields<'_> {
             }
             wandering += u64::from(plan.wandering);
             avoided += u64::from(plan.avoided);
-            x[j] = plan.x;
-            y[j] = plan.y;
-            dir_x[j] = plan.dir.0;
-            dir_y[j] = plan.dir.1;
+            if plan.moved {
+                let (nx, ny, nd) = finish_move(x[j], y[j], plan, wall);
+                (x[j], y[j], dir_x[j], dir_y[j]) = (nx, ny, nd.0, nd.1);
+            }
             // Without a branch (the tasks come in no order).
             timer[j] += u32::from(task[j] != Task::HARVESTING);
             for choice in plan.decisions.iter().flatten() {
@@ -1097,6 +1110,37 @@ impl OwnFields<'_> {
             },
         )
     }
+}
+
+/// A robot's move from (`x`, `y`) by its plan: along its heading turned by
+/// half the step's turn (the midpoint rule) to the new position, kept
+/// inside the `wall`, ending turned by all of it, the new heading
+/// renormalised (so that rounding cannot drift its length over a run)
+/// and mirrored at the wall. Done in [`OwnFields::apply`] rather than in
+/// the plan: this is one chain of dependent arithmetic (a rotation's
+/// polynomial, two rotations, square roots, a division) that at the end of
+/// a plan held up the next robot's plan (perf); in the apply's short loop
+/// the chains of successive robots overlap.
+#[inline(always)]
+fn finish_move(x: f64, y: f64, plan: &Plan, wall: f64) -> (f64, f64, Dir) {
+    let (s, co) = sin_cos(plan.half_turn);
+    let mid = rotate_by(plan.heading, s, co);
+    let (mut nx, mut ny) = (x + plan.forward * mid.0, y + plan.forward * mid.1);
+    let end = rotate_by(mid, s, co);
+    let len = norm(end.0, end.1);
+    let mut nd = (end.0 / len, end.1 / len);
+    let nr = norm(nx, ny);
+    if nr > wall {
+        nx *= wall / nr;
+        ny *= wall / nr;
+        // Mirror at the wall: the angle 2 phi + pi - h, with phi the
+        // bearing of the contact point, i.e. minus the reflection of the
+        // heading in the radial line: (cos 2phi, sin 2phi) from (ux, uy).
+        let (ux, uy) = (nx / wall, ny / wall);
+        let (c2, s2) = (ux * ux - uy * uy, 2.0 * ux * uy);
+        nd = (-(c2 * nd.0 + s2 * nd.1), -(s2 * nd.0 - c2 * nd.1));
+    }
+    (nx, ny, nd)
 }
 
 /// Every alive robot's plan into `plans` (slot order): on this thread, or
@@ -1416,7 +1460,7 @@ impl<P: Probe> View<'_, P> {
         let stage = me.task().stage(m);
         let pick = c.pick_ring(stage);
         let laden = me.carrying() != NONE;
-        let stay = |action| Plan { x, y, dir: h, action, active: true, ..Plan::default() };
+        let stay = |action| Plan { action, active: true, ..Plan::default() };
         let speed = c.speeds[stage];
         let outward = || dir_from(x, y, rad);
         let inward = || {
@@ -1506,7 +1550,8 @@ impl<P: Probe> View<'_, P> {
     }
 
     /// Turns the goal into a move: wander turn, ring keeping, obstacle
-    /// avoidance, then noisy differential-drive motion and the wall; ends
+    /// avoidance, then the noisy differential drive's length and turn (the
+    /// move itself and the wall are [`finish_move`]'s, in the apply); ends
     /// the step with [`Action::Drop`] when the move reaches `arrive`. The
     /// plan's first decision is `decided` (the periodic one, made before
     /// the move), written with the rest of the plan rather than after it.
@@ -1548,39 +1593,37 @@ impl<P: Probe> View<'_, P> {
         let vl = speed * (1.0 + c.noise * sym(rng));
         let vr = speed * (1.0 + c.noise * sym(rng));
         let mut forward = smaller(0.5 * (vl + vr), max_step);
-        let turn = (vr - vl) / c.diameter;
-        let (s, co) = sin_cos(0.5 * turn);
-        let mid = rotate_by(heading, s, co);
+        let half_turn = 0.5 * ((vr - vl) / c.diameter);
         let arrived = match arrive {
             Arrive::Never => false,
-            Arrive::OnCircle(r_drop) => match crossing(x, y, mid, r_drop) {
-                Some(f) if f <= forward => {
-                    forward = f;
-                    true
+            Arrive::OnCircle(r_drop) => {
+                let (s, co) = sin_cos(half_turn);
+                match crossing(x, y, rotate_by(heading, s, co), r_drop) {
+                    Some(f) if f <= forward => {
+                        forward = f;
+                        true
+                    }
+                    _ => false,
                 }
-                _ => false,
-            },
-            Arrive::Inside(r_drop) => norm(x + forward * mid.0, y + forward * mid.1) < r_drop,
+            }
+            Arrive::Inside(r_drop) => {
+                let (s, co) = sin_cos(half_turn);
+                let mid = rotate_by(heading, s, co);
+                norm(x + forward * mid.0, y + forward * mid.1) < r_drop
+            }
         };
-        let mut nx = x + forward * mid.0;
-        let mut ny = y + forward * mid.1;
-        let end = rotate_by(mid, s, co);
-        // Renormalised, so rounding cannot drift the length over a run.
-        let len = norm(end.0, end.1);
-        let mut nd = (end.0 / len, end.1 / len);
-        let nr = norm(nx, ny);
-        if nr > c.wall {
-            nx *= c.wall / nr;
-            ny *= c.wall / nr;
-            // Mirror at the wall: the angle 2 phi + pi - h, with phi the
-            // bearing of the contact point, i.e. minus the reflection of the
-            // heading in the radial line: (cos 2phi, sin 2phi) from (ux, uy).
-            let (ux, uy) = (nx / c.wall, ny / c.wall);
-            let (c2, s2) = (ux * ux - uy * uy, 2.0 * ux * uy);
-            nd = (-(c2 * nd.0 + s2 * nd.1), -(s2 * nd.0 - c2 * nd.1));
-        }
         let action = if arrived { Action::Drop } else { Action::None };
-        Plan { x: nx, y: ny, dir: nd, action, decisions: [decided, None], active: true, wandering, avoided }
+        Plan {
+            heading,
+            forward,
+            half_turn,
+            action,
+            moved: true,
+            decisions: [decided, None],
+            active: true,
+            wandering,
+            avoided,
+        }
     }
 
     /// Eight IR sensors over the front 180 deg see robots and the wall within
