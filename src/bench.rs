@@ -108,7 +108,8 @@ pub struct PhaseNs {
     /// The plan phase as a whole: `plan + avoid + observe`.
     pub step: f64,
     /// Of the plan phase, what is neither `avoid` nor `observe`: the
-    /// decisions' arithmetic, the moves, the random streams.
+    /// decisions' arithmetic, the moves (with, since 2026-12-21, applying
+    /// each to its robot), the random streams.
     pub plan: f64,
     /// Of the plan phase, the IR scans (obstacle avoidance). Estimated from
     /// one robot in `agent_sim::step::SAMPLE_EVERY`, less the clock's cost.
@@ -116,7 +117,8 @@ pub struct PhaseNs {
     /// Of the plan phase, the camera's queries (the nearest item; d and n
     /// at a decision), estimated as `avoid` is.
     pub observe: f64,
-    /// Applying the plans and events.
+    /// Applying what the plans do beyond their own robots (grips, drops,
+    /// deliveries, task changes) and events.
     pub apply: f64,
     /// The observer: the no-op one here (one repeat is not recorded), so
     /// this is the clock's own cost.

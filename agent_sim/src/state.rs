@@ -80,6 +80,17 @@ impl PartialEq for Robots {
     }
 }
 
+/// The robot (its index) in slot `slot`, by [`Robots::order`] (`order`;
+/// empty while every robot is in its own slot).
+#[inline]
+pub(crate) fn id_of(order: &[u32], slot: usize) -> usize {
+    if order.is_empty() {
+        slot
+    } else {
+        order[slot] as usize
+    }
+}
+
 impl Robots {
     /// Number of robot slots (alive or not).
     pub fn len(&self) -> usize {
@@ -99,11 +110,7 @@ impl Robots {
     /// The robot (its index) in slot `slot`.
     #[inline]
     pub fn id(&self, slot: usize) -> usize {
-        if self.order.is_empty() {
-            slot
-        } else {
-            self.order[slot] as usize
-        }
+        id_of(&self.order, slot)
     }
 
     /// The slot of robot `id`.

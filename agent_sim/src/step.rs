@@ -29,7 +29,7 @@ use crate::geometry::{
 use crate::grid::Grid;
 use crate::params::{CheckedScenario, DropRule, Eq19Count, PolicyKind, SpeedReading};
 use crate::policy::{respond, switches, Observation};
-use crate::state::{Robots, SwarmState, NONE};
+use crate::state::{id_of, Robots, SwarmState, NONE};
 use crate::task::{Task, MAX_TASKS};
 use rand::{Rng, RngExt};
 use rand_pcg::Pcg64Mcg;
@@ -114,7 +114,8 @@ pub struct PhaseTimes {
     /// once, from the robot grid).
     pub grids: Duration,
     /// The plan phase: every robot's decisions, obstacle avoidance and
-    /// camera observations.
+    /// camera observations, and what each plan does to its own robot's
+    /// fields (its move, pause, timer and thresholds).
     pub step: Duration,
     /// Of `step`, the IR scans (obstacle avoidance: the sensors' reading of
     /// the neighbours found in `grids`, and of the wall), estimated from a
@@ -123,7 +124,8 @@ pub struct PhaseTimes {
     /// Of `step`, the camera's queries (the nearest item; d and n at a
     /// decision), estimated as `avoid` is.
     pub observe: Duration,
-    /// Applying the plans in robot order, then the step's events.
+    /// Applying what the plans do beyond their own robots (grips, drops,
+    /// deliveries, task changes) in robot order, then the step's events.
     pub apply: Duration,
     /// The observer (recording the step).
     pub recording: Duration,
@@ -308,6 +310,26 @@ impl Plan {
     }
 }
 
+/// The robots' fields that no plan changes, as the plan phase reads them
+/// (their own fields are the parts' [`OwnFields`]).
+#[derive(Clone, Copy)]
+struct Shared<'a> {
+    alive: &'a [bool],
+    task: &'a [Task],
+    carrying: &'a [u32],
+    drop_radius: &'a [f64],
+    /// [`Robots::order`].
+    order: &'a [u32],
+}
+
+impl<'a> Shared<'a> {
+    /// The index of the robot in `slot` ([`Robots::id`]).
+    #[inline]
+    fn id(self, slot: usize) -> usize {
+        id_of(self.order, slot)
+    }
+}
+
 /// Robot `i`'s own state as the plan reads it: its position, heading and
 /// distance from the centre read once, the rest field by field from the
 /// state's arrays as it is needed. (Read from a record of all of each
@@ -315,7 +337,9 @@ impl Plan {
 /// bench, interleaved runs.)
 #[derive(Clone, Copy)]
 struct Arrays<'a> {
-    r: &'a Robots,
+    r: &'a Shared<'a>,
+    /// The robot's part (in which it is robot `i - own.first`).
+    own: &'a OwnRead<'a>,
     i: usize,
     /// The position, its distance from the centre and the heading, which a
     /// plan reads in several places: read (and the distance computed) once,
@@ -328,10 +352,11 @@ struct Arrays<'a> {
 }
 
 impl<'a> Arrays<'a> {
+    /// Robot `j` of the part `own` (slot `own.first + j`).
     #[inline(always)]
-    fn new(r: &'a Robots, i: usize) -> Self {
-        let (x, y) = (r.x[i], r.y[i]);
-        Self { r, i, x, y, rad: norm(x, y), dir: (r.dir_x[i], r.dir_y[i]) }
+    fn new(r: &'a Shared<'a>, own: &'a OwnRead<'a>, j: usize) -> Self {
+        let (x, y) = (own.x[j], own.y[j]);
+        Self { r, own, i: own.first + j, x, y, rad: norm(x, y), dir: (own.dir_x[j], own.dir_y[j]) }
     }
     #[inline(always)]
     fn x(self) -> f64 {
@@ -359,11 +384,16 @@ impl<'a> Arrays<'a> {
     }
     #[inline(always)]
     fn timer(self) -> u32 {
-        self.r.timer[self.i]
+        self.own.timer[self.i - self.own.first]
     }
     #[inline(always)]
     fn task(self) -> Task {
         self.r.task[self.i]
+    }
+    /// The threshold about cache ring `k` (from 1).
+    #[inline(always)]
+    fn theta(self, k: usize) -> f64 {
+        self.own.theta[(self.i - self.own.first) * self.own.per + k - 1]
     }
 }
 
@@ -602,9 +632,8 @@ pub struct Stepper {
     /// Per robot, whether this step's plan reaches beyond the robot's own
     /// fields (`apply`'s second pass).
     beyond: Vec<bool>,
-    /// Robots below which `apply`'s first pass runs a part on one thread
-    /// ([`OWN_PART`]; tests lower it).
-    own_part: usize,
+    /// Robots a part of the plan phase ([`PART`]; tests lower it).
+    part: usize,
     /// The slots of the robots whose plans reach beyond them, in index
     /// order (`apply`'s second pass).
     reaching: Vec<u32>,
@@ -637,7 +666,7 @@ struct View<'a, P> {
     probe: &'a P,
     p: &'a CheckedScenario,
     c: &'a Consts,
-    s: &'a SwarmState,
+    r: Shared<'a>,
     robots: &'a Grid,
     items: &'a [Grid],
     /// Items lying in each ring and each stage's robots inside their
@@ -709,7 +738,7 @@ impl Stepper {
             parallel_min: PARALLEL_MIN_ROBOTS,
             count_workers: s.policy.kind == PolicyKind::KnownTarget,
             beyond: Vec::new(),
-            own_part: OWN_PART,
+            part: PART,
             reaching: Vec::new(),
             spatial_min: SPATIAL_MIN_ROBOTS,
             spare: Robots::default(),
@@ -751,11 +780,11 @@ impl Stepper {
         self
     }
 
-    /// Makes the parallel apply's first pass split its robots down to
-    /// parts of `n` (at least 1; tests use it to show that the split does
-    /// not change results).
+    /// Makes the plan phase, which also applies each plan to its robot's
+    /// own fields, take its robots in parts of `n` (at least 1; tests use
+    /// it to show that the split does not change results).
     pub fn with_apply_part(mut self, n: usize) -> Self {
-        self.own_part = n.max(1);
+        self.part = n.max(1);
         self
     }
 
@@ -824,13 +853,43 @@ impl Stepper {
         let key: u64 = rng.random();
         let sampler = timed.then(|| Sampler::new(state.step));
         self.plans.resize(robots, Plan::default());
+        self.beyond.resize(robots, false);
         {
-            let plans = &mut self.plans;
+            let c = &self.consts;
+            let SwarmState { robots: r, wandering_steps, avoidance_turns, .. } = &mut *state;
+            let Robots {
+                x,
+                y,
+                dir_x,
+                dir_y,
+                pause,
+                timer,
+                theta,
+                alive,
+                task,
+                carrying,
+                drop_radius,
+                order,
+                ..
+            } = r;
+            let shared = Shared { alive, task, carrying, drop_radius, order };
+            let own = OwnFields {
+                first: 0,
+                x,
+                y,
+                dir_x,
+                dir_y,
+                pause,
+                timer,
+                theta,
+                beyond: &mut self.beyond,
+                plans: &mut self.plans,
+            };
             let view = View {
                 probe: &(),
                 p: params,
-                c: &self.consts,
-                s: state,
+                c,
+                r: shared,
                 robots: &self.robots_grid,
                 items: &self.items,
                 lying: &self.lying,
@@ -839,22 +898,29 @@ impl Stepper {
                 near: (&self.near_start, &self.neighbours),
                 key,
             };
+            let (part, per, wall) = ((self.part, c.m - 1), c.m - 1, c.wall);
             // Only the sample's plans go through the timed view, so every
             // other robot runs the very code of a step without the clock:
             // with the clock's test inside every plan, `bench` at 10^4
             // robots measured the step 11-13 % slower than without it
             // (min 155.1 against 137.6 ns on 1 thread, 117.4 against 96.6
             // on 2; 6 and 10 interleaved runs).
-            match &sampler {
+            let (wandering, avoided) = match &sampler {
                 Some(sampler) => {
                     let timed = view.with_probe(sampler);
-                    plan_all(|i| if sampler.picks(i) { timed.plan(i) } else { view.plan(i) }, plans, parallel)
+                    let plan = |me: Arrays| if sampler.picks(me.i) { timed.plan(me) } else { view.plan(me) };
+                    plan_in_parts(own, part, parallel, |own| own.plan_and_apply(&shared, &plan, (per, wall)))
                 }
-                None => plan_all(|i| view.plan(i), plans, parallel),
-            }
+                None => {
+                    let plan = |me: Arrays| view.plan(me);
+                    plan_in_parts(own, part, parallel, |own| own.plan_and_apply(&shared, &plan, (per, wall)))
+                }
+            };
+            *wandering_steps += wandering;
+            *avoidance_turns += avoided;
         }
         let t2 = tick();
-        self.apply(params, state, rng, parallel);
+        self.apply(params, state, rng);
         state.step += 1;
         apply_events(params, state);
         let t3 = tick();
@@ -930,59 +996,30 @@ impl Stepper {
         self.robots_grid.rename_by_slot();
     }
 
-    /// Applies this step's plans (`plans`, slot order) in two passes that
-    /// give the state of applying them robot by robot in index order: first,
-    /// on the pool's threads when the step is `parallel` (in parts down to
-    /// `own_part` robots), what each robot's plan does to its own fields
-    /// alone (its move, pause, timer and thresholds); then, on this thread
-    /// in index order, what reaches beyond it (grips, drops, deliveries and
-    /// task changes, which draw on the step's stream and claim items first
-    /// come, first served), for the few robots whose plans have any. Within
-    /// one robot the order is the serial one's: its timer counts before a
-    /// task change resets it, no part of the second pass reads what the
-    /// first wrote but the position a drop leaves its item at, and
-    /// thresholds are read only by their own robot's next plan. (One pass
-    /// robot by robot, acting as it went, took 4 more instructions a
-    /// robot-step in the paper's arena and 11 more at 10^3 robots,
-    /// callgrind: its indexing into the state was checked at every robot,
-    /// the first pass's slices are checked once.)
-    fn apply<R: Rng + ?Sized>(
-        &mut self,
-        params: &CheckedScenario,
-        state: &mut SwarmState,
-        rng: &mut R,
-        parallel: bool,
-    ) {
+    /// Applies what this step's plans (`plans`, slot order) do beyond their
+    /// own robots, the second of two passes that give the state of applying
+    /// them robot by robot in index order. The first, what each robot's
+    /// plan does to its own fields alone (its move, pause, timer and
+    /// thresholds), was done with the plans, part by part
+    /// ([`OwnFields::plan_and_apply`]); this one, on this thread in index
+    /// order, applies what reaches beyond a robot (grips, drops, deliveries
+    /// and task changes, which draw on the step's stream and claim items
+    /// first come, first served), for the few robots whose plans have any
+    /// (`beyond`). Within one robot the order is the serial one's: its timer
+    /// counts before a task change resets it, no part of the second pass
+    /// reads what the first wrote but the position a drop leaves its item
+    /// at, and thresholds are read only by their own robot's next plan.
+    /// (One pass robot by robot, acting as it went, took 4 more
+    /// instructions a robot-step in the paper's arena and 11 more at 10^3
+    /// robots, callgrind: its indexing into the state was checked at every
+    /// robot, the first pass's slices are checked once.)
+    fn apply<R: Rng + ?Sized>(&mut self, params: &CheckedScenario, state: &mut SwarmState, rng: &mut R) {
         let delay = params.scenario().policy.task_change_delay as u32;
         self.changes.clear();
         self.claimed.iter_mut().for_each(|x| *x = false);
-        let part = if parallel { self.own_part } else { usize::MAX };
         let c = &self.consts;
         let step = state.step + 1;
-        let SwarmState {
-            robots: r,
-            items,
-            task_changes,
-            nest_deliveries,
-            wandering_steps,
-            avoidance_turns,
-            ..
-        } = state;
-        self.beyond.resize(r.len(), false);
-        let own = OwnFields {
-            first: 0,
-            x: &mut r.x,
-            y: &mut r.y,
-            dir_x: &mut r.dir_x,
-            dir_y: &mut r.dir_y,
-            pause: &mut r.pause,
-            timer: &mut r.timer,
-            theta: &mut r.theta,
-            beyond: &mut self.beyond,
-        };
-        let (wandering, avoided) = own.apply(&self.plans, &r.alive, &r.task, (c.m - 1, c.wall), part);
-        *wandering_steps += wandering;
-        *avoidance_turns += avoided;
+        let SwarmState { robots: r, items, task_changes, nest_deliveries, .. } = state;
         // In index order (first come, first served), whatever the robots'
         // slots.
         let mut reaching = std::mem::take(&mut self.reaching);
@@ -1007,9 +1044,10 @@ impl Stepper {
     }
 }
 
-/// The fields of robots `first..` that only their own plans change, for
-/// [`Stepper::apply`]'s first pass, and where it marks the
-/// robots whose plans reach beyond them.
+/// The fields of robots `first..` that only their own plans change, their
+/// plans and where the plans reaching beyond them are marked: a part of
+/// the plan phase ([`OwnFields::plan_and_apply`]).
+#[derive(Default)]
 struct OwnFields<'a> {
     first: usize,
     x: &'a mut [f64],
@@ -1021,39 +1059,66 @@ struct OwnFields<'a> {
     /// `per` thresholds a robot.
     theta: &'a mut [f64],
     beyond: &'a mut [bool],
+    plans: &'a mut [Plan],
 }
 
-/// Robots below which [`OwnFields::apply`] runs a part on one thread.
-const OWN_PART: usize = 2048;
+/// A part's own fields as its plans read them ([`Arrays::new`]).
+#[derive(Clone, Copy)]
+struct OwnRead<'a> {
+    first: usize,
+    per: usize,
+    x: &'a [f64],
+    y: &'a [f64],
+    dir_x: &'a [f64],
+    dir_y: &'a [f64],
+    timer: &'a [u32],
+    theta: &'a [f64],
+}
 
 impl OwnFields<'_> {
-    /// Applies `plans` (robot order, all robots) to these robots' own
-    /// fields, halving the work between the pool's threads down to `part`
-    /// robots ([`OWN_PART`]; `rayon::join`: a thread that comes late leaves
-    /// its half to the caller); returns the wandering steps and avoidance
-    /// turns counted.
-    fn apply(
+    /// Plans these robots (`plan`, for the alive, active ones), then
+    /// applies each plan to its robot's own fields: its move, pause, timer
+    /// and thresholds, marking in `beyond` the robots whose plans reach
+    /// beyond them (grips, drops, deliveries, task changes: the step's
+    /// serial second pass). Returns the wandering steps and avoidance turns
+    /// counted.
+    ///
+    /// A plan reads of the other robots only what no plan changes (their
+    /// positions through the robot grid, which keeps its own copy; their
+    /// tasks), so a part's plans are applied as soon as they are made, in
+    /// a loop of their own: the moves' chains of dependent arithmetic
+    /// ([`finish_move`]) overlap there, and the plans are read while they
+    /// are in the cache. (Applied in a pass over all the plans after them,
+    /// the plans of 10^4 robots and more were read back from memory, and
+    /// on two threads partly from the other core's cache.)
+    fn plan_and_apply(
         self,
-        plans: &[Plan],
-        alive: &[bool],
-        task: &[Task],
+        r: &Shared,
+        plan: &impl Fn(Arrays) -> Plan,
         (per, wall): (usize, f64),
-        part: usize,
     ) -> (u64, u64) {
         let n = self.x.len();
-        if n > part && rayon::current_num_threads() > 1 {
-            let (a, b) = self.split_at(n / 2, per);
-            let (u, v) = rayon::join(
-                || a.apply(plans, alive, task, (per, wall), part),
-                || b.apply(plans, alive, task, (per, wall), part),
-            );
-            return (u.0 + v.0, u.1 + v.1);
+        let first = self.first;
+        {
+            let read = OwnRead {
+                first,
+                per,
+                x: self.x,
+                y: self.y,
+                dir_x: self.dir_x,
+                dir_y: self.dir_y,
+                timer: self.timer,
+                theta: self.theta,
+            };
+            let (alive, pause) = (&r.alive[first..][..n], &self.pause[..n]);
+            for (j, p) in self.plans[..n].iter_mut().enumerate() {
+                *p = if !alive[j] || pause[j] > 0 { Plan::default() } else { plan(Arrays::new(r, &read, j)) };
+            }
         }
         let (mut wandering, mut avoided) = (0, 0);
         // The lengths checked once, so that the loop's indexing needs no
         // bounds checks.
-        let (plans, alive, task) =
-            (&plans[self.first..][..n], &alive[self.first..][..n], &task[self.first..][..n]);
+        let (plans, alive, task) = (&self.plans[..n], &r.alive[first..][..n], &r.task[first..][..n]);
         let (x, y) = (&mut self.x[..n], &mut self.y[..n]);
         let (dir_x, dir_y) = (&mut self.dir_x[..n], &mut self.dir_y[..n]);
         let (pause, timer, beyond) = (&mut self.pause[..n], &mut self.timer[..n], &mut self.beyond[..n]);
@@ -1095,8 +1160,9 @@ impl OwnFields<'_> {
         let (timer, timer2) = self.timer.split_at_mut(at);
         let (theta, theta2) = self.theta.split_at_mut(at * per);
         let (beyond, beyond2) = self.beyond.split_at_mut(at);
+        let (plans, plans2) = self.plans.split_at_mut(at);
         (
-            OwnFields { first: self.first, x, y, dir_x, dir_y, pause, timer, theta, beyond },
+            OwnFields { first: self.first, x, y, dir_x, dir_y, pause, timer, theta, beyond, plans },
             OwnFields {
                 first: self.first + at,
                 x: x2,
@@ -1107,9 +1173,73 @@ impl OwnFields<'_> {
                 timer: timer2,
                 theta: theta2,
                 beyond: beyond2,
+                plans: plans2,
             },
         )
     }
+}
+
+/// [`OwnFields`] cut into parts of `size` robots from the front (the last
+/// one shorter), taken from either end ([`in_parts`]).
+struct Parts<'a> {
+    rest: OwnFields<'a>,
+    size: usize,
+    per: usize,
+}
+
+impl<'a> Iterator for Parts<'a> {
+    type Item = OwnFields<'a>;
+
+    fn next(&mut self) -> Option<OwnFields<'a>> {
+        let n = self.rest.x.len();
+        if n == 0 {
+            return None;
+        }
+        let (part, rest) = std::mem::take(&mut self.rest).split_at(self.size.min(n), self.per);
+        self.rest = rest;
+        Some(part)
+    }
+
+    fn size_hint(&self) -> (usize, Option<usize>) {
+        let k = self.rest.x.len().div_ceil(self.size);
+        (k, Some(k))
+    }
+}
+
+impl DoubleEndedIterator for Parts<'_> {
+    fn next_back(&mut self) -> Option<Self::Item> {
+        let n = self.rest.x.len();
+        if n == 0 {
+            return None;
+        }
+        let (rest, part) = std::mem::take(&mut self.rest).split_at((n - 1) / self.size * self.size, self.per);
+        self.rest = rest;
+        Some(part)
+    }
+}
+
+impl ExactSizeIterator for Parts<'_> {}
+
+/// Plans and applies `own` a part of `size` robots at a time (`run`,
+/// [`OwnFields::plan_and_apply`]): on this thread, or in `parallel` on the
+/// pool's; returns the sums of the parts' counts.
+fn plan_in_parts(
+    own: OwnFields,
+    (size, per): (usize, usize),
+    parallel: bool,
+    run: impl Fn(OwnFields) -> (u64, u64) + Sync,
+) -> (u64, u64) {
+    let parts = Parts { rest: own, size, per };
+    if !parallel {
+        return parts.map(run).fold((0, 0), |a, b| (a.0 + b.0, a.1 + b.1));
+    }
+    let (wandering, avoided) = (AtomicU64::new(0), AtomicU64::new(0));
+    in_parts(parts, |part| {
+        let (w, a) = run(part);
+        wandering.fetch_add(w, Relaxed);
+        avoided.fetch_add(a, Relaxed);
+    });
+    (wandering.into_inner(), avoided.into_inner())
 }
 
 /// A robot's move from (`x`, `y`) by its plan: along its heading turned by
@@ -1143,18 +1273,6 @@ fn finish_move(x: f64, y: f64, plan: &Plan, wall: f64) -> (f64, f64, Dir) {
     (nx, ny, nd)
 }
 
-/// Every alive robot's plan into `plans` (slot order): on this thread, or
-/// in `parallel` on the pool's. The plans of removed robots are never read.
-fn plan_all(plan: impl Fn(usize) -> Plan + Sync, plans: &mut [Plan], parallel: bool) {
-    if parallel {
-        in_parts(plans, |k, part| {
-            part.iter_mut().enumerate().for_each(|(j, p)| *p = plan(k * PART + j));
-        });
-    } else {
-        plans.iter_mut().enumerate().for_each(|(i, p)| *p = plan(i));
-    }
-}
-
 /// Keeps a thread of the pool at hand for the step's parallel phases until
 /// `stop`: it runs the jobs the step hands out as they come (`yield_now`)
 /// and spins between them, where rayon's idle threads soon sleep. On this
@@ -1185,13 +1303,13 @@ fn keep_warm(stop: &AtomicBool, caller: Option<usize>) {
     }
 }
 
-/// Robots per part of the parallel plan phase ([`in_parts`]): about 10 µs
-/// of work, so that the threads end within that of each other.
+/// Robots per part of the plan phase ([`plan_in_parts`]): about 10 µs of
+/// work, so that the threads end within that of each other.
 const PART: usize = 64;
 
-/// Calls `f(k, part)` for every part `k` of `items` ([`PART`] items each),
-/// on this thread and on every other thread of the pool free to help, each
-/// taking the next part until none is left; returns when all are done.
+/// Calls `f(part)` for every one of `parts`, on this thread and on every
+/// other thread of the pool free to help, each taking the next part until
+/// none is left; returns when all are done.
 ///
 /// Not `par_iter`, whose waits sleep: on this 2-core VM, at 10^4 robots
 /// (a plan phase of about 1.2 ms on one thread), the other thread joined a
@@ -1210,14 +1328,17 @@ const PART: usize = 64;
 /// runs); at 10^4 and 10^5 robots it was equal within noise.
 /// Which thread plans which robot does not matter: a plan depends only on
 /// the state and the robot.
-fn in_parts<T: Send>(items: &mut [T], f: impl Fn(usize, &mut [T]) + Sync) {
+fn in_parts<T: Send>(
+    parts: impl DoubleEndedIterator<Item = T> + ExactSizeIterator + Send,
+    f: impl Fn(T) + Sync,
+) {
     let threads = rayon::current_num_threads();
     if threads == 1 {
-        items.chunks_mut(PART).enumerate().for_each(|(k, part)| f(k, part));
+        parts.for_each(f);
         return;
     }
-    let total = items.len().div_ceil(PART);
-    let parts = Mutex::new(items.chunks_mut(PART).enumerate());
+    let total = parts.len();
+    let parts = Mutex::new(parts);
     let done = AtomicUsize::new(0);
     // The caller takes parts from the front, the helpers from the back,
     // so that each thread's parts are mostly contiguous.
@@ -1230,11 +1351,11 @@ fn in_parts<T: Send>(items: &mut [T], f: impl Fn(usize, &mut [T]) + Sync) {
                 parts.next_back()
             }
         };
-        let Some((k, part)) = next else { break };
+        let Some(part) = next else { break };
         // Counted even if `f` panics, so the caller's spin ends and the
         // scope passes the panic on.
         let _count = Counted(&done);
-        f(k, part);
+        f(part);
     };
     rayon::scope(|s| {
         for _ in 1..threads {
@@ -1429,23 +1550,21 @@ pub fn apply_events(params: &CheckedScenario, state: &mut SwarmState) {
 impl<'a> View<'a, ()> {
     /// The same view, its sensing timed by `probe`.
     fn with_probe<Q>(self, probe: &'a Q) -> View<'a, Q> {
-        let View { probe: (), p, c, s, robots, items, lying, in_ring, of_stage, near, key } = self;
-        View { probe, p, c, s, robots, items, lying, in_ring, of_stage, near, key }
+        let View { probe: (), p, c, r, robots, items, lying, in_ring, of_stage, near, key } = self;
+        View { probe, p, c, r, robots, items, lying, in_ring, of_stage, near, key }
     }
 }
 
 impl<P: Probe> View<'_, P> {
-    /// What robot `i` does this step, from the state at the start of the step.
+    /// What alive, active robot `me` does this step, from the state at the
+    /// start of the step.
     ///
     /// Draws from the robot's stream in the order of the two-task model:
     /// an inner-task robot's periodic decision first, then its move; a
     /// dropping robot's decision after its move.
-    fn plan(&self, i: usize) -> Plan {
-        let r = &self.s.robots;
-        if !r.alive[i] || r.pause[i] > 0 {
-            return Plan::default();
-        }
-        self.plan_of(i, Arrays::new(r, i))
+    #[inline]
+    fn plan(&self, me: Arrays) -> Plan {
+        self.plan_of(me.i, me)
     }
 
     /// [`View::plan`] of alive, active robot `i`, whose own state is `me`.
@@ -1454,7 +1573,7 @@ impl<P: Probe> View<'_, P> {
         let c = self.c;
         let m = c.m;
         // Keyed by the robot, not its slot ([`Robots::order`]).
-        let mut rng = robot_rng(self.key, self.s.robots.id(i));
+        let mut rng = robot_rng(self.key, self.r.id(i));
         let (x, y, h, rad) = (me.x(), me.y(), me.dir(), me.rad());
         let ring = c.ring(rad);
         let stage = me.task().stage(m);
@@ -1672,7 +1791,7 @@ impl<P: Probe> View<'_, P> {
         // stream goes to which neighbour does not depend on their slots:
         // kept in spatial order ([`Robots::order`]), a cell's robots are in
         // slot order, which two or more neighbours put back in index order.
-        let order = &self.s.robots.order;
+        let order = self.r.order;
         // The neighbour in `slot`, as (dx, dy, d2) from this robot.
         let at = |slot: u32| {
             let (_, px, py) = self.robots.slot(slot);
@@ -1737,7 +1856,7 @@ impl<P: Probe> View<'_, P> {
     /// tasks); with `known-target` the whole ring is seen.
     fn observe(&self, i: usize, me: Arrays, k: usize) -> Observation {
         let c = self.c;
-        let r = &self.s.robots;
+        let r = self.r;
         let ring = c.m - k;
         let inner = Task::at_stage(k, c.m);
         let policy = &self.p.scenario().policy;
@@ -1766,7 +1885,7 @@ impl<P: Probe> View<'_, P> {
     fn decide(&self, i: usize, me: Arrays, k: usize, inner: bool, rng: &mut Pcg64Mcg) -> Choice {
         let (p, m) = (self.p, self.c.m);
         let policy = &p.scenario().policy;
-        let theta = self.s.robots.theta[i * (m - 1) + k - 1];
+        let theta = me.theta(k);
         let obs = self.probe.time(i, Sensing::Observe, || self.observe(i, me, k));
         let resp = respond(policy, theta, obs, self.c.known_targets[k]);
         let u = rng.random::<f64>();
@@ -1824,7 +1943,7 @@ mod tests {
             for n in [0, 1, PART - 1, PART, PART + 1, 10 * PART + 7] {
                 let mut items = vec![(usize::MAX, 0u32); n];
                 pool.install(|| {
-                    in_parts(&mut items, |k, part| {
+                    in_parts(items.chunks_mut(PART).enumerate(), |(k, part)| {
                         for (j, it) in part.iter_mut().enumerate() {
                             *it = (k * PART + j, it.1 + 1);
                         }
@@ -1837,9 +1956,69 @@ mod tests {
             }
             let mut items = vec![0u8; 5 * PART];
             let caught = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
-                pool.install(|| in_parts(&mut items, |k, _| assert!(k != 3, "part 3")))
+                pool.install(|| {
+                    in_parts(items.chunks_mut(PART).enumerate(), |(k, _)| assert!(k != 3, "part 3"))
+                })
             }));
             assert!(caught.is_err(), "{threads} threads: the panic is passed on");
+        }
+    }
+
+    /// The plan phase's parts, taken from either end in any order, are the
+    /// robots' slots cut into runs of the part size from the front, each
+    /// with its own fields, thresholds and plans.
+    #[test]
+    fn parts_cut_the_robots_the_same_from_either_end() {
+        let per = 2;
+        for n in [0, 1, 6, 7, 8, 20] {
+            for size in [1, 3, 7, 64] {
+                for pattern in [0u32, 0b0101, 0b1111_1111, 0b0110_1001] {
+                    let mut f = (0..n).map(|i| i as f64).collect::<Vec<_>>();
+                    let (mut y, mut dx, mut dy) = (f.clone(), f.clone(), f.clone());
+                    let (mut pause, mut timer) = (vec![0; n], (0..n as u32).collect::<Vec<_>>());
+                    let mut theta = (0..n * per).map(|k| (k / per) as f64).collect::<Vec<_>>();
+                    let (mut beyond, mut plans) = (vec![false; n], vec![Plan::default(); n]);
+                    let own = OwnFields {
+                        first: 0,
+                        x: &mut f,
+                        y: &mut y,
+                        dir_x: &mut dx,
+                        dir_y: &mut dy,
+                        pause: &mut pause,
+                        timer: &mut timer,
+                        theta: &mut theta,
+                        beyond: &mut beyond,
+                        plans: &mut plans,
+                    };
+                    let mut parts = Parts { rest: own, size, per };
+                    assert_eq!(parts.len(), n.div_ceil(size));
+                    let mut seen = Vec::new();
+                    for k in 0.. {
+                        let part =
+                            if pattern >> (k % 32) & 1 == 1 { parts.next_back() } else { parts.next() };
+                        let Some(part) = part else { break };
+                        let len = part.x.len();
+                        assert!(
+                            part.first % size == 0 && (len == size || part.first + len == n),
+                            "{n} {size}"
+                        );
+                        assert_eq!(
+                            (part.plans.len(), part.beyond.len(), part.theta.len()),
+                            (len, len, len * per)
+                        );
+                        for j in 0..len {
+                            let i = part.first + j;
+                            assert_eq!(
+                                (part.x[j], part.timer[j], part.theta[j * per + 1]),
+                                (i as f64, i as u32, i as f64)
+                            );
+                        }
+                        seen.extend(part.first..part.first + len);
+                    }
+                    seen.sort_unstable();
+                    assert_eq!(seen, (0..n).collect::<Vec<_>>(), "{n} robots, parts of {size}");
+                }
+            }
         }
     }
 
