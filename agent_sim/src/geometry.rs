@@ -25,6 +25,29 @@ pub fn norm(x: f64, y: f64) -> f64 {
     (x * x + y * y).sqrt()
 }
 
+/// The least square `s` (>= 0) whose root exceeds `r`: a correctly
+/// rounded square root never decreases, so for every finite s >= 0,
+/// `s.sqrt() > r` exactly when `s >= root_exceeds(r)`. A distance is then
+/// compared with `r` by its square, bit for bit as by its root, without
+/// taking the root. (0 for a negative r, infinity for an infinite or NaN
+/// one, which no finite root exceeds.)
+pub fn root_exceeds(r: f64) -> f64 {
+    if r < 0.0 {
+        return 0.0;
+    }
+    if !r.is_finite() || r * r == f64::INFINITY {
+        return f64::INFINITY;
+    }
+    let mut s = r * r;
+    while s > 0.0 && s.next_down().sqrt() > r {
+        s = s.next_down();
+    }
+    while s.sqrt() <= r {
+        s = s.next_up();
+    }
+    s
+}
+
 /// The larger of `a` and `b`, neither of them NaN: one instruction
 /// (maxsd), where `f64::max`'s handling of NaN takes four more. (Of two
 /// zeros it may give either sign, as `f64::max` may.)
@@ -206,6 +229,38 @@ pub fn uniform_in_ring(r_in: f64, r_out: f64, u_r: f64, u_phi: f64) -> (f64, f64
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// A square compared with `root_exceeds(r)` tells what its root
+    /// compared with r would: at the threshold and the squares around it,
+    /// and for radii from 0 to far beyond an arena's.
+    #[test]
+    fn root_exceeds_is_where_the_root_passes_the_radius() {
+        let mut radii = vec![0.0, 1e-300, 0.5, 1.0, 2.0, 4.9, 5.0, 15.0, 22.36, 707.1, 1e6, 1e150];
+        assert_eq!(
+            (root_exceeds(-1.0), root_exceeds(f64::NAN), root_exceeds(1e200)),
+            (0.0, f64::INFINITY, f64::INFINITY)
+        );
+        let mut x = 0.123_456_789f64;
+        for _ in 0..2000 {
+            x = (x * 3.7 + 0.31).fract();
+            radii.push(1000.0 * x);
+        }
+        for r in radii {
+            let t = root_exceeds(r);
+            assert!(t.sqrt() > r && t.next_down().sqrt() <= r, "{r}: {t}");
+            let mut s = t;
+            for _ in 0..4 {
+                s = s.next_down();
+            }
+            for _ in 0..8 {
+                assert_eq!(s >= t, s.sqrt() > r, "{r}: {s}");
+                s = s.next_up();
+            }
+            for s in [0.0, 0.25 * r * r, 4.0 * r * r + 1.0] {
+                assert_eq!(s >= t, s.sqrt() > r, "{r}: {s}");
+            }
+        }
+    }
 
     #[test]
     fn larger_and_smaller_are_max_and_min_of_numbers() {

@@ -24,7 +24,8 @@
 //! (to go back to the task that drops there).
 
 use crate::geometry::{
-    bearing, dir_from, larger, norm, ring_of, rotate, rotate_by, sin_cos, smaller, uniform_in_ring, Dir,
+    bearing, dir_from, larger, norm, ring_of, root_exceeds, rotate, rotate_by, sin_cos, smaller,
+    uniform_in_ring, Dir,
 };
 use crate::grid::Grid;
 use crate::params::{CheckedScenario, DropRule, Eq19Count, PolicyKind, SpeedReading};
@@ -406,6 +407,9 @@ struct Consts {
     radii: [f64; MAX_TASKS + 1],
     cache: f64,
     wall: f64,
+    /// The least squared distance from the centre beyond the wall
+    /// ([`root_exceeds`]).
+    wall_sq: f64,
     radius: f64,
     diameter: f64,
     /// Each stage's speed, outer to inner.
@@ -453,6 +457,7 @@ impl Consts {
             radii,
             cache: s.arena.cache_outer_radius,
             wall: s.arena.harvest_outer_radius - radius,
+            wall_sq: root_exceeds(s.arena.harvest_outer_radius - radius),
             radius,
             diameter: s.swarm.robot_diameter,
             speeds,
@@ -898,7 +903,7 @@ impl Stepper {
                 near: (&self.near_start, &self.neighbours),
                 key,
             };
-            let (part, per, wall) = ((self.part, c.m - 1), c.m - 1, c.wall);
+            let (part, per, wall) = ((self.part, c.m - 1), c.m - 1, (c.wall, c.wall_sq));
             // Only the sample's plans go through the timed view, so every
             // other robot runs the very code of a step without the clock:
             // with the clock's test inside every plan, `bench` at 10^4
@@ -1095,7 +1100,7 @@ impl OwnFields<'_> {
         self,
         r: &Shared,
         plan: &impl Fn(Arrays) -> Plan,
-        (per, wall): (usize, f64),
+        (per, wall): (usize, (f64, f64)),
     ) -> (u64, u64) {
         let n = self.x.len();
         let first = self.first;
@@ -1252,15 +1257,18 @@ fn plan_in_parts(
 /// a plan held up the next robot's plan (perf); in the apply's short loop
 /// the chains of successive robots overlap.
 #[inline(always)]
-fn finish_move(x: f64, y: f64, plan: &Plan, wall: f64) -> (f64, f64, Dir) {
+fn finish_move(x: f64, y: f64, plan: &Plan, (wall, wall_sq): (f64, f64)) -> (f64, f64, Dir) {
     let (s, co) = sin_cos(plan.half_turn);
     let mid = rotate_by(plan.heading, s, co);
     let (mut nx, mut ny) = (x + plan.forward * mid.0, y + plan.forward * mid.1);
     let end = rotate_by(mid, s, co);
     let len = norm(end.0, end.1);
     let mut nd = (end.0 / len, end.1 / len);
-    let nr = norm(nx, ny);
-    if nr > wall {
+    // Beyond the wall when the distance from the centre is: by its square,
+    // the root taken only then.
+    let nr2 = nx * nx + ny * ny;
+    if nr2 >= wall_sq {
+        let nr = nr2.sqrt();
         nx *= wall / nr;
         ny *= wall / nr;
         // Mirror at the wall: the angle 2 phi + pi - h, with phi the
