@@ -13,6 +13,14 @@ const LINEAR_MAX: usize = 64;
 /// See [`LINEAR_MAX`].
 const LINEAR_MAX_CELLS: usize = 64;
 
+/// Lengthens [`Grid::close_pairs`]' output to `len`, out of its loop's
+/// way: inline, the rare growth's code took registers the loop needed.
+#[cold]
+#[inline(never)]
+fn grow(out: &mut Vec<(u32, u32)>, len: usize) {
+    out.resize(len, (0, 0));
+}
+
 /// Points bucketed by square cells of side `cell`.
 #[derive(Debug, Clone)]
 pub struct Grid {
@@ -357,7 +365,7 @@ impl Grid {
                 let (dx, dy) = (p[0] - x, p[1] - y);
                 if dx * dx + dy * dy <= r2 {
                     if out.len() <= *n {
-                        out.resize(2 * *n + 1, (0, 0));
+                        grow(out, 2 * *n + 1);
                     }
                     out[*n] = (a as u32, (run.start + b) as u32);
                     *n += 1;
@@ -426,7 +434,7 @@ impl Grid {
             // in the paper's arena (callgrind --branch-sim). `out` is kept
             // long enough for all of a's candidates, its tail unused.
             if out.len() < n + total {
-                out.resize(2 * (n + total), (0, 0));
+                grow(out, 2 * (n + total));
             }
             for k in 0..total {
                 let b = k.wrapping_add(if k < len0 { off0 } else { off1 });
