@@ -7,7 +7,7 @@
 //! The `forager` binary is options and printing over this library.
 //!
 //! Main modules:
-//! - [`bench`]: speed and memory of the simulation;
+//! - [`bench`](mod@bench): speed and memory of the simulation;
 //! - [`calibrate`]: the calibration pipeline (runs to K, intervals, count
 //!   estimates, rate series, feedback model; sweeps to rate surfaces);
 //! - [`error`]: the one error type ([`Error`], bad input told apart);

@@ -145,8 +145,8 @@ impl Grid {
 
     /// The same grid, for queries whose answers do not depend on the order
     /// in which points are visited ([`Grid::nearest`], [`Grid::count_within`]):
-    /// with at most [`LINEAR_MAX_CELLS`] cells, while it holds at most
-    /// [`LINEAR_MAX`] points they are not sorted into cells at all, since
+    /// with at most 64 cells, while it holds at most
+    /// 64 points they are not sorted into cells at all, since
     /// every query then reads them all anyway (the paper's item grids: the
     /// counting sort and the cells' coordinates were about 45 of a
     /// robot-step's 1685 instructions). [`Grid::for_each_within`] then

@@ -167,7 +167,7 @@ impl Settling {
 /// averaging window (indices, inclusive). The steady value x is the mean
 /// of `mean` over the window; the band is
 /// max([`SETTLING_TOLERANCE`] |x|, [`SETTLING_Z`] se), se the window's
-/// average of sd[t] / sqrt(repeats) (so a count near 0 is not held to a
+/// average of sd\[t\] / sqrt(repeats) (so a count near 0 is not held to a
 /// band narrower than the noise of its own mean curve); the step is
 /// [`settling_step`] of `mean` in that band ([`SETTLING_RULE`]).
 pub fn settling(mean: &[f64], sd: &[f64], repeats: usize, window: (usize, usize)) -> Settling {
