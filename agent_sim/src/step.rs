@@ -452,12 +452,13 @@ impl Consts {
                 *t = p.known_target_of(k);
             }
         }
+        let wall = s.arena.harvest_outer_radius - radius;
         Self {
             m,
             radii,
             cache: s.arena.cache_outer_radius,
-            wall: s.arena.harvest_outer_radius - radius,
-            wall_sq: root_exceeds(s.arena.harvest_outer_radius - radius),
+            wall,
+            wall_sq: root_exceeds(wall),
             radius,
             diameter: s.swarm.robot_diameter,
             speeds,
@@ -604,16 +605,16 @@ const RESORT_EVERY: u64 = 16;
 ///   `lying` and `in_ring` are cleared and refilled from the state at the
 ///   start of every step (`rebuild_grids`; `Grid::finish` rewrites every
 ///   cell start and every slot it reads);
-/// - `plans[i]` is rewritten for every alive robot before `apply` reads
-///   it, and `apply` skips removed robots, whose stale plans are never
-///   read;
+/// - `plans[i]` is rewritten for every robot in the plan phase before it
+///   is read (removed robots get the default plan, which does nothing);
 /// - `reaching`, `spare` and `moved_from` are scratch, rewritten whole
 ///   where used;
 /// - `near_start` and `neighbours` are rebuilt at the start of every step
 ///   from that step's robot grid (`find_neighbours`), and `pairs` is
 ///   scratch read only up to where that step's pairs end;
 /// - `changes` and `claimed` are reset at the start of `apply`, and
-///   `beyond` is rewritten for every robot in its first pass.
+///   `beyond` is rewritten for every robot in the plan phase
+///   (`OwnFields::plan_and_apply`).
 ///
 /// The snapshot tests (`tests/snapshot.rs`) check it: a resumed repeat, on
 /// a fresh stepper, ends in the bytes of an uninterrupted one.
@@ -903,7 +904,7 @@ impl Stepper {
                 near: (&self.near_start, &self.neighbours),
                 key,
             };
-            let (part, per, wall) = ((self.part, c.m - 1), c.m - 1, (c.wall, c.wall_sq));
+            let (per, wall) = (c.m - 1, (c.wall, c.wall_sq));
             // Only the sample's plans go through the timed view, so every
             // other robot runs the very code of a step without the clock:
             // with the clock's test inside every plan, `bench` at 10^4
@@ -914,11 +915,15 @@ impl Stepper {
                 Some(sampler) => {
                     let timed = view.with_probe(sampler);
                     let plan = |me: Arrays| if sampler.picks(me.i) { timed.plan(me) } else { view.plan(me) };
-                    plan_in_parts(own, part, parallel, |own| own.plan_and_apply(&shared, &plan, (per, wall)))
+                    plan_in_parts(own, (self.part, per), parallel, |own| {
+                        own.plan_and_apply(&shared, &plan, (per, wall))
+                    })
                 }
                 None => {
                     let plan = |me: Arrays| view.plan(me);
-                    plan_in_parts(own, part, parallel, |own| own.plan_and_apply(&shared, &plan, (per, wall)))
+                    plan_in_parts(own, (self.part, per), parallel, |own| {
+                        own.plan_and_apply(&shared, &plan, (per, wall))
+                    })
                 }
             };
             *wandering_steps += wandering;
@@ -1251,11 +1256,12 @@ fn plan_in_parts(
 /// half the step's turn (the midpoint rule) to the new position, kept
 /// inside the `wall`, ending turned by all of it, the new heading
 /// renormalised (so that rounding cannot drift its length over a run)
-/// and mirrored at the wall. Done in [`OwnFields::apply`] rather than in
-/// the plan: this is one chain of dependent arithmetic (a rotation's
-/// polynomial, two rotations, square roots, a division) that at the end of
-/// a plan held up the next robot's plan (perf); in the apply's short loop
-/// the chains of successive robots overlap.
+/// and mirrored at the wall. Done in [`OwnFields::plan_and_apply`]'s
+/// apply loop rather than in the plan: this is one chain of dependent
+/// arithmetic (a rotation's polynomial, two rotations, square roots, a
+/// division) that at the end of a plan held up the next robot's plan
+/// (perf); in the apply's short loop the chains of successive robots
+/// overlap.
 #[inline(always)]
 fn finish_move(x: f64, y: f64, plan: &Plan, (wall, wall_sq): (f64, f64)) -> (f64, f64, Dir) {
     let (s, co) = sin_cos(plan.half_turn);
@@ -1570,14 +1576,9 @@ impl<P: Probe> View<'_, P> {
     /// Draws from the robot's stream in the order of the two-task model:
     /// an inner-task robot's periodic decision first, then its move; a
     /// dropping robot's decision after its move.
-    #[inline]
-    fn plan(&self, me: Arrays) -> Plan {
-        self.plan_of(me.i, me)
-    }
-
-    /// [`View::plan`] of alive, active robot `i`, whose own state is `me`.
     #[inline(always)]
-    fn plan_of(&self, i: usize, me: Arrays) -> Plan {
+    fn plan(&self, me: Arrays) -> Plan {
+        let i = me.i;
         let c = self.c;
         let m = c.m;
         // Keyed by the robot, not its slot ([`Robots::order`]).
