@@ -802,7 +802,7 @@ impl Stepper {
         // (on two cores the serial part of a step nearly halves; the same
         // work either way, so one thread loses nothing).
         if parallel {
-            rayon::join(
+            fork(
                 || rebuild_robot_grid(c, state, robots_grid, in_ring, of_stage, count_workers),
                 || rebuild_item_grids(c, state, items, lying),
             );
@@ -960,11 +960,11 @@ impl Stepper {
             let reach = c.ir_reach;
             if parallel {
                 let half = dim / 2;
-                let (u, l) = rayon::join(
-                    || grid.close_pairs(reach, 0..half, upper, 0),
-                    || grid.close_pairs(reach, half..dim, lower, 0),
+                let [u, l] = &mut ends;
+                fork(
+                    || *u = grid.close_pairs(reach, 0..half, upper, 0),
+                    || *l = grid.close_pairs(reach, half..dim, lower, 0),
                 );
-                ends = [u, l];
             } else {
                 ends = [grid.close_pairs(reach, 0..dim, upper, 0), 0];
             }
@@ -1379,6 +1379,24 @@ fn in_parts<T: Send>(
         while done.load(Acquire) < total {
             std::hint::spin_loop();
         }
+    });
+}
+
+/// Runs `a` and `b`, side by side when another thread of the pool is free
+/// to take `b`, and returns when both are done: [`in_parts`] with two
+/// parts, whose caller spins for the other thread's part where
+/// `rayon::join`'s waits sleep. (With `rayon::join` the step's two forks,
+/// the grids' rebuild and the pairs' bands, returned a summed 20-25 µs
+/// after their later half at 10^4 robots on two threads, about a
+/// twentieth of a step.)
+fn fork(a: impl FnOnce() + Send, b: impl FnOnce() + Send) {
+    enum Half<A, B> {
+        A(A),
+        B(B),
+    }
+    in_parts([Half::A(a), Half::B(b)].into_iter(), |half| match half {
+        Half::A(a) => a(),
+        Half::B(b) => b(),
     });
 }
 
@@ -1968,6 +1986,22 @@ mod tests {
                 pool.install(|| {
                     in_parts(items.chunks_mut(PART).enumerate(), |(k, _)| assert!(k != 3, "part 3"))
                 })
+            }));
+            assert!(caught.is_err(), "{threads} threads: the panic is passed on");
+        }
+    }
+
+    #[test]
+    fn fork_runs_both_halves_once() {
+        for threads in [1, 2, 3] {
+            let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
+            for _ in 0..100 {
+                let (mut a, mut b) = (0, 0);
+                pool.install(|| fork(|| a += 1, || b += 2));
+                assert_eq!((a, b), (1, 2), "{threads} threads");
+            }
+            let caught = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
+                pool.install(|| fork(|| (), || panic!("b")))
             }));
             assert!(caught.is_err(), "{threads} threads: the panic is passed on");
         }
