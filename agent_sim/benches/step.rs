@@ -114,7 +114,8 @@ fn grid_queries(c: &mut Criterion) {
         for (k, &(x, y)) in points.iter().enumerate() {
             grid.push(k as u32, x, y);
         }
-        grid.finish();
+        let (x, y): (Vec<f64>, Vec<f64>) = points.iter().copied().unzip();
+        grid.finish((&x, &y));
         grid
     };
     let items = disc(40, 5.0);

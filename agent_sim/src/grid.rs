@@ -53,13 +53,12 @@ pub struct Grid {
     ascending: bool,
 }
 
-/// A point pushed since the last [`Grid::clear`], with its cell.
+/// A point pushed since the last [`Grid::clear`], with its cell (its
+/// position is read again in [`Grid::finish`]).
 #[derive(Debug, Clone, Copy)]
 struct Staged {
     cell: u32,
     id: u32,
-    x: f64,
-    y: f64,
 }
 
 /// The cell, along one axis, of coordinate `v` on a grid of `dim` cells a
@@ -186,13 +185,24 @@ impl Grid {
     /// Empties the grid before a rebuild.
     pub fn clear(&mut self) {
         self.staged.clear();
+        // The points' counts go to `start` as they are pushed (see `finish`).
+        if !self.defer_cells {
+            self.start.fill(0);
+        }
     }
 
-    /// Stages point `id` at (x, y); call [`Grid::finish`] after the last one.
+    /// Stages point `id` at (x, y); call [`Grid::finish`] after the last one,
+    /// with arrays that hold the point at (x[id], y[id]).
     #[inline]
     pub fn push(&mut self, id: u32, x: f64, y: f64) {
-        let cell = if self.defer_cells { 0 } else { self.cell_of(x, y) };
-        self.staged.push(Staged { cell, id, x, y });
+        let cell = if self.defer_cells {
+            0
+        } else {
+            let cell = self.cell_of(x, y);
+            self.start[cell as usize + 2] += 1;
+            cell
+        };
+        self.staged.push(Staged { cell, id });
     }
 
     /// Stages the points of `alive` among (`x`, `y`), their indices as ids,
@@ -202,12 +212,18 @@ impl Grid {
     #[inline]
     pub fn push_alive(&mut self, x: &[f64], y: &[f64], alive: &[bool]) {
         let (half, inv, dim, defer) = (self.half_extent, self.inv_cell, self.dim, self.defer_cells);
-        let staged = &mut self.staged;
+        let (staged, start) = (&mut self.staged, &mut self.start[..]);
         staged.reserve(x.len());
         for (i, ((&x, &y), &alive)) in x.iter().zip(y).zip(alive).enumerate() {
             if alive {
-                let cell = if defer { 0 } else { cell(x, y, half, inv, dim) };
-                staged.push(Staged { cell, id: i as u32, x, y });
+                let cell = if defer {
+                    0
+                } else {
+                    let cell = cell(x, y, half, inv, dim);
+                    start[cell as usize + 2] += 1;
+                    cell
+                };
+                staged.push(Staged { cell, id: i as u32 });
             }
         }
     }
@@ -218,14 +234,21 @@ impl Grid {
     }
 
     /// Sorts the staged points into their cells (stable: ids keep their
-    /// push order within a cell).
+    /// push order within a cell), point `id` at (`x[id]`, `y[id]`), where
+    /// it was pushed.
     ///
     /// A counting sort with the cell starts as its own cursors: cell c's
-    /// count goes to `start[c + 2]`, the prefix sum makes `start[c + 1]` the
-    /// first slot of cell c, and placing the points advances it to the
-    /// first slot of cell c + 1. No second cursor array, no allocation once
-    /// the buffers have grown.
-    pub fn finish(&mut self) {
+    /// count goes to `start[c + 2]` (as the point is pushed), the prefix
+    /// sum makes `start[c + 1]` the first slot of cell c, and placing the
+    /// points advances it to the first slot of cell c + 1. No second cursor
+    /// array, no allocation once the buffers have grown. The staged points
+    /// are their cells and ids alone, the positions read again from the
+    /// arrays as the points are placed: 8 bytes a point staged, not 24,
+    /// where the grids of 10^5-10^6 points are rebuilt from memory, not
+    /// the caches.
+    pub fn finish(&mut self, (x, y): (&[f64], &[f64])) {
+        // Of the same length, so that one bounds check serves both.
+        let y = &y[..x.len()];
         let n = self.staged.len();
         self.flat = self.defer_cells && n <= LINEAR_MAX;
         self.ascending = false;
@@ -234,23 +257,21 @@ impl Grid {
             self.ids.extend(self.staged.iter().map(|s| s.id));
             self.ascending = self.ids.windows(2).all(|w| w[0] < w[1]);
             self.pos.clear();
-            self.pos.extend(self.staged.iter().map(|s| [s.x, s.y]));
+            self.pos.extend(self.ids.iter().map(|&id| [x[id as usize], y[id as usize]]));
             // Every query's square is then cell 0 (`Grid::square`), which
             // these starts make the whole list.
             self.start[0] = 0;
             self.start[1] = n as u32;
             return;
         }
-        if self.defer_cells {
-            for k in 0..n {
-                let Staged { x, y, .. } = self.staged[k];
-                self.staged[k].cell = self.cell_of(x, y);
-            }
-        }
         let start = &mut self.start[..];
-        start.fill(0);
-        for s in &self.staged {
-            start[s.cell as usize + 2] += 1;
+        if self.defer_cells {
+            start.fill(0);
+            let (half, inv, dim) = (self.half_extent, self.inv_cell, self.dim);
+            for s in &mut self.staged {
+                s.cell = cell(x[s.id as usize], y[s.id as usize], half, inv, dim);
+                start[s.cell as usize + 2] += 1;
+            }
         }
         let mut acc = 0;
         for v in &mut start[2..] {
@@ -264,9 +285,15 @@ impl Grid {
             let cursor = &mut start[s.cell as usize + 1];
             let slot = *cursor as usize;
             *cursor += 1;
+            let id = s.id as usize;
+            debug_assert_eq!(
+                s.cell,
+                cell(x[id], y[id], self.half_extent, self.inv_cell, self.dim),
+                "point {id} moved"
+            );
             self.ids[slot] = s.id;
             self.cells[slot] = s.cell;
-            self.pos[slot] = [s.x, s.y];
+            self.pos[slot] = [x[id], y[id]];
         }
     }
 
@@ -625,13 +652,19 @@ mod tests {
     use super::*;
     use proptest::prelude::*;
 
+    /// The points' coordinates as arrays, point i at (x[i], y[i]).
+    fn xy(points: &[(f64, f64)]) -> (Vec<f64>, Vec<f64>) {
+        points.iter().copied().unzip()
+    }
+
     fn build(points: &[(f64, f64)], cell: f64) -> Grid {
         let mut g = Grid::new(10.0, cell);
         g.clear();
         for (i, &(x, y)) in points.iter().enumerate() {
             g.push(i as u32, x, y);
         }
-        g.finish();
+        let (x, y) = xy(points);
+        g.finish((&x, &y));
         g
     }
 
@@ -681,13 +714,14 @@ mod tests {
             for r in 0..rounds {
                 let n = if r + 1 == rounds { points.len() } else { points.len() / 2 + 70 };
                 g.clear();
+                let at: Vec<_> = (0..n).map(|i| points.get(i).copied().unwrap_or((0.5, -0.5))).collect();
                 // Ids rising with the push order (the item grids) or not.
                 for k in 0..n {
                     let i = if reversed { n - 1 - k } else { k };
-                    let (x, y) = points.get(i).copied().unwrap_or((0.5, -0.5));
-                    g.push(i as u32, x, y);
+                    g.push(i as u32, at[i].0, at[i].1);
                 }
-                g.finish();
+                let (x, y) = xy(&at);
+                g.finish((&x, &y));
             }
             let dist2 = |i: u32| (points[i as usize].0 - qx).powi(2) + (points[i as usize].1 - qy).powi(2);
             let within: Vec<u32> = (0..points.len() as u32).filter(|&i| dist2(i) <= radius * radius).collect();
@@ -719,16 +753,19 @@ mod tests {
             slot_order.sort_by_key(|&p| shuffle[p as usize]);
             let key = slot_order.clone();
             let mut g = Grid::new(3.0, cell);
-            for &p in &slot_order {
-                g.push(g.staged.len() as u32, points[p as usize].0, points[p as usize].1);
+            let pushed: Vec<_> = slot_order.iter().map(|&p| points[p as usize]).collect();
+            for (k, &(x, y)) in pushed.iter().enumerate() {
+                g.push(k as u32, x, y);
             }
-            g.finish();
+            let (x, y) = xy(&pushed);
+            g.finish((&x, &y));
             // Pushed by key: point p as id p, on the same cells.
             let mut by_key = Grid::new(3.0, cell);
             for (p, &(x, y)) in points.iter().enumerate() {
                 by_key.push(p as u32, x, y);
             }
-            by_key.finish();
+            let (x, y) = xy(&points);
+            by_key.finish((&x, &y));
             let skip = 0;
             let mut expected = Vec::new();
             by_key.for_each_within(qx, qy, radius, |p, _, _, _| if p != key[skip as usize] { expected.push(p) });
@@ -760,7 +797,8 @@ mod tests {
             let radius = f64::from(cells) * cell;
             let mut g = Grid::new(half, cell);
             pts.iter().enumerate().for_each(|(i, &(x, y))| g.push(i as u32, x, y));
-            g.finish();
+            let (x, y) = xy(&pts);
+            g.finish((&x, &y));
             let mut expected = Vec::new();
             for a in 0..pts.len() {
                 for b in a + 1..pts.len() {
@@ -790,7 +828,8 @@ mod tests {
             let g = if flat {
                 let mut g = Grid::new(10.0, 4.0).unordered();
                 points.iter().take(LINEAR_MAX).enumerate().for_each(|(i, &(x, y))| g.push(i as u32, x, y));
-                g.finish();
+                let (x, y) = xy(&points);
+                g.finish((&x, &y));
                 prop_assert!(g.flat);
                 g
             } else {
@@ -821,10 +860,10 @@ mod tests {
             for i in (0..x.len()).filter(|&i| alive[i]) {
                 one_by_one.push(i as u32, x[i], y[i]);
             }
-            one_by_one.finish();
+            one_by_one.finish((&x, &y));
             let mut at_once = Grid::new(10.0, cell);
             at_once.push_alive(&x, &y, &alive);
-            at_once.finish();
+            at_once.finish((&x, &y));
             prop_assert_eq!(at_once.ids(), one_by_one.ids());
             prop_assert_eq!(&at_once.pos, &one_by_one.pos);
             prop_assert_eq!(&at_once.start, &one_by_one.start);

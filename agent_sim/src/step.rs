@@ -1434,7 +1434,7 @@ fn rebuild_robot_grid(
     let r = &state.robots;
     if !count_workers {
         grid.push_alive(&r.x, &r.y, &r.alive);
-        grid.finish();
+        grid.finish((&r.x, &r.y));
         return;
     }
     for i in 0..r.len() {
@@ -1450,7 +1450,7 @@ fn rebuild_robot_grid(
             }
         }
     }
-    grid.finish();
+    grid.finish((&r.x, &r.y));
 }
 
 /// Refills each ring's item grid from the lying items, and the counts of
@@ -1469,7 +1469,7 @@ fn rebuild_item_grids(c: &Consts, state: &SwarmState, grids: &mut [Grid], lying:
             lying[ring] += 1;
         }
     }
-    grids.iter_mut().for_each(Grid::finish);
+    grids.iter_mut().for_each(|g| g.finish((&it.x, &it.y)));
 }
 
 /// What robot `i`'s plan `action` does beyond the robot's own move: a
