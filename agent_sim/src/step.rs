@@ -914,13 +914,19 @@ impl Stepper {
             let (wandering, avoided) = match &sampler {
                 Some(sampler) => {
                     let timed = view.with_probe(sampler);
-                    let plan = |me: Arrays| if sampler.picks(me.i) { timed.plan(me) } else { view.plan(me) };
+                    let plan = |me: Arrays, out: &mut Plan| {
+                        if sampler.picks(me.i) {
+                            timed.plan(me, out)
+                        } else {
+                            view.plan(me, out)
+                        }
+                    };
                     plan_in_parts(own, (self.part, per), parallel, |own| {
                         own.plan_and_apply(&shared, &plan, (per, wall))
                     })
                 }
                 None => {
-                    let plan = |me: Arrays| view.plan(me);
+                    let plan = |me: Arrays, out: &mut Plan| view.plan(me, out);
                     plan_in_parts(own, (self.part, per), parallel, |own| {
                         own.plan_and_apply(&shared, &plan, (per, wall))
                     })
@@ -1104,7 +1110,7 @@ impl OwnFields<'_> {
     fn plan_and_apply(
         self,
         r: &Shared,
-        plan: &impl Fn(Arrays) -> Plan,
+        plan: &impl Fn(Arrays, &mut Plan),
         (per, wall): (usize, (f64, f64)),
     ) -> (u64, u64) {
         let n = self.x.len();
@@ -1122,7 +1128,11 @@ impl OwnFields<'_> {
             };
             let (alive, pause) = (&r.alive[first..][..n], &self.pause[..n]);
             for (j, p) in self.plans[..n].iter_mut().enumerate() {
-                *p = if !alive[j] || pause[j] > 0 { Plan::default() } else { plan(Arrays::new(r, &read, j)) };
+                if !alive[j] || pause[j] > 0 {
+                    *p = Plan::default();
+                } else {
+                    plan(Arrays::new(r, &read, j), p);
+                }
             }
         }
         let (mut wandering, mut avoided) = (0, 0);
@@ -1594,8 +1604,12 @@ impl<P: Probe> View<'_, P> {
     /// Draws from the robot's stream in the order of the two-task model:
     /// an inner-task robot's periodic decision first, then its move; a
     /// dropping robot's decision after its move.
+    ///
+    /// Written into `out`, the robot's slot of the plans: returned by value,
+    /// every plan was built on the stack and copied into its slot (88
+    /// bytes; 13 instructions a robot-step, callgrind).
     #[inline(always)]
-    fn plan(&self, me: Arrays) -> Plan {
+    fn plan(&self, me: Arrays, out: &mut Plan) {
         let i = me.i;
         let c = self.c;
         let m = c.m;
@@ -1626,18 +1640,27 @@ impl<P: Probe> View<'_, P> {
         // Not short-circuited: the stage is a coin toss for the predictor.
         let delivers = (stage == m - 1) | !c.partition;
         if laden & delivers & (ring == 0) {
-            return stay(Action::Deliver).decided(periodic, None);
+            {
+                *out = stay(Action::Deliver).decided(periodic, None);
+                return;
+            }
         }
         if let Some(Choice { to: Some(_), .. }) = periodic {
             // A robot that goes back stops where it stands and, if laden,
             // drops its item there (outside the nest).
-            return stay(Action::None).decided(periodic, None);
+            {
+                *out = stay(Action::None).decided(periodic, None);
+                return;
+            }
         }
         if laden && !delivers {
             // Carrying to the drop ring (cache stage + 1, ring pick - 1).
             if ring < pick && rad <= me.drop_radius() + 1e-12 {
                 let dropped = self.decide(i, me, stage + 1, false, &mut rng);
-                return stay(Action::Drop).decided(periodic, Some(dropped));
+                {
+                    *out = stay(Action::Drop).decided(periodic, Some(dropped));
+                    return;
+                }
             }
             // The item is dropped in the step in which the robot reaches
             // its drop radius: under the uniform-path rule the step ends
@@ -1655,7 +1678,10 @@ impl<P: Probe> View<'_, P> {
             let plan = self.drive_to(i, me, goal, arrive, speed, stage, &mut rng, periodic);
             let dropped =
                 (plan.action == Action::Drop).then(|| self.decide(i, me, stage + 1, false, &mut rng));
-            return plan.decided(periodic, dropped);
+            {
+                *out = plan.decided(periodic, dropped);
+                return;
+            }
         }
         let goal = if laden {
             (self.sense_bearing(inward(), &mut rng), f64::INFINITY, false)
@@ -1678,14 +1704,17 @@ impl<P: Probe> View<'_, P> {
                                 DropRule::OnEntry => hi,
                             }
                         };
-                        return stay(Action::Grip { item, drop_radius }).decided(periodic, None);
+                        {
+                            *out = stay(Action::Grip { item, drop_radius }).decided(periodic, None);
+                            return;
+                        }
                     }
                     (self.sense_bearing((dx / d, dy / d), &mut rng), d, false)
                 }
                 None => (h, f64::INFINITY, true),
             }
         };
-        self.drive_to(i, me, goal, Arrive::Never, speed, stage, &mut rng, periodic)
+        *out = self.drive_to(i, me, goal, Arrive::Never, speed, stage, &mut rng, periodic);
     }
 
     /// A bearing as the robot measures it: off by up to noise x
