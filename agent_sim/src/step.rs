@@ -1040,11 +1040,9 @@ impl Stepper {
         // slots.
         let mut reaching = std::mem::take(&mut self.reaching);
         reaching.clear();
-        let beyond = &self.beyond;
-        if r.in_index_order() {
-            reaching.extend((0..r.len() as u32).filter(|&i| beyond[i as usize]));
-        } else {
-            reaching.extend((0..r.len()).filter(|&i| beyond[i]).map(|i| r.order[i]));
+        marked(&self.beyond, &mut reaching);
+        if !r.in_index_order() {
+            reaching.iter_mut().for_each(|slot| *slot = r.order[*slot as usize]);
             reaching.sort_unstable();
             reaching.iter_mut().for_each(|id| *id = r.slot_of[*id as usize]);
         }
@@ -1058,6 +1056,24 @@ impl Stepper {
         }
         self.reaching = reaching;
     }
+}
+
+/// Appends to `out` the indices of the `marks` that are set, in order. The
+/// marks are read eight at a time, as one word, and only a word with a mark
+/// is looked into: about one robot in a hundred has a plan that reaches
+/// beyond it, and the serial pass of the apply read every robot's mark one by
+/// one (10-14 µs a step at 10^4 robots, most of that pass).
+fn marked(marks: &[bool], out: &mut Vec<u32>) {
+    let mut chunks = marks.chunks_exact(8);
+    for (k, chunk) in chunks.by_ref().enumerate() {
+        let word = u64::from_ne_bytes(std::array::from_fn(|b| u8::from(chunk[b])));
+        if word != 0 {
+            let base = (8 * k) as u32;
+            out.extend((0..8).filter(|&b| chunk[b]).map(|b| base + b as u32));
+        }
+    }
+    let base = (marks.len() - chunks.remainder().len()) as u32;
+    out.extend(chunks.remainder().iter().enumerate().filter(|&(_, &m)| m).map(|(b, _)| base + b as u32));
 }
 
 /// The fields of robots `first..` that only their own plans change, their
@@ -2017,6 +2033,20 @@ mod tests {
                 })
             }));
             assert!(caught.is_err(), "{threads} threads: the panic is passed on");
+        }
+    }
+
+    #[test]
+    fn marked_lists_the_set_marks_in_order() {
+        for n in [0, 1, 7, 8, 9, 63, 64, 65, 200] {
+            for every in [1, 2, 3, 8, 13, 1000] {
+                let marks: Vec<bool> = (0..n).map(|i| i % every == every / 2).collect();
+                let mut out = vec![u32::MAX];
+                marked(&marks, &mut out);
+                let expected: Vec<u32> =
+                    std::iter::once(u32::MAX).chain((0..n as u32).filter(|&i| marks[i as usize])).collect();
+                assert_eq!(out, expected, "{n} marks, every {every}");
+            }
         }
     }
 
