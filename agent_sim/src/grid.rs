@@ -192,7 +192,7 @@ impl Grid {
     }
 
     /// Stages point `id` at (x, y); call [`Grid::finish`] after the last one,
-    /// with arrays that hold the point at (x[id], y[id]).
+    /// with arrays that hold the point at (`x[id]`, `y[id]`).
     #[inline]
     pub fn push(&mut self, id: u32, x: f64, y: f64) {
         let cell = if self.defer_cells {
