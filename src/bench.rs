@@ -103,8 +103,22 @@ pub struct CeilingRound {
 /// rest is the benchmark loop and the clock itself).
 #[derive(Debug, Clone, Copy, Serialize)]
 pub struct PhaseNs {
-    /// Rebuilding the grids.
+    /// Rebuilding the grids and finding the neighbours within IR reach:
+    /// `grid_rebuild + spatial_order + pairs + pair_lists`, up to the
+    /// sampling of those parts.
     pub grids: f64,
+    /// Of `grids`, rebuilding the robot and item grids (side by side on a
+    /// parallel step). Estimated from one step in
+    /// `agent_sim::step::GRID_SAMPLE_EVERY`, as are `pairs` and `pair_lists`.
+    pub grid_rebuild: f64,
+    /// Of `grids`, moving the robots into spatial order (every 16th step,
+    /// from 4096 robots), timed every time.
+    pub spatial_order: f64,
+    /// Of `grids`, finding the pairs of robots within IR reach (on all
+    /// threads of a parallel step).
+    pub pairs: f64,
+    /// Of `grids`, listing each pair under both its robots (one thread).
+    pub pair_lists: f64,
     /// The plan phase as a whole: `plan + avoid + observe`.
     pub step: f64,
     /// Of the plan phase, what is neither `avoid` nor `observe`: the
@@ -130,6 +144,10 @@ impl PhaseNs {
         let ns = |d: std::time::Duration| d.as_secs_f64() * 1e9 / robot_steps;
         Self {
             grids: ns(t.grids),
+            grid_rebuild: ns(t.grid_rebuild),
+            spatial_order: ns(t.spatial_order),
+            pairs: ns(t.pairs),
+            pair_lists: ns(t.pair_lists),
             step: ns(t.step),
             plan: ns(t.step.saturating_sub(t.avoid + t.observe)),
             avoid: ns(t.avoid),

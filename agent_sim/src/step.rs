@@ -114,6 +114,19 @@ pub struct PhaseTimes {
     /// and finding every robot's neighbours within IR reach (each pair
     /// once, from the robot grid).
     pub grids: Duration,
+    /// Of `grids`, rebuilding the grids (the robot grid beside the item
+    /// grids on a parallel step), estimated from one step in
+    /// [`GRID_SAMPLE_EVERY`] and scaled to all.
+    pub grid_rebuild: Duration,
+    /// Of `grids`, moving the robots into spatial order (every 16th step of
+    /// a large swarm), every time.
+    pub spatial_order: Duration,
+    /// Of `grids`, finding the pairs of robots within IR reach (in bands of
+    /// rows on a parallel step), estimated as `grid_rebuild` is.
+    pub pairs: Duration,
+    /// Of `grids`, listing the pairs under both their robots (a counting
+    /// sort, on one thread), estimated as `grid_rebuild` is.
+    pub pair_lists: Duration,
     /// The plan phase: every robot's decisions, obstacle avoidance and
     /// camera observations, and what each plan does to its own robot's
     /// fields (its move, pause, timer and thresholds).
@@ -152,6 +165,13 @@ impl PhaseTimes {
         self.observe += part(Sensing::Observe as usize);
     }
 }
+
+/// With the phase clock, the grids phase of one step in this many is split
+/// into its parts ([`PhaseTimes::grid_rebuild`], [`PhaseTimes::pairs`],
+/// [`PhaseTimes::pair_lists`]): the steps 2, 6, 10, ..., never one that
+/// moves the robots into spatial order (a multiple of 16). Two clock reads
+/// more a step would add about 1 % to a 50-robot step.
+pub const GRID_SAMPLE_EVERY: u64 = 4;
 
 /// With the phase clock, the sensing of one robot in this many is timed
 /// (offset by the step, so every robot takes its turn): three clock reads
@@ -850,12 +870,28 @@ impl Stepper {
         // slot), so this holds for every phase of the step.
         let robots = state.robots.len();
         let parallel = robots >= self.parallel_min;
+        // This step's grids phase split into its parts (the phase clock's
+        // sample of steps).
+        let split = timed && state.step % GRID_SAMPLE_EVERY == 2;
         self.rebuild_grids(state, parallel);
+        let rebuilt = split.then(Instant::now);
         if robots >= self.spatial_min && state.step.is_multiple_of(RESORT_EVERY) {
+            let from = tick();
             self.put_in_spatial_order(&mut state.robots);
+            if let (Some(times), Some(from)) = (&mut self.clock, from) {
+                times.spatial_order += from.elapsed();
+            }
         }
-        self.find_neighbours(robots, parallel);
+        let paired = self.find_neighbours(robots, parallel, split);
         let t1 = tick();
+        if let (Some(times), Some(t0), Some(rebuilt), Some(paired), Some(t1)) =
+            (&mut self.clock, t0, rebuilt, paired, t1)
+        {
+            let scaled = |d: Duration| d * GRID_SAMPLE_EVERY as u32;
+            times.grid_rebuild += scaled(rebuilt - t0);
+            times.pairs += scaled(paired - rebuilt);
+            times.pair_lists += scaled(t1 - paired);
+        }
         let key: u64 = rng.random();
         let sampler = timed.then(|| Sampler::new(state.step));
         self.plans.resize(robots, Plan::default());
@@ -957,8 +993,9 @@ impl Stepper {
     /// then listed under both of its robots by a counting sort in the order
     /// the pairs were found. So a robot's list is in the grid's slot order:
     /// the order in which a query of its own, row by row, each row's cells
-    /// left to right, met them.
-    fn find_neighbours(&mut self, robots: usize, parallel: bool) {
+    /// left to right, met them. With `split`, the time at which the pairs
+    /// were found and their listing began (the phase clock).
+    fn find_neighbours(&mut self, robots: usize, parallel: bool, split: bool) -> Option<Instant> {
         let Self { consts: c, robots_grid: grid, pairs, near_start: start, neighbours, .. } = self;
         let [upper, lower] = pairs;
         let (mut ends, dim) = ([0, 0], grid.dim());
@@ -975,6 +1012,7 @@ impl Stepper {
                 ends = [grid.close_pairs(reach, 0..dim, upper, 0), 0];
             }
         }
+        let paired = split.then(Instant::now);
         let found = || upper[..ends[0]].iter().chain(&lower[..ends[1]]);
         // Robot i's count goes to start[i + 2]; the prefix sum makes
         // start[i + 1] the first place of robot i, and placing its
@@ -999,6 +1037,7 @@ impl Stepper {
                 *cursor += 1;
             }
         }
+        paired
     }
 
     /// Moves the robots into the robot grid's order (the removed ones after

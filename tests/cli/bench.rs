@@ -31,7 +31,20 @@ fn one_run_reports_the_contract_keys() {
     let phases = v["ns_per_robot_step_by_phase"].as_object().expect("a phase split");
     let mut keys: Vec<&str> = phases.keys().map(String::as_str).collect();
     keys.sort_unstable();
-    assert_eq!(keys, ["apply", "avoid", "grids", "observe", "plan", "recording", "step"], "{v}");
+    let all = [
+        "apply",
+        "avoid",
+        "grid_rebuild",
+        "grids",
+        "observe",
+        "pair_lists",
+        "pairs",
+        "plan",
+        "recording",
+        "spatial_order",
+        "step",
+    ];
+    assert_eq!(keys, all, "{v}");
     let ns = |k: &str| phases[k].as_f64().unwrap();
     assert!(keys.iter().all(|&k| ns(k) >= 0.0) && ns("step") > 0.0, "{v}");
     // The plan phase is its three parts (plan is what the sampled avoid and
@@ -41,6 +54,9 @@ fn one_run_reports_the_contract_keys() {
     assert!(ns("plan") == 0.0 || (parts - ns("step")).abs() <= 1e-6 * ns("step"), "{v}");
     let sum: f64 = ["apply", "grids", "recording", "step"].iter().map(|&k| ns(k)).sum();
     assert!(sum <= v["ns_per_robot_step"].as_f64().unwrap(), "{v}");
+    // The grids phase's parts: the rebuild and the pairs from a sample of
+    // the steps (5 of these 20), the spatial order only from 4096 robots.
+    assert!(ns("grid_rebuild") > 0.0 && ns("spatial_order") == 0.0, "{v}");
 }
 
 #[test]
