@@ -173,6 +173,10 @@ impl PhaseTimes {
 /// more a step would add about 1 % to a 50-robot step.
 pub const GRID_SAMPLE_EVERY: u64 = 4;
 
+// A step that moves the robots into spatial order is a multiple of
+// RESORT_EVERY, so of GRID_SAMPLE_EVERY, never 2 more than one.
+const _: () = assert!(RESORT_EVERY.is_multiple_of(GRID_SAMPLE_EVERY));
+
 /// With the phase clock, the sensing of one robot in this many is timed
 /// (offset by the step, so every robot takes its turn): three clock reads
 /// cost more than a short query, so timing every one would distort the
