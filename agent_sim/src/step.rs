@@ -1699,27 +1699,21 @@ impl<P: Probe> View<'_, P> {
         // Not short-circuited: the stage is a coin toss for the predictor.
         let delivers = (stage == m - 1) | !c.partition;
         if laden & delivers & (ring == 0) {
-            {
-                *out = stay(Action::Deliver).decided(periodic, None);
-                return;
-            }
+            *out = stay(Action::Deliver).decided(periodic, None);
+            return;
         }
         if let Some(Choice { to: Some(_), .. }) = periodic {
             // A robot that goes back stops where it stands and, if laden,
             // drops its item there (outside the nest).
-            {
-                *out = stay(Action::None).decided(periodic, None);
-                return;
-            }
+            *out = stay(Action::None).decided(periodic, None);
+            return;
         }
         if laden && !delivers {
             // Carrying to the drop ring (cache stage + 1, ring pick - 1).
             if ring < pick && rad <= me.drop_radius() + 1e-12 {
                 let dropped = self.decide(i, me, stage + 1, false, &mut rng);
-                {
-                    *out = stay(Action::Drop).decided(periodic, Some(dropped));
-                    return;
-                }
+                *out = stay(Action::Drop).decided(periodic, Some(dropped));
+                return;
             }
             // The item is dropped in the step in which the robot reaches
             // its drop radius: under the uniform-path rule the step ends
@@ -1737,10 +1731,8 @@ impl<P: Probe> View<'_, P> {
             let plan = self.drive_to(i, me, goal, arrive, speed, stage, &mut rng, periodic);
             let dropped =
                 (plan.action == Action::Drop).then(|| self.decide(i, me, stage + 1, false, &mut rng));
-            {
-                *out = plan.decided(periodic, dropped);
-                return;
-            }
+            *out = plan.decided(periodic, dropped);
+            return;
         }
         let goal = if laden {
             (self.sense_bearing(inward(), &mut rng), f64::INFINITY, false)
@@ -1763,10 +1755,8 @@ impl<P: Probe> View<'_, P> {
                                 DropRule::OnEntry => hi,
                             }
                         };
-                        {
-                            *out = stay(Action::Grip { item, drop_radius }).decided(periodic, None);
-                            return;
-                        }
+                        *out = stay(Action::Grip { item, drop_radius }).decided(periodic, None);
+                        return;
                     }
                     (self.sense_bearing((dx / d, dy / d), &mut rng), d, false)
                 }
