@@ -33,7 +33,6 @@ use crate::policy::{respond, switches, Observation};
 use crate::state::{id_of, Robots, SwarmState, NONE};
 use crate::task::{Task, MAX_TASKS};
 use rand::{Rng, RngExt};
-use rand_pcg::Pcg64Mcg;
 use serde::{Deserialize, Serialize};
 use std::f64::consts::FRAC_PI_2;
 use std::num::NonZeroU8;
@@ -718,18 +717,81 @@ fn splitmix(mut z: u64) -> u64 {
     z ^ (z >> 31)
 }
 
-/// The random stream of robot `i` in the step with key `key`.
-#[inline]
-fn robot_rng(key: u64, i: usize) -> Pcg64Mcg {
-    let a = splitmix(key ^ (i as u64).wrapping_mul(0xD6E8_FEB8_6659_FD93));
-    let b = splitmix(a ^ 0x5851_F42D_4C95_7F2D);
-    Pcg64Mcg::new((u128::from(a) << 64) | u128::from(b))
+/// What a robot's draw in a step is for: each has its own place in the
+/// robot's stream ([`Stream`]), whatever else the robot draws that step.
+#[derive(Clone, Copy, Debug)]
+#[repr(u64)]
+enum Draw {
+    /// The periodic decision about the pick-up ring ([`View::decide`]).
+    Periodic,
+    /// The decision after a drop.
+    Dropped,
+    /// Where in its drop ring a gripped item is to be dropped.
+    DropRadius,
+    /// The bearing's noise ([`View::sense_bearing`]).
+    Bearing,
+    /// The wander turn, and the turn back into the task's ring.
+    Wander,
+    Back,
+    /// The wheels' noise.
+    LeftWheel,
+    RightWheel,
+    /// The IR reading of the wall, and the coin of an even push.
+    Wall,
+    Coin,
+    /// The IR reading of the k-th robot the scan meets: `Neighbour + k`.
+    Neighbour,
 }
 
-/// A uniform number in [-1, 1).
-#[inline]
-fn sym(rng: &mut Pcg64Mcg) -> f64 {
-    2.0 * rng.random::<f64>() - 1.0
+/// A robot's random numbers within one step, counter-based: the draw for
+/// `slot` is `mix(s0 + (slot + 1) C)`, wyrand's step and mix (Wang Yi's
+/// wyhash), where s0 is the robot's seed for the step, `splitmix(key ^ id
+/// K)`. Each draw has its own slot ([`Draw`]), so any draw can be made from
+/// (key, id, slot) alone, in any order, by any pass over the robots. One
+/// splitmix a robot-step and four instructions a draw, where the 128-bit
+/// PCG it replaced took two splitmixes to seed and about nine a draw, in
+/// sequence (MODEL.md).
+#[derive(Clone, Copy, Debug)]
+struct Stream(u64);
+
+impl Stream {
+    /// Robot `id`'s numbers in the step with key `key`.
+    #[inline]
+    fn of(key: u64, id: usize) -> Self {
+        Stream(splitmix(key ^ (id as u64).wrapping_mul(0xD6E8_FEB8_6659_FD93)))
+    }
+
+    /// The 64 random bits of `slot`.
+    #[inline]
+    fn bits(self, slot: u64) -> u64 {
+        let s = self.0.wrapping_add((slot + 1).wrapping_mul(0xA076_1D64_78BD_642F));
+        let t = u128::from(s) * u128::from(s ^ 0xE703_7ED1_A0B4_28DB);
+        (t >> 64) as u64 ^ t as u64
+    }
+
+    /// A uniform number in [0, 1), on the grid of 2^-53.
+    #[inline]
+    fn unit(self, d: Draw) -> f64 {
+        (self.bits(d as u64) >> 11) as f64 * (1.0 / (1u64 << 53) as f64)
+    }
+
+    /// A uniform number in [-1, 1), on the grid of 2^-52: `slot`'s.
+    #[inline]
+    fn sym_at(self, slot: u64) -> f64 {
+        ((self.bits(slot) as i64) >> 11) as f64 * (1.0 / (1u64 << 52) as f64)
+    }
+
+    /// A uniform number in [-1, 1).
+    #[inline]
+    fn sym(self, d: Draw) -> f64 {
+        self.sym_at(d as u64)
+    }
+
+    /// A fair coin.
+    #[inline]
+    fn coin(self, d: Draw) -> bool {
+        (self.bits(d as u64) as i64) < 0
+    }
 }
 
 impl Stepper {
@@ -1660,9 +1722,11 @@ impl<P: Probe> View<'_, P> {
     /// What alive, active robot `me` does this step, from the state at the
     /// start of the step.
     ///
-    /// Draws from the robot's stream in the order of the two-task model:
-    /// an inner-task robot's periodic decision first, then its move; a
-    /// dropping robot's decision after its move.
+    /// The model's order holds: an inner-task robot's periodic decision
+    /// first, then its move; a dropping robot's decision after its move.
+    /// Each draw has its own slot of the robot's stream ([`Draw`]), so
+    /// which numbers a robot gets does not depend on the path its plan
+    /// takes to them.
     ///
     /// Written into `out`, the robot's slot of the plans: returned by value,
     /// every plan was built on the stack and copied into its slot (88
@@ -1673,7 +1737,7 @@ impl<P: Probe> View<'_, P> {
         let c = self.c;
         let m = c.m;
         // Keyed by the robot, not its slot ([`Robots::order`]).
-        let mut rng = robot_rng(self.key, self.r.id(i));
+        let rng = Stream::of(self.key, self.r.id(i));
         let (x, y, h, rad) = (me.x(), me.y(), me.dir(), me.rad());
         let ring = c.ring(rad);
         let stage = me.task().stage(m);
@@ -1690,7 +1754,7 @@ impl<P: Probe> View<'_, P> {
         // `storing_update_period` active steps: stay, or go back out.
         let periodic = if stage > 0 {
             let due = c.period.divides(u64::from(me.timer()) + 1);
-            due.then(|| self.decide(i, me, stage, true, &mut rng))
+            due.then(|| self.decide(i, me, stage, true, rng))
         } else {
             None
         };
@@ -1711,7 +1775,7 @@ impl<P: Probe> View<'_, P> {
         if laden && !delivers {
             // Carrying to the drop ring (cache stage + 1, ring pick - 1).
             if ring < pick && rad <= me.drop_radius() + 1e-12 {
-                let dropped = self.decide(i, me, stage + 1, false, &mut rng);
+                let dropped = self.decide(i, me, stage + 1, false, rng);
                 *out = stay(Action::Drop).decided(periodic, Some(dropped));
                 return;
             }
@@ -1726,20 +1790,19 @@ impl<P: Probe> View<'_, P> {
                 DropRule::UniformPath => Arrive::OnCircle(me.drop_radius()),
                 DropRule::OnEntry => Arrive::Inside(me.drop_radius()),
             };
-            let heading = self.sense_bearing(inward(), &mut rng);
+            let heading = self.sense_bearing(inward(), rng);
             let goal = (heading, f64::INFINITY, false);
-            let plan = self.drive_to(i, me, goal, arrive, speed, stage, &mut rng, periodic);
-            let dropped =
-                (plan.action == Action::Drop).then(|| self.decide(i, me, stage + 1, false, &mut rng));
+            let plan = self.drive_to(i, me, goal, arrive, speed, stage, rng, periodic);
+            let dropped = (plan.action == Action::Drop).then(|| self.decide(i, me, stage + 1, false, rng));
             *out = plan.decided(periodic, dropped);
             return;
         }
         let goal = if laden {
-            (self.sense_bearing(inward(), &mut rng), f64::INFINITY, false)
+            (self.sense_bearing(inward(), rng), f64::INFINITY, false)
         } else if ring < pick {
-            (self.sense_bearing(outward(), &mut rng), f64::INFINITY, false)
+            (self.sense_bearing(outward(), rng), f64::INFINITY, false)
         } else if ring > pick {
-            (self.sense_bearing(inward(), &mut rng), f64::INFINITY, false)
+            (self.sense_bearing(inward(), rng), f64::INFINITY, false)
         } else {
             match self.probe.time(i, Sensing::Observe, || self.items[pick - 1].nearest(x, y, c.camera)) {
                 Some((item, dx, dy, d)) => {
@@ -1751,26 +1814,26 @@ impl<P: Probe> View<'_, P> {
                             // The drop ring is ring pick - 1, between these radii.
                             let (lo, hi) = (c.radii[pick - 2], c.radii[pick - 1]);
                             match c.drop_rule {
-                                DropRule::UniformPath => lo + (hi - lo) * rng.random::<f64>(),
+                                DropRule::UniformPath => lo + (hi - lo) * rng.unit(Draw::DropRadius),
                                 DropRule::OnEntry => hi,
                             }
                         };
                         *out = stay(Action::Grip { item, drop_radius }).decided(periodic, None);
                         return;
                     }
-                    (self.sense_bearing((dx / d, dy / d), &mut rng), d, false)
+                    (self.sense_bearing((dx / d, dy / d), rng), d, false)
                 }
                 None => (h, f64::INFINITY, true),
             }
         };
-        *out = self.drive_to(i, me, goal, Arrive::Never, speed, stage, &mut rng, periodic);
+        *out = self.drive_to(i, me, goal, Arrive::Never, speed, stage, rng, periodic);
     }
 
     /// A bearing as the robot measures it: off by up to noise x
     /// `swarm.bearing_noise_scale_deg` (default 90 deg).
     #[inline]
-    fn sense_bearing(&self, b: Dir, rng: &mut Pcg64Mcg) -> Dir {
-        rotate(b, self.c.bearing_noise * sym(rng))
+    fn sense_bearing(&self, b: Dir, rng: Stream) -> Dir {
+        rotate(b, self.c.bearing_noise * rng.sym(Draw::Bearing))
     }
 
     /// Turns the goal into a move: wander turn, ring keeping, obstacle
@@ -1788,14 +1851,14 @@ impl<P: Probe> View<'_, P> {
         arrive: Arrive,
         speed: f64,
         stage: usize,
-        rng: &mut Pcg64Mcg,
+        rng: Stream,
         decided: Option<Choice>,
     ) -> Plan {
         let c = self.c;
         let (x, y) = (me.x(), me.y());
         let (mut heading, max_step, wandering) = goal;
         if wandering {
-            heading = rotate(heading, c.wander * sym(rng));
+            heading = rotate(heading, c.wander * rng.sym(Draw::Wander));
             // A wandering robot keeps to its task's ring, seen by the ground
             // sensor one step ahead: turn back when the next step leaves it
             // (harvesters are kept in by the wall).
@@ -1806,7 +1869,7 @@ impl<P: Probe> View<'_, P> {
             if beyond || nr < c.radii[pick - 1] {
                 let (ux, uy) = dir_from(x, y, me.rad());
                 let back = if beyond { (-ux, -uy) } else { (ux, uy) };
-                heading = rotate(back, FRAC_PI_2 * sym(rng));
+                heading = rotate(back, FRAC_PI_2 * rng.sym(Draw::Back));
             }
         }
         let (heading, avoided) = self.probe.time(i, Sensing::Avoid, || self.avoid(i, me, heading, rng));
@@ -1814,8 +1877,8 @@ impl<P: Probe> View<'_, P> {
         // IV-B); the wheel base is the robot's diameter. The robot moves
         // along its heading turned by half the step's turn (the midpoint
         // rule) and ends the step turned by all of it.
-        let vl = speed * (1.0 + c.noise * sym(rng));
-        let vr = speed * (1.0 + c.noise * sym(rng));
+        let vl = speed * (1.0 + c.noise * rng.sym(Draw::LeftWheel));
+        let vr = speed * (1.0 + c.noise * rng.sym(Draw::RightWheel));
         let mut forward = smaller(0.5 * (vl + vr), max_step);
         let half_turn = 0.5 * ((vr - vl) / c.diameter);
         let arrived = match arrive {
@@ -1853,7 +1916,7 @@ impl<P: Probe> View<'_, P> {
     /// Eight IR sensors over the front 180 deg see robots and the wall within
     /// `ir_range` of the robot's edge; the robot turns away from the side
     /// that sees more (Section IV-B). True when it turned (an avoidance turn).
-    fn avoid(&self, i: usize, me: Arrays, heading: Dir, rng: &mut Pcg64Mcg) -> (Dir, bool) {
+    fn avoid(&self, i: usize, me: Arrays, heading: Dir, rng: Stream) -> (Dir, bool) {
         let c = self.c;
         if c.ir_range <= 0.0 {
             return (heading, false);
@@ -1884,16 +1947,19 @@ impl<P: Probe> View<'_, P> {
             *slot = larger(*slot, a);
         };
         let mut any = false;
-        // Another robot within IR reach, at (dx, dy), d2 away squared.
+        // The k-th robot met within IR reach, at (dx, dy), d2 away squared.
+        let mut met = Draw::Neighbour as u64;
         let mut robot = |dx: f64, dy: f64, d2: f64| {
             any = true;
             let dist = d2.sqrt();
-            sense(dx, dy, dist, dist - c.diameter, sym(rng));
+            sense(dx, dy, dist, dist - c.diameter, rng.sym_at(met));
+            met += 1;
         };
         // The neighbours within IR reach, found for the whole swarm before
         // the plan phase ([`Stepper`]'s `find_neighbours`), are met cell by
-        // cell, each cell's in index order, so that which draw of the
-        // stream goes to which neighbour does not depend on their slots:
+        // cell, each cell's in index order, so that which slot of the
+        // stream ([`Draw::Neighbour`] + k) goes to which neighbour does not
+        // depend on their slots:
         // kept in spatial order ([`Robots::order`]), a cell's robots are in
         // slot order, which two or more neighbours put back in index order.
         let order = self.r.order;
@@ -1934,7 +2000,7 @@ impl<P: Probe> View<'_, P> {
         let gap_wall = c.wall - rad;
         if gap_wall <= c.ir_range && rad > 0.0 {
             any = true;
-            sense(x, y, rad, gap_wall, sym(rng));
+            sense(x, y, rad, gap_wall, rng.sym(Draw::Wall));
         }
         if !any {
             return (heading, false);
@@ -1951,7 +2017,7 @@ impl<P: Probe> View<'_, P> {
             return (heading, false);
         }
         if push.abs() < 1e-9 {
-            push = if rng.random::<bool>() { 1.0 } else { -1.0 };
+            push = if rng.coin(Draw::Coin) { 1.0 } else { -1.0 };
         }
         (rotate(heading, FRAC_PI_2 * push.clamp(-1.0, 1.0)), true)
     }
@@ -1987,13 +2053,13 @@ impl<P: Probe> View<'_, P> {
     /// (`inner`, the periodic decision) or of its outer task (after a
     /// drop): the threshold update (Eq 6 / Eq 19), P of the inner task (Eq 4
     /// / Eq 18) and whether the robot switches to the ring's other task.
-    fn decide(&self, i: usize, me: Arrays, k: usize, inner: bool, rng: &mut Pcg64Mcg) -> Choice {
+    fn decide(&self, i: usize, me: Arrays, k: usize, inner: bool, rng: Stream) -> Choice {
         let (p, m) = (self.p, self.c.m);
         let policy = &p.scenario().policy;
         let theta = me.theta(k);
         let obs = self.probe.time(i, Sensing::Observe, || self.observe(i, me, k));
         let resp = respond(policy, theta, obs, self.c.known_targets[k]);
-        let u = rng.random::<f64>();
+        let u = rng.unit(if inner { Draw::Periodic } else { Draw::Dropped });
         let to = switches(policy.decision, inner, resp.p_inner, u)
             .then(|| Task::at_stage(if inner { k - 1 } else { k }, m));
         Choice { ring: NonZeroU8::new(k as u8).expect("cache rings count from 1"), theta: resp.theta, to }
@@ -2004,6 +2070,49 @@ impl<P: Probe> View<'_, P> {
 mod tests {
     use super::*;
     use std::f64::consts::PI;
+
+    /// The stream's numbers against values worked out by hand (Python's
+    /// integers, from the formulas in [`Stream`]'s doc).
+    #[test]
+    fn stream_draws_match_hand_computed_values() {
+        let r = Stream::of(42, 7);
+        assert_eq!(r.0, 0x9ef5_9e3e_8922_4570);
+        assert_eq!(r.bits(Draw::Periodic as u64), 0x22af_8a35_097f_f12e);
+        assert_eq!(r.bits(Draw::Bearing as u64), 0x0040_c938_84e7_6862);
+        assert_eq!(r.unit(Draw::Periodic), 0.1354910258755806);
+        assert_eq!(r.sym(Draw::Bearing), 0.001977112385982638);
+    }
+
+    /// Over many robots and keys, each slot's numbers are uniform (16 bins,
+    /// chi-square), unit in [0, 1) and sym in [-1, 1), the coin fair, and
+    /// neighbouring slots uncorrelated.
+    #[test]
+    fn stream_slots_are_uniform_and_uncorrelated() {
+        const N: usize = 1 << 16;
+        for slot in [Draw::Periodic, Draw::Bearing, Draw::RightWheel, Draw::Neighbour] {
+            let mut bins = [0u32; 16];
+            let (mut heads, mut sum_xy, mut sum_x, mut sum_y) = (0, 0.0, 0.0, 0.0);
+            for n in 0..N {
+                let r = Stream::of(n as u64 / 64, n % 64);
+                let u = r.unit(slot);
+                let v = r.sym_at(slot as u64 + 1);
+                assert!((0.0..1.0).contains(&u) && (-1.0..1.0).contains(&v));
+                bins[(u * 16.0) as usize] += 1;
+                heads += u32::from(r.coin(slot));
+                let w = 2.0 * u - 1.0;
+                (sum_xy, sum_x, sum_y) = (sum_xy + w * v, sum_x + w, sum_y + v);
+            }
+            let e = N as f64 / 16.0;
+            let chi2: f64 = bins.iter().map(|&b| (f64::from(b) - e).powi(2) / e).sum();
+            // 15 degrees of freedom: P(chi2 > 37.7) = 0.001.
+            assert!(chi2 < 37.7, "{slot:?}: chi2 {chi2}");
+            // Fair within 4 standard deviations (128 for 2^16 tosses).
+            assert!((f64::from(heads) - N as f64 / 2.0).abs() < 512.0, "{slot:?}: {heads} heads");
+            // Correlation of two uniforms on [-1, 1): sd 1/sqrt(N) ~ 0.004.
+            let corr = (sum_xy / N as f64 - sum_x * sum_y / (N * N) as f64) / (1.0 / 3.0);
+            assert!(corr.abs() < 0.016, "{slot:?}: correlation {corr}");
+        }
+    }
 
     #[test]
     fn divisor_agrees_with_the_remainder() {
