@@ -1792,9 +1792,10 @@ impl<P: Probe> View<'_, P> {
             };
             let heading = self.sense_bearing(inward(), rng);
             let goal = (heading, f64::INFINITY, false);
-            let plan = self.drive_to(i, me, goal, arrive, speed, stage, rng, periodic);
-            let dropped = (plan.action == Action::Drop).then(|| self.decide(i, me, stage + 1, false, rng));
-            *out = plan.decided(periodic, dropped);
+            self.drive_to(i, me, goal, arrive, speed, stage, rng, periodic, out);
+            if out.action == Action::Drop {
+                out.decisions[1] = Some(self.decide(i, me, stage + 1, false, rng));
+            }
             return;
         }
         let goal = if laden {
@@ -1826,7 +1827,7 @@ impl<P: Probe> View<'_, P> {
                 None => (h, f64::INFINITY, true),
             }
         };
-        *out = self.drive_to(i, me, goal, Arrive::Never, speed, stage, rng, periodic);
+        self.drive_to(i, me, goal, Arrive::Never, speed, stage, rng, periodic, out);
     }
 
     /// A bearing as the robot measures it: off by up to noise x
@@ -1853,7 +1854,8 @@ impl<P: Probe> View<'_, P> {
         stage: usize,
         rng: Stream,
         decided: Option<Choice>,
-    ) -> Plan {
+        out: &mut Plan,
+    ) {
         let c = self.c;
         let (x, y) = (me.x(), me.y());
         let (mut heading, max_step, wandering) = goal;
@@ -1900,7 +1902,7 @@ impl<P: Probe> View<'_, P> {
             }
         };
         let action = if arrived { Action::Drop } else { Action::None };
-        Plan {
+        *out = Plan {
             heading,
             forward,
             half_turn,
@@ -1910,7 +1912,7 @@ impl<P: Probe> View<'_, P> {
             active: true,
             wandering,
             avoided,
-        }
+        };
     }
 
     /// Eight IR sensors over the front 180 deg see robots and the wall within
