@@ -1832,7 +1832,7 @@ impl<P: Probe> View<'_, P> {
 
     /// A bearing as the robot measures it: off by up to noise x
     /// `swarm.bearing_noise_scale_deg` (default 90 deg).
-    #[inline]
+    #[inline(always)]
     fn sense_bearing(&self, b: Dir, rng: Stream) -> Dir {
         rotate(b, self.c.bearing_noise * rng.sym(Draw::Bearing))
     }
