@@ -730,14 +730,17 @@ enum Draw {
     DropRadius,
     /// The bearing's noise ([`View::sense_bearing`]).
     Bearing,
-    /// The wander turn, and the turn back into the task's ring.
+    /// The wander turn.
     Wander,
+    /// The turn back into the task's ring.
     Back,
-    /// The wheels' noise.
+    /// The left wheel's noise.
     LeftWheel,
+    /// The right wheel's noise.
     RightWheel,
-    /// The IR reading of the wall, and the coin of an even push.
+    /// The IR reading of the wall.
     Wall,
+    /// The coin of an even push ([`View::avoid`]).
     Coin,
     /// The IR reading of the k-th robot the scan meets: `Neighbour + k`.
     Neighbour,
