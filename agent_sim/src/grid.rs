@@ -13,6 +13,14 @@ const LINEAR_MAX: usize = 64;
 /// See [`LINEAR_MAX`].
 const LINEAR_MAX_CELLS: usize = 64;
 
+/// A grid whose points come in no spatial order ([`Grid::scattered`]) and
+/// has at least this many cells is sorted in two passes
+/// ([`Grid::place_in_buckets`]).
+const BUCKETED_MIN: usize = 1 << 16;
+/// About this many points to a bucket of the two-pass placement: a
+/// bucket's slots (24 bytes a point) then sit well inside a core's L2.
+const BUCKET_POINTS: usize = 4096;
+
 /// Lengthens [`Grid::close_pairs`]' output to `len`, out of its loop's
 /// way: inline, the rare growth's code took registers the loop needed.
 #[cold]
@@ -51,6 +59,17 @@ pub struct Grid {
     /// As of the last [`Grid::finish`]: flat, and the ids rise with the
     /// slot (the item grids: items are pushed in index order).
     ascending: bool,
+    /// Set by [`Grid::scattered`] on a grid of at least [`BUCKETED_MIN`]
+    /// cells: its points are counted in their cells and placed in two passes
+    /// ([`Grid::place_in_buckets`]), not counted as they are pushed.
+    bucketed: bool,
+    /// About this many points to a bucket ([`BUCKET_POINTS`]; the tests
+    /// make buckets of a few points).
+    bucket_points: usize,
+    /// [`Grid::place_in_buckets`]' cursors, one a bucket.
+    bucket_next: Vec<u32>,
+    /// [`Grid::place_in_buckets`]' copy of one bucket's points.
+    bucket: Vec<(Staged, [f64; 2])>,
 }
 
 /// A point pushed since the last [`Grid::clear`], with its cell (its
@@ -139,6 +158,10 @@ impl Grid {
             defer_cells: false,
             flat: false,
             ascending: false,
+            bucketed: false,
+            bucket_points: BUCKET_POINTS,
+            bucket_next: Vec::new(),
+            bucket: Vec::new(),
         }
     }
 
@@ -152,6 +175,15 @@ impl Grid {
     /// visits the points in push order.
     pub fn unordered(mut self) -> Self {
         self.defer_cells = self.dim * self.dim <= LINEAR_MAX_CELLS;
+        self
+    }
+
+    /// The same grid, for points pushed in no spatial order (the item
+    /// grids, in index order): from [`BUCKETED_MIN`] cells up, the counting
+    /// sort counts and places them in two passes
+    /// ([`Grid::place_in_buckets`]), with the same result.
+    pub fn scattered(mut self) -> Self {
+        self.bucketed = self.dim * self.dim >= BUCKETED_MIN;
         self
     }
 
@@ -186,7 +218,7 @@ impl Grid {
     pub fn clear(&mut self) {
         self.staged.clear();
         // The points' counts go to `start` as they are pushed (see `finish`).
-        if !self.defer_cells {
+        if !self.defer_cells && !self.bucketed {
             self.start.fill(0);
         }
     }
@@ -199,7 +231,9 @@ impl Grid {
             0
         } else {
             let cell = self.cell_of(x, y);
-            self.start[cell as usize + 2] += 1;
+            if !self.bucketed {
+                self.start[cell as usize + 2] += 1;
+            }
             cell
         };
         self.staged.push(Staged { cell, id });
@@ -211,7 +245,8 @@ impl Grid {
     /// point, as the staging buffer might have been them).
     #[inline]
     pub fn push_alive(&mut self, x: &[f64], y: &[f64], alive: &[bool]) {
-        let (half, inv, dim, defer) = (self.half_extent, self.inv_cell, self.dim, self.defer_cells);
+        let (half, inv, dim) = (self.half_extent, self.inv_cell, self.dim);
+        let (defer, count) = (self.defer_cells, !self.bucketed);
         let (staged, start) = (&mut self.staged, &mut self.start[..]);
         staged.reserve(x.len());
         for (i, ((&x, &y), &alive)) in x.iter().zip(y).zip(alive).enumerate() {
@@ -220,7 +255,9 @@ impl Grid {
                     0
                 } else {
                     let cell = cell(x, y, half, inv, dim);
-                    start[cell as usize + 2] += 1;
+                    if count {
+                        start[cell as usize + 2] += 1;
+                    }
                     cell
                 };
                 staged.push(Staged { cell, id: i as u32 });
@@ -264,6 +301,10 @@ impl Grid {
             self.start[1] = n as u32;
             return;
         }
+        if self.bucketed {
+            self.place_in_buckets((x, y));
+            return;
+        }
         let start = &mut self.start[..];
         if self.defer_cells {
             start.fill(0);
@@ -294,6 +335,82 @@ impl Grid {
             self.ids[slot] = s.id;
             self.cells[slot] = s.cell;
             self.pos[slot] = [x[id], y[id]];
+        }
+    }
+
+    /// [`Grid::finish`] for a bucketed grid ([`Grid::scattered`]): the same
+    /// counting sort, with the same result, in two passes. A bucket is a
+    /// run of cells, so its points' slots are a run too. The first pass
+    /// places each point in its bucket's run, in push order; the second,
+    /// bucket by bucket, counts the bucket's cells and places each point
+    /// of a copy of the bucket in its slot. Placed in one pass, points that
+    /// come in no spatial order (the item grids) are counted in cells and
+    /// written to slots all over the arrays, each from 10^5 points up a
+    /// line from memory; in two, the first pass writes to a few hundred
+    /// runs, each in order, and the second counts and writes within one
+    /// bucket's cells and slots, which the cache holds.
+    ///
+    /// Leaves the arrays as the one pass does: each cell's points in push
+    /// order (both passes keep it), `start[c]` the first slot of cell c,
+    /// `start[cells + 1]` the number of points.
+    fn place_in_buckets(&mut self, (x, y): (&[f64], &[f64])) {
+        let n = self.staged.len();
+        let cells = self.dim * self.dim;
+        // 2^shift cells a bucket, about `bucket_points` points.
+        let shift = (cells * self.bucket_points / n.max(1)).max(1).ilog2();
+        let buckets = (cells >> shift) + 1;
+        self.ids.resize(n, 0);
+        self.cells.resize(n, 0);
+        self.pos.resize(n, [0.0; 2]);
+        // Bucket b's count goes to next[b + 1]; the prefix sum makes next[b]
+        // its first slot, and the first pass advances that to bucket b + 1's.
+        let next = &mut self.bucket_next;
+        next.clear();
+        next.resize(buckets + 1, 0);
+        for s in &self.staged {
+            next[(s.cell >> shift) as usize + 1] += 1;
+        }
+        let mut acc = 0;
+        for v in next.iter_mut() {
+            acc += *v;
+            *v = acc;
+        }
+        let (ids, kept, pos) = (&mut self.ids[..n], &mut self.cells[..n], &mut self.pos[..n]);
+        for s in &self.staged {
+            let cursor = &mut next[(s.cell >> shift) as usize];
+            let slot = *cursor as usize;
+            *cursor += 1;
+            let id = s.id as usize;
+            (ids[slot], kept[slot], pos[slot]) = (s.id, s.cell, [x[id], y[id]]);
+        }
+        // As `Grid::finish`'s counting sort, bucket by bucket: cell c's count
+        // to start[c + 2], the prefix sum (from the bucket's first slot) making
+        // start[c + 1] the first slot of cell c, the placement advancing it.
+        let start = &mut self.start[..];
+        start[..2].fill(0);
+        let mut from = 0;
+        for (b, &end) in next[..buckets].iter().enumerate() {
+            let end = end as usize;
+            let (c0, c1) = (b << shift, ((b + 1) << shift).min(cells));
+            start[c0 + 2..c1 + 2].fill(0);
+            for &cell in &kept[from..end] {
+                start[cell as usize + 2] += 1;
+            }
+            let mut acc = from as u32;
+            for v in &mut start[c0 + 2..c1 + 2] {
+                acc += *v;
+                *v = acc;
+            }
+            let copy = &mut self.bucket;
+            copy.clear();
+            copy.extend((from..end).map(|slot| (Staged { cell: kept[slot], id: ids[slot] }, pos[slot])));
+            for &(s, p) in copy.iter() {
+                let cursor = &mut start[s.cell as usize + 1];
+                let slot = *cursor as usize;
+                *cursor += 1;
+                (ids[slot], kept[slot], pos[slot]) = (s.id, s.cell, p);
+            }
+            from = end;
         }
     }
 
@@ -735,6 +852,44 @@ mod tests {
             g.for_each_within(qx, qy, radius, |id, _, _, _| seen.push(id));
             seen.sort_unstable();
             prop_assert_eq!(&seen, &within);
+        }
+
+        /// A bucketed grid (two passes) holds what an ordinary one (one
+        /// pass) does, array by array: the cell starts, and each cell's ids,
+        /// cells and positions in push order. Buckets of a few points, so
+        /// that there are many; points clustered (many to a cell), spread,
+        /// or off the grid (clamped to its edge cells); rebuilt with fewer
+        /// or more points than before, and with none.
+        #[test]
+        fn a_bucketed_grid_holds_what_a_one_pass_grid_does(
+            rounds in proptest::collection::vec(
+                (proptest::collection::vec((-12.0f64..12.0, -12.0f64..12.0), 0..600), 0.0f64..1.0), 1..4),
+            per in 1usize..40, cell in 0.03f64..0.075,
+        ) {
+            let mut bucketed = Grid::new(10.0, cell).unordered().scattered();
+            prop_assert!(bucketed.bucketed, "{} cells", bucketed.dim * bucketed.dim);
+            bucketed.bucket_points = per;
+            let mut one = Grid::new(10.0, cell).unordered();
+            for (points, squeeze) in &rounds {
+                // Squeezed towards (1, 1): many points to a cell.
+                let at: Vec<_> = points.iter().map(|&(x, y)| (1.0 + (x - 1.0) * squeeze, 1.0 + (y - 1.0) * squeeze)).collect();
+                let (x, y) = xy(&at);
+                for g in [&mut bucketed, &mut one] {
+                    g.clear();
+                    // Pushed in no spatial order, ids not rising.
+                    for k in 0..at.len() {
+                        let i = (k * 7919) % at.len();
+                        if i % 5 != 3 {
+                            g.push(i as u32, x[i], y[i]);
+                        }
+                    }
+                    g.finish((&x, &y));
+                }
+                prop_assert_eq!(&bucketed.start, &one.start);
+                prop_assert_eq!(&bucketed.ids, &one.ids);
+                prop_assert_eq!(&bucketed.cells, &one.cells);
+                prop_assert_eq!(&bucketed.pos, &one.pos);
+            }
         }
 
         /// Points pushed in any order (`slot_order`: robots kept in spatial

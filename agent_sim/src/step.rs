@@ -817,6 +817,7 @@ impl Stepper {
             .map(|j| {
                 Grid::new(if j == c.m { half } else { c.radii[j] + s.swarm.robot_diameter }, item_cell)
                     .unordered()
+                    .scattered()
             })
             .collect();
         Self {
