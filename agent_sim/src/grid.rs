@@ -747,19 +747,40 @@ impl Grid {
         (x0, x1, y0, y1): (usize, usize, usize, usize),
         best: &mut (f64, u32, usize),
     ) {
+        // As `scan_all`'s keys: (d2, id, slot) from the high bits down, the
+        // least kept by an integer min (conditional moves). A branch on
+        // "closer" mispredicted at each new best, about ln k times a query
+        // of k points in no order. That showed in the early steps of a large
+        // swarm, with every item still lying in the harvest ring (20 and more
+        // in the block): the keys took 10^6 robots from 182.6 to 162.6 ns a
+        // robot-step, 10^5 from 136.0 to 129.4 (1 thread, 3-4 interleaved
+        // runs). Where a query meets two or three points the branch was as
+        // fast: 10^4 105.8 against 103.4 now, arena-15 100.3 against 104.4
+        // (p25 103.4, 105.3; 10 runs), `bench --paper` 1.395 against 1.401 s.
+        // (Rows of six points or more by keys, the rest by the branch, was
+        // slower at 10^6: 172.8 against 165.1.)
+        let key = |d2: f64, id: u32, slot: usize| {
+            (u128::from(d2.to_bits()) << 64) | (u128::from(id) << 32) | slot as u32 as u128
+        };
+        // The best so far, if any, is the start; with none, the start admits
+        // exactly the points with (d2, id) below (r2, MAX).
+        let mut least = if best.2 == usize::MAX {
+            key(best.0, best.1, 0) | u128::from(u32::MAX)
+        } else {
+            key(best.0, best.1, best.2)
+        };
         for gy in y0..=y1 {
             let (a, ids, pos) = self.run(gy, x0, x1);
             for (k, (&id, p)) in ids.iter().zip(pos).enumerate() {
                 let dx = p[0] - x;
                 let dy = p[1] - y;
-                let d2 = dx * dx + dy * dy;
-                // A branch, not selects: selects cost 39 instructions per
-                // robot-step for 0.15 fewer (simulated) mispredicts, and were
-                // no faster.
-                if d2 < best.0 || (d2 == best.0 && id < best.1) {
-                    *best = (d2, id, a + k);
-                }
+                least = least.min(key(dx * dx + dy * dy, id, a + k));
             }
+        }
+        let (d2, id, slot) =
+            (f64::from_bits((least >> 64) as u64), (least >> 32) as u32, least as u32 as usize);
+        if (d2, id) != (best.0, best.1) {
+            *best = (d2, id, slot);
         }
     }
 }
