@@ -48,6 +48,26 @@ pub fn root_exceeds(r: f64) -> f64 {
     s
 }
 
+/// The least square `s` (>= 0) whose root reaches `r`: for every finite
+/// s >= 0, `s.sqrt() >= r` exactly when `s >= root_reaches(r)` (a root is
+/// a double, so it reaches r exactly when it exceeds the double below r:
+/// [`root_exceeds`]). Compared with these, a squared distance gives the
+/// ring that [`ring_of`] gives its root.
+pub fn root_reaches(r: f64) -> f64 {
+    if r <= 0.0 {
+        return 0.0;
+    }
+    root_exceeds(r.next_down())
+}
+
+/// [`ring_of`] of the root of `s`, from the squares `reach[k]` =
+/// [`root_reaches`]`(radii[k])` of its radii but the last, without the root:
+/// the number of them that `s` reaches.
+#[inline]
+pub fn ring_of_square(reach: &[f64], s: f64) -> usize {
+    reach.iter().map(|&b| usize::from(s >= b)).sum()
+}
+
 /// The larger of `a` and `b`, neither of them NaN: one instruction
 /// (maxsd), where `f64::max`'s handling of NaN takes four more. (Of two
 /// zeros it may give either sign, as `f64::max` may.)
@@ -258,6 +278,67 @@ mod tests {
             }
             for s in [0.0, 0.25 * r * r, 4.0 * r * r + 1.0] {
                 assert_eq!(s >= t, s.sqrt() > r, "{r}: {s}");
+            }
+        }
+    }
+
+    /// A square compared with `root_reaches(r)` tells what its root
+    /// compared with r would (`>=`), at the threshold and around it; and
+    /// the ring of a square is the ring of its root, at and beside every
+    /// radius, for the paper's rings and a chain's.
+    #[test]
+    fn a_square_reaches_where_its_root_does_and_is_in_the_same_ring() {
+        assert_eq!((root_reaches(0.0), root_reaches(-2.0)), (0.0, 0.0));
+        let mut radii = vec![1e-300, 0.5, 1.0, 2.0, 3.0, 4.9, 5.0, 22.36, 707.1, 1e6];
+        let mut x = 0.123_456_789f64;
+        for _ in 0..2000 {
+            x = (x * 3.7 + 0.31).fract();
+            radii.push(1000.0 * x);
+        }
+        for &r in &radii {
+            let t = root_reaches(r);
+            assert!(t.sqrt() >= r && t.next_down().sqrt() < r, "{r}: {t}");
+            let mut s = t;
+            for _ in 0..4 {
+                s = s.next_down();
+            }
+            for _ in 0..8 {
+                assert_eq!(s >= t, s.sqrt() >= r, "{r}: {s}");
+                s = s.next_up();
+            }
+        }
+        for rings in [&[1.0, 3.0, 5.0][..], &[1.0, 2.0, 3.5, 4.25, 5.0], &[14.142, 42.43, 70.71]] {
+            let reach: Vec<f64> = rings[..rings.len() - 1].iter().map(|&r| root_reaches(r)).collect();
+            let mut points = vec![(0.0, 0.0), (-0.0, 7.0)];
+            for &r in rings {
+                // On each radius (along an axis, exact, and off it) and the
+                // doubles either side.
+                for (px, py) in [(r, 0.0), (0.0, -r), (r * 0.6, r * 0.8), (r * 0.8, -r * 0.6)] {
+                    for (dx, dy) in [(0, 0), (1, 0), (-1, 0), (0, 1), (0, -1), (1, 1), (-1, -1)] {
+                        let step = |v: f64, d: i32| match d {
+                            1 => v.next_up(),
+                            -1 => v.next_down(),
+                            _ => v,
+                        };
+                        points.push((step(px, dx), step(py, dy)));
+                    }
+                }
+            }
+            for k in 0..4000 {
+                x = (x * 3.7 + 0.31).fract();
+                let y = (x * 5.3 + 0.17).fract();
+                let span = 1.2 * rings[rings.len() - 1];
+                points.push((
+                    span * (2.0 * x - 1.0),
+                    span * (2.0 * y - 1.0) * if k % 2 == 0 { 1.0 } else { 0.5 },
+                ));
+            }
+            for (px, py) in points {
+                assert_eq!(
+                    ring_of_square(&reach, px * px + py * py),
+                    ring_of(rings, norm(px, py)),
+                    "{rings:?}: ({px}, {py})"
+                );
             }
         }
     }

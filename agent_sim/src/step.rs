@@ -24,8 +24,8 @@
 //! (to go back to the task that drops there).
 
 use crate::geometry::{
-    bearing, dir_from, larger, norm, ring_of, root_exceeds, rotate, rotate_by, sin_cos, smaller,
-    uniform_in_ring, Dir,
+    bearing, dir_from, larger, norm, ring_of, ring_of_square, root_exceeds, root_reaches, rotate, rotate_by,
+    sin_cos, smaller, uniform_in_ring, Dir,
 };
 use crate::grid::Grid;
 use crate::params::{CheckedScenario, DropRule, Eq19Count, PolicyKind, SpeedReading};
@@ -428,6 +428,11 @@ struct Consts {
     m: usize,
     /// Ring radii r0..rM (`arena.ring_radii`); entries past M unused.
     radii: [f64; MAX_TASKS + 1],
+    /// The least squared distance from the centre in each ring past the
+    /// nest, 1..=M (index ring - 1, [`root_reaches`]): a square's ring
+    /// without its root ([`Consts::ring_of_square`]); entries past M - 1
+    /// unused.
+    reach: [f64; MAX_TASKS],
     cache: f64,
     wall: f64,
     /// The least squared distance from the centre beyond the wall
@@ -476,9 +481,14 @@ impl Consts {
             }
         }
         let wall = s.arena.harvest_outer_radius - radius;
+        let mut reach = [0.0; MAX_TASKS];
+        for (t, &r) in reach.iter_mut().zip(&radii[..m]) {
+            *t = root_reaches(r);
+        }
         Self {
             m,
             radii,
+            reach,
             cache: s.arena.cache_outer_radius,
             wall,
             wall_sq: root_exceeds(wall),
@@ -509,6 +519,18 @@ impl Consts {
             usize::from(r >= self.radii[0]) + usize::from(r >= self.radii[1])
         } else {
             ring_of(&self.radii[..=self.m], r)
+        }
+    }
+
+    /// [`Consts::ring`] of the root of `s` (a squared distance from the
+    /// centre), without taking it ([`ring_of_square`]; the paper's arena
+    /// as its own case, as there).
+    #[inline]
+    fn ring_of_square(&self, s: f64) -> usize {
+        if self.m == 2 {
+            usize::from(s >= self.reach[0]) + usize::from(s >= self.reach[1])
+        } else {
+            ring_of_square(&self.reach[..self.m], s)
         }
     }
 
@@ -1579,7 +1601,7 @@ fn rebuild_robot_grid(
             if count_workers && r.task[i] != Task::HARVESTING {
                 let stage = r.task[i].stage(c.m);
                 of_stage[stage] += 1;
-                if c.ring(norm(r.x[i], r.y[i])) == c.pick_ring(stage) {
+                if c.ring_of_square(r.x[i] * r.x[i] + r.y[i] * r.y[i]) == c.pick_ring(stage) {
                     in_ring[stage] += 1;
                 }
             }
@@ -1598,7 +1620,9 @@ fn rebuild_item_grids(c: &Consts, state: &SwarmState, grids: &mut [Grid], lying:
         if it.carrier[k] != NONE {
             continue;
         }
-        let ring = c.ring(norm(it.x[k], it.y[k]));
+        // The ring by the square, without the root: 50 robots 114.6 -> 111.4
+        // ns a robot-step (mins of 10 interleaved runs).
+        let ring = c.ring_of_square(it.x[k] * it.x[k] + it.y[k] * it.y[k]);
         if ring > 0 {
             grids[ring - 1].push(k as u32, it.x[k], it.y[k]);
             lying[ring] += 1;
