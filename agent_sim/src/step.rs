@@ -1651,7 +1651,14 @@ fn act<R: Rng + ?Sized>(
         Action::None => {}
         Action::Grip { item, drop_radius } => {
             let k = item as usize;
-            if items.carrier[k] == NONE && !claimed[k] {
+            // The item lay at the start of the step (the plan found it in an
+            // item grid, which holds only those), and since then only grips
+            // of this pass, which claim it, have taken any lying item: so
+            // `claimed` alone tells whether it is still there. Its carrier
+            // is not read (at 10^6 robots that read was a line from memory
+            // a grip, most of the serial pass's time).
+            debug_assert!(claimed[k] || items.carrier[k] == NONE, "item {k} gripped while carried");
+            if !claimed[k] {
                 claimed[k] = true;
                 items.carrier[k] = r.id(i) as u32;
                 r.carrying[i] = item;
