@@ -1347,11 +1347,26 @@ impl OwnFields<'_> {
 }
 
 /// [`OwnFields`] cut into parts of `size` robots from the front (the last
-/// one shorter), taken from either end ([`in_parts`]).
+/// one shorter), taken from either end ([`in_parts`]) in runs of whole
+/// parts: each run 1 / `share` of the parts left, at least one
+/// ([`Parts::one_by_one`]: `share` usize::MAX).
 struct Parts<'a> {
     rest: OwnFields<'a>,
     size: usize,
     per: usize,
+    share: usize,
+}
+
+impl<'a> Parts<'a> {
+    /// `own` a part at a time.
+    fn one_by_one(own: OwnFields<'a>, size: usize, per: usize) -> Self {
+        Self { rest: own, size, per, share: usize::MAX }
+    }
+
+    /// The parts of the next run, from the number of parts left.
+    fn run_of(&self, parts: usize) -> usize {
+        (parts / self.share).max(1)
+    }
 }
 
 impl<'a> Iterator for Parts<'a> {
@@ -1362,14 +1377,10 @@ impl<'a> Iterator for Parts<'a> {
         if n == 0 {
             return None;
         }
-        let (part, rest) = std::mem::take(&mut self.rest).split_at(self.size.min(n), self.per);
+        let take = (self.run_of(n.div_ceil(self.size)) * self.size).min(n);
+        let (run, rest) = std::mem::take(&mut self.rest).split_at(take, self.per);
         self.rest = rest;
-        Some(part)
-    }
-
-    fn size_hint(&self) -> (usize, Option<usize>) {
-        let k = self.rest.x.len().div_ceil(self.size);
-        (k, Some(k))
+        Some(run)
     }
 }
 
@@ -1379,13 +1390,14 @@ impl DoubleEndedIterator for Parts<'_> {
         if n == 0 {
             return None;
         }
-        let (rest, part) = std::mem::take(&mut self.rest).split_at((n - 1) / self.size * self.size, self.per);
+        // Whole parts of the front's grid of parts, the last one shorter.
+        let parts = n.div_ceil(self.size);
+        let at = (parts - self.run_of(parts)) * self.size;
+        let (rest, run) = std::mem::take(&mut self.rest).split_at(at, self.per);
         self.rest = rest;
-        Some(part)
+        Some(run)
     }
 }
-
-impl ExactSizeIterator for Parts<'_> {}
 
 /// Plans and applies `own` a part of `size` robots at a time (`run`,
 /// [`OwnFields::plan_and_apply`]): on this thread, or in `parallel` on the
@@ -1396,13 +1408,22 @@ fn plan_in_parts(
     parallel: bool,
     run: impl Fn(OwnFields) -> (u64, u64) + Sync,
 ) -> (u64, u64) {
-    let parts = Parts { rest: own, size, per };
+    let sum = |a: (u64, u64), b: (u64, u64)| (a.0 + b.0, a.1 + b.1);
     if !parallel {
-        return parts.map(run).fold((0, 0), |a, b| (a.0 + b.0, a.1 + b.1));
+        return Parts::one_by_one(own, size, per).map(run).fold((0, 0), sum);
     }
     let (wandering, avoided) = (AtomicU64::new(0), AtomicU64::new(0));
-    in_parts(parts, |part| {
-        let (w, a) = run(part);
+    // Runs of 1 / (2 threads) of the parts left: the threads meet at
+    // `in_parts`' lock about 20 times a step at 10^4 robots, not once a part
+    // (157), and still end within a part of each other. Each meeting moved
+    // the lock's line from one core to the other: with a part at a time,
+    // on 2 threads the plan phase took 54.4 ns a robot-step at 10^5 robots,
+    // with runs 51.8 (min; p25 54.6, 52.4; 6 interleaved runs), and 50.0
+    // against 49.4 at 10^4 (p25 52.5, 50.6; 12), in a slow hour of the
+    // machine.
+    let runs = Parts { rest: own, size, per, share: 2 * rayon::current_num_threads() };
+    in_parts(runs, |run_of_parts| {
+        let (w, a) = Parts::one_by_one(run_of_parts, size, per).map(&run).fold((0, 0), sum);
         wandering.fetch_add(w, Relaxed);
         avoided.fetch_add(a, Relaxed);
     });
@@ -1499,28 +1520,23 @@ const PART: usize = 64;
 /// runs); at 10^4 and 10^5 robots it was equal within noise.
 /// Which thread plans which robot does not matter: a plan depends only on
 /// the state and the robot.
-fn in_parts<T: Send>(
-    parts: impl DoubleEndedIterator<Item = T> + ExactSizeIterator + Send,
-    f: impl Fn(T) + Sync,
-) {
+fn in_parts<T: Send>(parts: impl DoubleEndedIterator<Item = T> + Send, f: impl Fn(T) + Sync) {
     let threads = rayon::current_num_threads();
     if threads == 1 {
         parts.for_each(f);
         return;
     }
-    let total = parts.len();
     let parts = Mutex::new(parts);
-    let done = AtomicUsize::new(0);
+    // Parts taken (counted as they are taken, under the lock) and done.
+    let (taken, done) = (AtomicUsize::new(0), AtomicUsize::new(0));
     // The caller takes parts from the front, the helpers from the back,
     // so that each thread's parts are mostly contiguous.
     let work = |front: bool| loop {
         let next = {
             let mut parts = parts.lock().unwrap_or_else(PoisonError::into_inner);
-            if front {
-                parts.next()
-            } else {
-                parts.next_back()
-            }
+            let next = if front { parts.next() } else { parts.next_back() };
+            taken.fetch_add(usize::from(next.is_some()), Relaxed);
+            next
         };
         let Some(part) = next else { break };
         // Counted even if `f` panics, so the caller's spin ends and the
@@ -1533,6 +1549,8 @@ fn in_parts<T: Send>(
             s.spawn(|_| work(false));
         }
         work(true);
+        // The caller found none left, so every part has been taken.
+        let total = taken.load(Relaxed);
         while done.load(Acquire) < total {
             std::hint::spin_loop();
         }
@@ -2253,7 +2271,10 @@ mod tests {
         let per = 2;
         for n in [0, 1, 6, 7, 8, 20] {
             for size in [1, 3, 7, 64] {
-                for pattern in [0u32, 0b0101, 0b1111_1111, 0b0110_1001] {
+                for (pattern, share) in [0u32, 0b0101, 0b1111_1111, 0b0110_1001]
+                    .into_iter()
+                    .flat_map(|p| [usize::MAX, 1, 2, 4].map(|share| (p, share)))
+                {
                     let mut f = (0..n).map(|i| i as f64).collect::<Vec<_>>();
                     let (mut y, mut dx, mut dy) = (f.clone(), f.clone(), f.clone());
                     let (mut pause, mut timer) = (vec![0; n], (0..n as u32).collect::<Vec<_>>());
@@ -2271,18 +2292,21 @@ mod tests {
                         beyond: &mut beyond,
                         plans: &mut plans,
                     };
-                    let mut parts = Parts { rest: own, size, per };
-                    assert_eq!(parts.len(), n.div_ceil(size));
-                    let mut seen = Vec::new();
+                    let mut parts = Parts { rest: own, size, per, share };
+                    let (mut seen, mut taken) = (Vec::new(), 0);
                     for k in 0.. {
                         let part =
                             if pattern >> (k % 32) & 1 == 1 { parts.next_back() } else { parts.next() };
                         let Some(part) = part else { break };
-                        let len = part.x.len();
+                        let (len, left) = (part.x.len(), n - seen.len());
+                        // Whole parts of the front's grid, the last one shorter:
+                        // one (one by one), or 1 / share of those left.
+                        let whole = (left.div_ceil(size) / share).max(1) * size;
                         assert!(
-                            part.first % size == 0 && (len == size || part.first + len == n),
-                            "{n} {size}"
+                            part.first % size == 0 && (len == whole || part.first + len == n && len <= whole),
+                            "{n} {size} {share}"
                         );
+                        taken += 1;
                         assert_eq!(
                             (part.plans.len(), part.beyond.len(), part.theta.len()),
                             (len, len, len * per)
@@ -2298,6 +2322,9 @@ mod tests {
                     }
                     seen.sort_unstable();
                     assert_eq!(seen, (0..n).collect::<Vec<_>>(), "{n} robots, parts of {size}");
+                    if share == usize::MAX {
+                        assert_eq!(taken, n.div_ceil(size));
+                    }
                 }
             }
         }
