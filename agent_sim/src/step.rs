@@ -1105,30 +1105,8 @@ impl Stepper {
             }
         }
         let paired = split.then(Instant::now);
-        let found = || upper[..ends[0]].iter().chain(&lower[..ends[1]]);
-        // Robot i's count goes to start[i + 2]; the prefix sum makes
-        // start[i + 1] the first place of robot i, and placing its
-        // neighbours advances it to robot i + 1's (as `Grid::finish`).
-        let ids = grid.ids();
-        start.clear();
-        start.resize(robots + 2, 0);
-        for &(a, b) in found() {
-            start[ids[a as usize] as usize + 2] += 1;
-            start[ids[b as usize] as usize + 2] += 1;
-        }
-        let mut acc = 0;
-        for v in &mut start[2..] {
-            acc += *v;
-            *v = acc;
-        }
-        neighbours.resize(acc as usize, 0);
-        for &(a, b) in found() {
-            for (me, other) in [(a, b), (b, a)] {
-                let cursor = &mut start[ids[me as usize] as usize + 1];
-                neighbours[*cursor as usize] = other;
-                *cursor += 1;
-            }
-        }
+        let found = [&upper[..ends[0]], &lower[..ends[1]]];
+        list_neighbours(found, grid.ids(), robots, parallel, start, neighbours);
         paired
     }
 
@@ -1186,6 +1164,118 @@ impl Stepper {
             }
         }
         self.reaching = reaching;
+    }
+}
+
+/// Lists the robots of the `pairs` (robot grid slots; the grid's `ids`
+/// name their robots' slots) under both of their robots, in the order the
+/// pairs come: robot i's neighbours are `neighbours[start[i]..start[i +
+/// 1]]`. A counting sort: robot i's count goes to start[i + 2], the prefix
+/// sum makes start[i + 1] the first place of robot i, and placing its
+/// neighbours advances it to robot i + 1's (as `Grid::finish`).
+///
+/// When `parallel` and from [`LIST_SPLIT_MIN`] robots up, the robots'
+/// slots are cut in two halves, each counted and placed on its own thread;
+/// both read every pair, in the same order, for the ends in their half: the
+/// same lists.
+fn list_neighbours(
+    pairs: [&[(u32, u32)]; 2],
+    ids: &[u32],
+    robots: usize,
+    parallel: bool,
+    start: &mut Vec<u32>,
+    neighbours: &mut Vec<u32>,
+) {
+    start.clear();
+    start.resize(robots + 2, 0);
+    if !parallel || robots < LIST_SPLIT_MIN {
+        let found = || pairs[0].iter().chain(pairs[1]);
+        for &(a, b) in found() {
+            start[ids[a as usize] as usize + 2] += 1;
+            start[ids[b as usize] as usize + 2] += 1;
+        }
+        let mut acc = 0;
+        for v in &mut start[2..] {
+            acc += *v;
+            *v = acc;
+        }
+        neighbours.resize(acc as usize, 0);
+        for &(a, b) in found() {
+            for (me, other) in [(a, b), (b, a)] {
+                let cursor = &mut start[ids[me as usize] as usize + 1];
+                neighbours[*cursor as usize] = other;
+                *cursor += 1;
+            }
+        }
+        return;
+    }
+    let half = robots / 2;
+    let (mut front, mut back) = (0, 0);
+    {
+        let (a, b) = start[2..].split_at_mut(half);
+        fork(
+            || front = count_ends(pairs, ids, a, (0, half)),
+            || back = count_ends(pairs, ids, b, (half, robots)),
+        );
+    }
+    neighbours.resize((front + back) as usize, 0);
+    // Robot `half`'s cursor, start[half + 1], is the back half's first (the
+    // front's total).
+    let (a, b) = start[1..].split_at_mut(half);
+    let (out_a, out_b) = neighbours.split_at_mut(front as usize);
+    fork(
+        || place_ends(pairs, ids, a, out_a, (0, half), 0),
+        || place_ends(pairs, ids, b, out_b, (half, robots), front),
+    );
+}
+
+/// From this many robots on, [`list_neighbours`] counts and places the two
+/// halves of the robots on two threads: at 10^6 robots its time went from
+/// 5.2-5.6 to 3.0-3.2 ns a robot-step (2 threads, 4 interleaved runs); at
+/// 10^4, where reading every pair twice costs more than the half saves, a
+/// first version went from 1.3 to 1.9. (Not measured in between: 10^5
+/// robots stay on one thread.)
+const LIST_SPLIT_MIN: usize = 1 << 17;
+
+/// [`list_neighbours`]' count of the robots `lo..hi` among the pairs' ends,
+/// robot i's into `part[i - lo]`, then summed from 0; returns the total.
+fn count_ends(pairs: [&[(u32, u32)]; 2], ids: &[u32], part: &mut [u32], (lo, hi): (usize, usize)) -> u32 {
+    for &(a, b) in pairs.into_iter().flatten() {
+        for me in [ids[a as usize] as usize, ids[b as usize] as usize] {
+            // One compare: below `lo`, the difference wraps past `hi - lo`.
+            if me.wrapping_sub(lo) < hi - lo {
+                part[me - lo] += 1;
+            }
+        }
+    }
+    let mut acc = 0;
+    for v in part.iter_mut() {
+        acc += *v;
+        *v = acc;
+    }
+    acc
+}
+
+/// [`list_neighbours`]' placing of the robots `lo..hi`: robot i's cursor
+/// in `part[i - lo]` (all but the first, which the half before summed,
+/// raised by `base` first), its places from `base` in `out`.
+fn place_ends(
+    pairs: [&[(u32, u32)]; 2],
+    ids: &[u32],
+    part: &mut [u32],
+    out: &mut [u32],
+    (lo, hi): (usize, usize),
+    base: u32,
+) {
+    part.iter_mut().skip(1).for_each(|v| *v += base);
+    for &(a, b) in pairs.into_iter().flatten() {
+        for (me, other) in [(ids[a as usize] as usize, b), (ids[b as usize] as usize, a)] {
+            if me.wrapping_sub(lo) < hi - lo {
+                let cursor = &mut part[me - lo];
+                out[(*cursor - base) as usize] = other;
+                *cursor += 1;
+            }
+        }
     }
 }
 
@@ -2266,6 +2356,51 @@ mod tests {
     /// The plan phase's parts, taken from either end in any order, are the
     /// robots' slots cut into runs of the part size from the front, each
     /// with its own fields, thresholds and plans.
+    /// The neighbour lists, on one thread and in two halves on two, are
+    /// each robot's neighbours in the order the pairs come: for robots met
+    /// many times, once or never, either side of the halves' cut, with the
+    /// grid's slots naming robots in no order.
+    #[test]
+    fn neighbour_lists_list_each_robots_pairs_in_order() {
+        let robots = LIST_SPLIT_MIN + 3;
+        let mut z = 0x9E37_79B9_7F4A_7C15u64;
+        let mut next = |m: usize| {
+            z = splitmix(z);
+            (z % m as u64) as u32
+        };
+        // The grid's slot s holds robot ids[s]: a shuffle.
+        let mut ids: Vec<u32> = (0..robots as u32).collect();
+        for i in (1..robots).rev() {
+            ids.swap(i, next(i + 1) as usize);
+        }
+        let half = (robots / 2) as u32;
+        let mut pairs: Vec<(u32, u32)> = (0..40_000).map(|_| (next(robots), next(robots))).collect();
+        // A crowd around slot 7, and pairs of the robots either side of
+        // the cut (their slots are where the shuffle put them).
+        let at = |id: u32| ids.iter().position(|&i| i == id).unwrap() as u32;
+        let cut = [at(half - 1), at(half), at(half + 1)];
+        pairs.extend((0..300).map(|k| (7, k)));
+        pairs.extend((0..300).map(|k| (cut[k % 3], cut[(k + 1) % 3])));
+        let (upper, lower) = pairs.split_at(25_000);
+        let mut by_hand = vec![Vec::new(); robots];
+        for &(a, b) in &pairs {
+            by_hand[ids[a as usize] as usize].push(b);
+            by_hand[ids[b as usize] as usize].push(a);
+        }
+        let pool = rayon::ThreadPoolBuilder::new().num_threads(2).build().unwrap();
+        for parallel in [false, true] {
+            let (mut start, mut neighbours) = (Vec::new(), Vec::new());
+            pool.install(|| {
+                list_neighbours([upper, lower], &ids, robots, parallel, &mut start, &mut neighbours)
+            });
+            assert_eq!(neighbours.len(), 2 * pairs.len());
+            for (i, hand) in by_hand.iter().enumerate() {
+                let list = &neighbours[start[i] as usize..start[i + 1] as usize];
+                assert_eq!(list, &hand[..], "robot {i}, parallel {parallel}");
+            }
+        }
+    }
+
     #[test]
     fn parts_cut_the_robots_the_same_from_either_end() {
         let per = 2;
