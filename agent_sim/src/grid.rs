@@ -179,9 +179,10 @@ impl Grid {
     }
 
     /// The same grid, for points pushed in no spatial order (the item
-    /// grids, in index order): from [`BUCKETED_MIN`] cells up, the counting
-    /// sort counts and places them in two passes
-    /// ([`Grid::place_in_buckets`]), with the same result.
+    /// grids, in index order): from 2^16 cells up, [`Grid::finish`]'s
+    /// counting sort counts and places them in two passes, first into
+    /// buckets of runs of cells, then bucket by bucket, with the same
+    /// result.
     pub fn scattered(mut self) -> Self {
         self.bucketed = self.dim * self.dim >= BUCKETED_MIN;
         self
