@@ -2353,9 +2353,6 @@ mod tests {
         }
     }
 
-    /// The plan phase's parts, taken from either end in any order, are the
-    /// robots' slots cut into runs of the part size from the front, each
-    /// with its own fields, thresholds and plans.
     /// The neighbour lists, on one thread and in two halves on two, are
     /// each robot's neighbours in the order the pairs come: for robots met
     /// many times, once or never, either side of the halves' cut, with the
@@ -2401,6 +2398,10 @@ mod tests {
         }
     }
 
+    /// The plan phase's parts, taken from either end in any order, are the
+    /// robots' slots cut into runs of the part size from the front (one
+    /// part, or 1 / `share` of those left), each with its own fields,
+    /// thresholds and plans.
     #[test]
     fn parts_cut_the_robots_the_same_from_either_end() {
         let per = 2;
