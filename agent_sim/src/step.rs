@@ -1189,6 +1189,11 @@ fn list_neighbours(
     start.clear();
     start.resize(robots + 2, 0);
     if !parallel || robots < LIST_SPLIT_MIN {
+        // `count_ends` and `place_ends` over all the robots would do the
+        // same, but their test of each end's half cost the phase about
+        // 15 % (10^4 robots, 1 thread: min 1.42 against 1.22 ns a
+        // robot-step, p25 1.50 against 1.34; 10 interleaved runs), so the
+        // one pass keeps its own loops.
         let found = || pairs[0].iter().chain(pairs[1]);
         for &(a, b) in found() {
             start[ids[a as usize] as usize + 2] += 1;
