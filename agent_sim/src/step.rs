@@ -159,9 +159,9 @@ impl PhaseTimes {
     /// out evenly).
     fn add_sensing(&mut self, sampler: &Sampler, threads: usize) {
         let scale = SAMPLE_EVERY as f64 / threads.max(1) as f64;
-        let part = |k: usize| Duration::from_nanos((sampler.nanos[k].load(Relaxed) as f64 * scale) as u64);
-        self.avoid += part(Sensing::Avoid as usize);
-        self.observe += part(Sensing::Observe as usize);
+        let part = |part: Sensing| Duration::from_nanos((sampler.total(part) as f64 * scale) as u64);
+        self.avoid += part(Sensing::Avoid);
+        self.observe += part(Sensing::Observe);
     }
 }
 
@@ -206,12 +206,28 @@ impl Probe for () {
 /// Times the sensing of every [`SAMPLE_EVERY`]-th robot of one step.
 struct Sampler {
     offset: usize,
-    nanos: [AtomicU64; 2],
+    /// Each thread's sums, by its pool index (modulo [`SAMPLER_SUMS`]).
+    nanos: [Sums; SAMPLER_SUMS],
 }
+
+/// One thread's sums of [`Sensing`] times, on cache lines of its own: with
+/// one sum for all threads, its line moved between the cores at every
+/// sampled robot.
+#[derive(Default)]
+#[repr(align(128))]
+struct Sums([AtomicU64; 2]);
+
+/// Threads with sums of their own in a [`Sampler`] (more share them).
+const SAMPLER_SUMS: usize = 8;
 
 impl Sampler {
     fn new(step: u64) -> Self {
         Self { offset: step as usize, nanos: Default::default() }
+    }
+
+    /// The sum of `part`'s times over the threads.
+    fn total(&self, part: Sensing) -> u64 {
+        self.nanos.iter().map(|sums| sums.0[part as usize].load(Relaxed)).sum()
     }
 
     /// Whether robot `i` is in this step's sample.
@@ -227,12 +243,13 @@ impl Probe for Sampler {
     fn time<T>(&self, _: usize, part: Sensing, f: impl FnOnce() -> T) -> T {
         // Three reads: the first interval is one read's own cost in this
         // very context, taken off the second's.
+        let sum = &self.nanos[rayon::current_thread_index().unwrap_or(0) % SAMPLER_SUMS].0[part as usize];
         let t0 = Instant::now();
         let t1 = Instant::now();
         let v = f();
         let t2 = Instant::now();
         let d = (t2 - t1).saturating_sub(t1 - t0).as_nanos() as u64;
-        self.nanos[part as usize].fetch_add(d, Relaxed);
+        sum.fetch_add(d, Relaxed);
         v
     }
 }
