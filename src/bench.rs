@@ -117,9 +117,7 @@ pub struct PhaseNs {
     /// Of `grids`, finding the pairs of robots within IR reach (on all
     /// threads of a parallel step).
     pub pairs: f64,
-    /// Of `grids`, listing each pair under both its robots (on a parallel
-    /// step each band's thread lists its own: from the later band's pairs
-    /// to the end).
+    /// Of `grids`, listing each pair under both its robots (one thread).
     pub pair_lists: f64,
     /// The plan phase as a whole: `plan + avoid + observe`.
     pub step: f64,

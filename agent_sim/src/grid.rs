@@ -199,15 +199,6 @@ impl Grid {
         &self.ids
     }
 
-    /// The first slot of row `row`'s cells (the number of points, from the
-    /// last row on), as of the last [`Grid::finish`].
-    pub fn row_start(&self, row: usize) -> usize {
-        if self.flat {
-            return if row == 0 { 0 } else { self.ids.len() };
-        }
-        self.start[row.min(self.dim) * self.dim] as usize
-    }
-
     #[inline]
     fn coord(&self, v: f64) -> usize {
         coord(v, self.half_extent, self.inv_cell, self.dim)
@@ -489,37 +480,6 @@ impl Grid {
         self.dim
     }
 
-    /// How many rows below its own [`Grid::close_pairs`] reads for a
-    /// point's neighbours within `radius`: up to radius / cell away, and one
-    /// more for a coordinate that rounds into the next cell (a radius of a
-    /// whole number of cells, 1 when the IR reach is the robot grid's cell,
-    /// would otherwise miss a neighbour one rounding across the far edge).
-    fn pair_reach(&self, radius: f64) -> usize {
-        (((radius * self.inv_cell) * (1.0 + 1e-9)).floor() as usize + 1).min(self.dim)
-    }
-
-    /// Writes to `out[from..]` the pairs of [`Grid::close_pairs`] that cross
-    /// from the rows above `row` into `row` and those below: a in the rows
-    /// above, b at or after [`Grid::row_start`]`(row)`, in the order
-    /// `close_pairs` of the rows above finds them; returns where they end.
-    /// (The pairs a band of rows below `row` shares with the band above.)
-    pub fn pairs_across(&self, radius: f64, row: usize, out: &mut Vec<(u32, u32)>, from: usize) -> usize {
-        if self.flat || row == 0 {
-            return from;
-        }
-        let row = row.min(self.dim);
-        let end = self.close_pairs(radius, row.saturating_sub(self.pair_reach(radius))..row, out, from);
-        let first = self.row_start(row) as u32;
-        let mut n = from;
-        for k in from..end {
-            if out[k].1 >= first {
-                out[n] = out[k];
-                n += 1;
-            }
-        }
-        n
-    }
-
     /// Writes to `out[from..]` every pair (a, b) of slots (see
     /// [`Grid::slot`]), a < b, whose points are within `radius` of each
     /// other (the test of [`Grid::for_each_within`], which gives the same
@@ -568,8 +528,12 @@ impl Grid {
         let rows = rows.start.min(dim)..rows.end.min(dim);
         // The band's points, in slot order.
         let band = self.start[rows.start * dim] as usize..self.start[rows.end * dim] as usize;
-        // The cells a point's neighbours can be in, along each axis.
-        let reach = self.pair_reach(radius);
+        // The cells a point's neighbours can be in, along each axis: up to
+        // radius / cell away, and one more for a coordinate that rounds
+        // into the next cell (a radius of a whole number of cells, 1 when
+        // the IR reach is the robot grid's cell, would otherwise miss a
+        // neighbour one rounding across the far edge).
+        let reach = (((radius * self.inv_cell) * (1.0 + 1e-9)).floor() as usize + 1).min(dim);
         if reach > 1 {
             // Neighbours up to `reach` cells away, row by row.
             for a in band {
@@ -992,41 +956,6 @@ mod tests {
         /// The close pairs of a radius of a whole number of cells, among
         /// points one rounding either side of the cells' edges, are all
         /// the pairs within the radius (by brute force).
-        /// [`Grid::row_start`] is where each row's points begin, and
-        /// [`Grid::pairs_across`] the pairs of [`Grid::close_pairs`] from
-        /// the rows above a row into it and below, over rebuilds.
-        #[test]
-        fn rows_start_where_their_points_do_and_pairs_across_them_are_close_pairs(
-            points in proptest::collection::vec((-9.9f64..9.9, -9.9f64..9.9, proptest::bool::ANY), 0..80),
-            radius in 0.05f64..3.0, row in 0usize..12,
-        ) {
-            let (x, y): (Vec<f64>, Vec<f64>) = points.iter().map(|&(x, y, _)| (x, y)).unzip();
-            let mut g = Grid::new(10.0, 1.7);
-            for round in 0..2 {
-                g.clear();
-                // Every other point on the second round: slots move.
-                for (i, &(px, py, odd)) in points.iter().enumerate() {
-                    if round == 0 || odd {
-                        g.push(i as u32, px, py);
-                    }
-                }
-                g.finish((&x, &y));
-                let row_of = |id: u32| coord(y[id as usize], 10.0, 1.0 / 1.7, g.dim());
-                for r in 0..=g.dim() {
-                    let first = g.row_start(r);
-                    prop_assert!(g.ids()[..first].iter().all(|&id| row_of(id) < r));
-                    prop_assert!(g.ids()[first..].iter().all(|&id| row_of(id) >= r));
-                }
-                let mut all = Vec::new();
-                let end = g.close_pairs(radius, 0..g.dim(), &mut all, 0);
-                let first = g.row_start(row) as u32;
-                let expected: Vec<_> = all[..end].iter().copied().filter(|&(a, b)| a < first && b >= first).collect();
-                let mut across = Vec::new();
-                let end = g.pairs_across(radius, row, &mut across, 0);
-                prop_assert_eq!(&across[..end], &expected[..]);
-            }
-        }
-
         #[test]
         fn close_pairs_at_a_radius_of_whole_cells_miss_none(
             points in proptest::collection::vec((0i32..8, 0i32..8, -3i32..=3, -3i32..=3), 0..60),

@@ -124,9 +124,7 @@ pub struct PhaseTimes {
     /// rows on a parallel step), estimated as `grid_rebuild` is.
     pub pairs: Duration,
     /// Of `grids`, listing the pairs under both their robots (a counting
-    /// sort; on a parallel step each band's thread lists its own band, and
-    /// this is the time from the later band's pairs to the end), estimated
-    /// as `grid_rebuild` is.
+    /// sort, on one thread), estimated as `grid_rebuild` is.
     pub pair_lists: Duration,
     /// The plan phase: every robot's decisions, obstacle avoidance and
     /// camera observations, and what each plan does to its own robot's
@@ -673,9 +671,9 @@ const RESORT_EVERY: u64 = 16;
 ///   is read (removed robots get the default plan, which does nothing);
 /// - `reaching`, `spare` and `moved_from` are scratch, rewritten whole
 ///   where used;
-/// - `near` is rebuilt at the start of every step from that step's robot
-///   grid (`find_neighbours`), and `pairs` is scratch read only up to where
-///   that step's pairs end;
+/// - `near_start` and `neighbours` are rebuilt at the start of every step
+///   from that step's robot grid (`find_neighbours`), and `pairs` is
+///   scratch read only up to where that step's pairs end;
 /// - `changes` and `claimed` are reset at the start of `apply`, and
 ///   `beyond` is rewritten for every robot in the plan phase
 ///   (`OwnFields::plan_and_apply`).
@@ -715,12 +713,13 @@ pub struct Stepper {
     spare: Robots,
     moved_from: Vec<u32>,
     /// The pairs of robots within IR reach of each other this step (robot
-    /// grid slots, [`Grid::close_pairs`]), found in two bands of rows, and
-    /// those that cross from the upper band into the lower
-    /// ([`Grid::pairs_across`]).
-    pairs: [Vec<(u32, u32)>; 3],
-    /// Each robot's neighbours within IR reach.
-    near: NearLists,
+    /// grid slots, [`Grid::close_pairs`]), found in two bands of rows.
+    pairs: [Vec<(u32, u32)>; 2],
+    /// Each robot's neighbours within IR reach (robot grid slots, in the
+    /// order in which its IR scan meets them): robot i's are
+    /// `neighbours[near_start[i]..near_start[i + 1]]` (i its slot).
+    near_start: Vec<u32>,
+    neighbours: Vec<u32>,
     /// The phase times, when a benchmark asked for them.
     clock: Option<PhaseTimes>,
     /// Whether `in_ring` and `of_stage` are counted (known-target only;
@@ -743,8 +742,9 @@ struct View<'a, P> {
     lying: &'a [u32; MAX_TASKS + 1],
     in_ring: &'a [u32; MAX_TASKS],
     of_stage: &'a [u32; MAX_TASKS],
-    /// Each robot's neighbours within IR reach ([`Stepper`]'s `near`).
-    near: Near<'a>,
+    /// Each robot's neighbours within IR reach ([`Stepper`]'s
+    /// `near_start` and `neighbours`).
+    near: (&'a [u32], &'a [u32]),
     key: u64,
 }
 
@@ -881,8 +881,9 @@ impl Stepper {
             // Reserved so that warm steps do not allocate: a step's
             // neighbours are fewer than its robots but in crowds (`pairs`
             // grow as needed and keep their length).
-            pairs: [Vec::new(), Vec::new(), Vec::new()],
-            near: NearLists::with_capacity(s.swarm.robots as usize),
+            pairs: [Vec::new(), Vec::new()],
+            near_start: Vec::with_capacity(s.swarm.robots as usize + 2),
+            neighbours: Vec::with_capacity(2 * s.swarm.robots as usize),
             clock: None,
         }
     }
@@ -931,11 +932,11 @@ impl Stepper {
         // work either way, so one thread loses nothing).
         if parallel {
             fork(
-                || rebuild_robot_grid(c, state, robots_grid, (in_ring, of_stage, count_workers)),
+                || rebuild_robot_grid(c, state, robots_grid, in_ring, of_stage, count_workers),
                 || rebuild_item_grids(c, state, items, lying),
             );
         } else {
-            rebuild_robot_grid(c, state, robots_grid, (in_ring, of_stage, count_workers));
+            rebuild_robot_grid(c, state, robots_grid, in_ring, of_stage, count_workers);
             rebuild_item_grids(c, state, items, lying);
         }
     }
@@ -1045,7 +1046,7 @@ impl Stepper {
                 lying: &self.lying,
                 in_ring: &self.in_ring,
                 of_stage: &self.of_stage,
-                near: self.near.by_robot(),
+                near: (&self.near_start, &self.neighbours),
                 key,
             };
             let (per, wall) = (c.m - 1, (c.wall, c.wall_sq));
@@ -1096,36 +1097,34 @@ impl Stepper {
 
     /// Finds every robot's neighbours within IR reach for this step's IR
     /// scans, from the robot grid (whose ids are the robots' slots, after
-    /// any move into spatial order): each pair once ([`Grid::close_pairs`]),
+    /// any move into spatial order): each pair once ([`Grid::close_pairs`],
+    /// in two bands of rows on two threads when the step is `parallel`),
     /// then listed under both of its robots by a counting sort in the order
-    /// the pairs were found ([`list_band`]). So a robot's list is in the
-    /// grid's slot order: the order in which a query of its own, row by row,
-    /// each row's cells left to right, met them.
-    ///
-    /// When the step is `parallel` on more than one thread, the grid's rows
-    /// are cut in two bands, each found and listed on its own thread, under
-    /// the grid slots' places in the band: the upper band lists its pairs
-    /// but for their ends in the lower band, the lower band the pairs that
-    /// cross into it ([`Grid::pairs_across`], found again there: a row of
-    /// cells' worth) and then its own. Each thread then writes its robots'
-    /// ranges in its lists ([`NearLists`]). The same lists, and no pass over
-    /// all the pairs on one thread (before, one thread listed them all below
-    /// 2^17 robots, and from there both threads read every pair for the
-    /// robots of their half of the slots). On 2 threads the listing went
-    /// from 1.22 to 0.89 ns a robot-step at 10^4 robots (mins of 12
-    /// interleaved runs) and from 2.75-2.97 to 2.09-2.41 at 10^6 (20 steps,
-    /// 3 + 6 runs); the whole step, within the machine's noise, from 59.6 to
-    /// 58.2 and from 92.4 to 90.3 by the mins. With `split`, the time at
-    /// which the pairs were found (on two threads, the later band's) and
-    /// their listing began (the phase clock).
+    /// the pairs were found. So a robot's list is in the grid's slot order:
+    /// the order in which a query of its own, row by row, each row's cells
+    /// left to right, met them. With `split`, the time at which the pairs
+    /// were found and their listing began (the phase clock).
     fn find_neighbours(&mut self, robots: usize, parallel: bool, split: bool) -> Option<Instant> {
-        let Self { consts: c, robots_grid: grid, pairs, near, .. } = self;
-        let reach = (c.ir_range > 0.0).then_some(c.ir_reach);
-        // In bands only where there are threads for them: on one, the bands
-        // and their ranges cost 10^4 robots about 1.5 ns a robot-step more
-        // than the one pass (min 105.0 against 103.2 ns, 10 runs).
-        let bands = parallel && rayon::current_num_threads() > 1;
-        find_near(grid, reach, (robots, bands), pairs, near, split)
+        let Self { consts: c, robots_grid: grid, pairs, near_start: start, neighbours, .. } = self;
+        let [upper, lower] = pairs;
+        let (mut ends, dim) = ([0, 0], grid.dim());
+        if c.ir_range > 0.0 {
+            let reach = c.ir_reach;
+            if parallel {
+                let half = dim / 2;
+                let [u, l] = &mut ends;
+                fork(
+                    || *u = grid.close_pairs(reach, 0..half, upper, 0),
+                    || *l = grid.close_pairs(reach, half..dim, lower, 0),
+                );
+            } else {
+                ends = [grid.close_pairs(reach, 0..dim, upper, 0), 0];
+            }
+        }
+        let paired = split.then(Instant::now);
+        let found = [&upper[..ends[0]], &lower[..ends[1]]];
+        list_neighbours(found, grid.ids(), robots, parallel, start, neighbours);
+        paired
     }
 
     /// Moves the robots into the robot grid's order (the removed ones after
@@ -1185,196 +1184,119 @@ impl Stepper {
     }
 }
 
-/// [`Stepper`]'s `find_neighbours` on `grid` (the robot grid, its ids the
-/// robots' slots below `robots`), for an IR reach of `reach` (`None`: the
-/// IR scan is off, and every list is empty), with `pairs` as scratch; with
-/// `split`, the time at which the pairs were found.
-fn find_near(
-    grid: &Grid,
-    reach: Option<f64>,
-    (robots, parallel): (usize, bool),
-    [upper, lower, across]: &mut [Vec<(u32, u32)>; 3],
-    near: &mut NearLists,
-    split: bool,
-) -> Option<Instant> {
-    let (points, dim, ids) = (grid.ids().len(), grid.dim(), grid.ids());
-    let NearLists { by_range, bands: [front, back], range } = near;
-    let Some(reach) = reach.filter(|_| parallel) else {
-        let n = reach.map_or(0, |reach| grid.close_pairs(reach, 0..dim, upper, 0));
-        let paired = split.then(Instant::now);
-        // One band, under the robots' own slots (the grid's ids).
-        *by_range = false;
-        list_band(&[], &upper[..n], (u32::MAX, robots), |s| ids[s as usize] as usize, front);
-        return paired;
-    };
-    let half = dim / 2;
-    let cut = grid.row_start(half);
-    *by_range = true;
-    if range.len() != robots {
-        range.clear();
-        range.resize_with(robots, AtomicU64::default);
-    }
-    let range = &range[..];
-    // The robot in each of a band's grid slots, from `lo` on, gets its
-    // list's range in `band`.
-    let ranges = |band: usize, lo: usize, lists: &NearBand| {
-        let start = &lists.start[..lists.start.len() - 1];
-        for (h, w) in start.windows(2).enumerate() {
-            range[ids[lo + h] as usize].store(range_of(band, w[0], w[1]), Relaxed);
-        }
-    };
-    let (mut up, mut down) = (None, None);
-    fork(
-        || {
-            let n = grid.close_pairs(reach, 0..half, upper, 0);
-            up = split.then(Instant::now);
-            list_band(&[], &upper[..n], (cut as u32, cut), |s| s as usize, front);
-            ranges(0, 0, front);
-        },
-        || {
-            let m = grid.pairs_across(reach, half, across, 0);
-            let n = grid.close_pairs(reach, half..dim, lower, 0);
-            down = split.then(Instant::now);
-            let lo = cut as u32;
-            list_band(&across[..m], &lower[..n], (points as u32, points - cut), |s| (s - lo) as usize, back);
-            ranges(1, cut, back);
-        },
-    );
-    up.max(down)
-}
-
-/// Each robot's neighbours within IR reach, in the order in which its IR
-/// scan meets them ([`NearLists::by_robot`]). On one thread, one band's
-/// lists under the robots' slots; on two, the lists of two bands of grid
-/// slots (the two bands of rows that `find_near` lists on their own
-/// threads), each under its place in its band, and each robot's `range`
-/// in them.
-#[derive(Debug, Default)]
-struct NearLists {
-    /// Whether the robots' lists are found through `range` (two bands).
-    by_range: bool,
-    bands: [NearBand; 2],
-    /// Robot i's band (the top bit) and its list's start and end in it
-    /// ([`range_of`]), written by the thread that listed its grid slot.
-    range: Vec<AtomicU64>,
-}
-
-/// One band's lists: key h's neighbours are `list[start[h]..start[h + 1]]`.
-#[derive(Debug, Clone, Default)]
-struct NearBand {
-    start: Vec<u32>,
-    list: Vec<u32>,
-}
-
-impl Clone for NearLists {
-    /// Scratch, rebuilt every step: a clone starts empty.
-    fn clone(&self) -> Self {
-        Self::default()
-    }
-}
-
-/// A list of band `band` from `start` to `end`, as [`NearLists`]' `range`
-/// holds it.
-fn range_of(band: usize, start: u32, end: u32) -> u64 {
-    debug_assert!(band < 2 && start <= end && start < 1 << 31);
-    (band as u64) << 63 | u64::from(start) << 32 | u64::from(end)
-}
-
-impl NearLists {
-    /// Reserved so that warm steps do not allocate: a step's neighbours are
-    /// fewer than its robots but in crowds (the lists grow as needed and
-    /// keep their length).
-    fn with_capacity(robots: usize) -> Self {
-        let band =
-            || NearBand { start: Vec::with_capacity(robots + 2), list: Vec::with_capacity(2 * robots) };
-        Self { by_range: false, bands: [band(), band()], range: Vec::new() }
-    }
-
-    /// The lists by the robots' slots, as the plan phase reads them.
-    fn by_robot(&self) -> Near<'_> {
-        let [a, b] = &self.bands;
-        Near {
-            range: if self.by_range { &self.range } else { &[] },
-            start: &a.start,
-            list: [&a.list, &b.list],
-        }
-    }
-}
-
-/// [`NearLists`] as the plan phase reads them, by robot slot, its slices
-/// held by the view itself.
-#[derive(Clone, Copy)]
-struct Near<'a> {
-    /// [`NearLists`]' `range` (two bands), or empty: one band, under the
-    /// robots' slots in `start`.
-    range: &'a [AtomicU64],
-    start: &'a [u32],
-    list: [&'a [u32]; 2],
-}
-
-impl<'a> Near<'a> {
-    /// The neighbours of robot slot `i`.
-    #[inline(always)]
-    fn of(self, i: usize) -> &'a [u32] {
-        // The same for the whole step: the branch is predicted.
-        if self.range.is_empty() {
-            return &self.list[0][self.start[i] as usize..self.start[i + 1] as usize];
-        }
-        let r = self.range[i].load(Relaxed);
-        let (start, end) = ((r >> 32) as u32 & !(1 << 31), r as u32);
-        &self.list[(r >> 63) as usize][start as usize..end as usize]
-    }
-}
-
-/// Lists the neighbours of one band's grid slots, in the order the pairs
-/// come: first the pairs `across` from the band above (only their second
-/// ends are in this band), then the band's own `pairs` (their first ends
-/// are; a second end from slot `below` on is in the band below, which
-/// lists it). Slot s's list is `key(s)`'s of `band`, for keys below
-/// `keys`: the robot's slot on one thread, its place in the band on two.
+/// Lists the robots of the `pairs` (robot grid slots; the grid's `ids`
+/// name their robots' slots) under both of their robots, in the order the
+/// pairs come: robot i's neighbours are `neighbours[start[i]..start[i +
+/// 1]]`. A counting sort: robot i's count goes to start[i + 2], the prefix
+/// sum makes start[i + 1] the first place of robot i, and placing its
+/// neighbours advances it to robot i + 1's (as `Grid::finish`).
 ///
-/// A counting sort: key h's count goes to `start[h + 2]`, the prefix sum
-/// makes `start[h + 1]` its first place, and placing its neighbours
-/// advances it to the next key's (as `Grid::finish`).
-fn list_band(
-    across: &[(u32, u32)],
-    pairs: &[(u32, u32)],
-    (below, keys): (u32, usize),
-    key: impl Fn(u32) -> usize,
-    band: &mut NearBand,
+/// When `parallel` and from [`LIST_SPLIT_MIN`] robots up, the robots'
+/// slots are cut in two halves, each counted and placed on its own thread;
+/// both read every pair, in the same order, for the ends in their half: the
+/// same lists.
+fn list_neighbours(
+    pairs: [&[(u32, u32)]; 2],
+    ids: &[u32],
+    robots: usize,
+    parallel: bool,
+    start: &mut Vec<u32>,
+    neighbours: &mut Vec<u32>,
 ) {
-    let NearBand { start, list } = band;
     start.clear();
-    start.resize(keys + 2, 0);
-    for &(_, b) in across {
-        start[key(b) + 2] += 1;
+    start.resize(robots + 2, 0);
+    if !parallel || robots < LIST_SPLIT_MIN {
+        // `count_ends` and `place_ends` over all the robots would do the
+        // same, but their test of each end's half cost the phase about
+        // 15 % (10^4 robots, 1 thread: min 1.42 against 1.22 ns a
+        // robot-step, p25 1.50 against 1.34; 10 interleaved runs), so the
+        // one pass keeps its own loops.
+        let found = || pairs[0].iter().chain(pairs[1]);
+        for &(a, b) in found() {
+            start[ids[a as usize] as usize + 2] += 1;
+            start[ids[b as usize] as usize + 2] += 1;
+        }
+        let mut acc = 0;
+        for v in &mut start[2..] {
+            acc += *v;
+            *v = acc;
+        }
+        neighbours.resize(acc as usize, 0);
+        for &(a, b) in found() {
+            for (me, other) in [(a, b), (b, a)] {
+                let cursor = &mut start[ids[me as usize] as usize + 1];
+                neighbours[*cursor as usize] = other;
+                *cursor += 1;
+            }
+        }
+        return;
     }
-    for &(a, b) in pairs {
-        start[key(a) + 2] += 1;
-        // Always taken on one thread, and for all but some of the pairs of
-        // the upper band's last row on two.
-        if b < below {
-            start[key(b) + 2] += 1;
+    let half = robots / 2;
+    let (mut front, mut back) = (0, 0);
+    {
+        let (a, b) = start[2..].split_at_mut(half);
+        fork(
+            || front = count_ends(pairs, ids, a, (0, half)),
+            || back = count_ends(pairs, ids, b, (half, robots)),
+        );
+    }
+    neighbours.resize((front + back) as usize, 0);
+    // Robot `half`'s cursor, start[half + 1], is the back half's first (the
+    // front's total).
+    let (a, b) = start[1..].split_at_mut(half);
+    let (out_a, out_b) = neighbours.split_at_mut(front as usize);
+    fork(
+        || place_ends(pairs, ids, a, out_a, (0, half), 0),
+        || place_ends(pairs, ids, b, out_b, (half, robots), front),
+    );
+}
+
+/// From this many robots on, [`list_neighbours`] counts and places the two
+/// halves of the robots on two threads: at 10^6 robots its time went from
+/// 5.2-5.6 to 3.0-3.2 ns a robot-step (2 threads, 4 interleaved runs); at
+/// 10^4, where reading every pair twice costs more than the half saves, a
+/// first version went from 1.3 to 1.9. (Not measured in between: 10^5
+/// robots stay on one thread.)
+const LIST_SPLIT_MIN: usize = 1 << 17;
+
+/// [`list_neighbours`]' count of the robots `lo..hi` among the pairs' ends,
+/// robot i's into `part[i - lo]`, then summed from 0; returns the total.
+fn count_ends(pairs: [&[(u32, u32)]; 2], ids: &[u32], part: &mut [u32], (lo, hi): (usize, usize)) -> u32 {
+    for &(a, b) in pairs.into_iter().flatten() {
+        for me in [ids[a as usize] as usize, ids[b as usize] as usize] {
+            // One compare: below `lo`, the difference wraps past `hi - lo`.
+            if me.wrapping_sub(lo) < hi - lo {
+                part[me - lo] += 1;
+            }
         }
     }
     let mut acc = 0;
-    for v in &mut start[2..] {
+    for v in part.iter_mut() {
         acc += *v;
         *v = acc;
     }
-    list.resize(acc as usize, 0);
-    let mut place = |me: u32, other: u32| {
-        let cursor = &mut start[key(me) + 1];
-        list[*cursor as usize] = other;
-        *cursor += 1;
-    };
-    for &(a, b) in across {
-        place(b, a);
-    }
-    for &(a, b) in pairs {
-        place(a, b);
-        if b < below {
-            place(b, a);
+    acc
+}
+
+/// [`list_neighbours`]' placing of the robots `lo..hi`: robot i's cursor
+/// in `part[i - lo]` (all but the first, which the half before summed,
+/// raised by `base` first), its places from `base` in `out`.
+fn place_ends(
+    pairs: [&[(u32, u32)]; 2],
+    ids: &[u32],
+    part: &mut [u32],
+    out: &mut [u32],
+    (lo, hi): (usize, usize),
+    base: u32,
+) {
+    part.iter_mut().skip(1).for_each(|v| *v += base);
+    for &(a, b) in pairs.into_iter().flatten() {
+        for (me, other) in [(ids[a as usize] as usize, b), (ids[b as usize] as usize, a)] {
+            if me.wrapping_sub(lo) < hi - lo {
+                let cursor = &mut part[me - lo];
+                out[(*cursor - base) as usize] = other;
+                *cursor += 1;
+            }
         }
     }
 }
@@ -1789,7 +1711,9 @@ fn rebuild_robot_grid(
     c: &Consts,
     state: &SwarmState,
     grid: &mut Grid,
-    (in_ring, of_stage, count_workers): (&mut [u32; MAX_TASKS], &mut [u32; MAX_TASKS], bool),
+    in_ring: &mut [u32; MAX_TASKS],
+    of_stage: &mut [u32; MAX_TASKS],
+    count_workers: bool,
 ) {
     grid.clear();
     *in_ring = [0; MAX_TASKS];
@@ -2212,7 +2136,8 @@ impl<P: Probe> View<'_, P> {
             let (dx, dy) = (px - x, py - y);
             (dx, dy, dx * dx + dy * dy)
         };
-        let hits = self.near.of(i);
+        let (start, neighbours) = self.near;
+        let hits = &neighbours[start[i] as usize..start[i + 1] as usize];
         // The flag first: it is the same for the whole step.
         if !order.is_empty() && hits.len() > 1 {
             // A few neighbours (robots do not overlap much) on the stack.
@@ -2450,76 +2375,47 @@ mod tests {
         }
     }
 
-    /// The neighbour lists, on one thread (under the robots' slots) and in
-    /// two bands on two (through each robot's range in them), are each robot's
-    /// neighbours within IR reach in grid slot order, the order in which
-    /// the pairs come: for robots in a crowd, alone, either side of the
-    /// bands' cut, with the grid's slots naming robots in no order, at a
-    /// reach within one cell and at one of more cells, and with the IR
-    /// scan off.
+    /// The neighbour lists, on one thread and in two halves on two, are
+    /// each robot's neighbours in the order the pairs come: for robots met
+    /// many times, once or never, either side of the halves' cut, with the
+    /// grid's slots naming robots in no order.
     #[test]
-    fn neighbour_lists_are_each_robots_neighbours_in_slot_order() {
+    fn neighbour_lists_list_each_robots_pairs_in_order() {
+        let robots = LIST_SPLIT_MIN + 3;
         let mut z = 0x9E37_79B9_7F4A_7C15u64;
-        let mut unit = || {
+        let mut next = |m: usize| {
             z = splitmix(z);
-            (z >> 11) as f64 / (1u64 << 53) as f64
+            (z % m as u64) as u32
         };
-        let (half, cell) = (10.0, 1.0);
-        let dim = 20;
-        let robots = 3000;
-        let mut pts: Vec<(f64, f64)> =
-            (0..robots).map(|_| (20.0 * unit() - 10.0, 20.0 * unit() - 10.0)).collect();
-        // A crowd, and a band of robots about the cut between the bands'
-        // rows (row dim / 2 starts at y = 0).
-        for p in pts.iter_mut().take(200) {
-            *p = (3.0 + 0.3 * unit(), -5.0 + 0.3 * unit());
+        // The grid's slot s holds robot ids[s]: a shuffle.
+        let mut ids: Vec<u32> = (0..robots as u32).collect();
+        for i in (1..robots).rev() {
+            ids.swap(i, next(i + 1) as usize);
         }
-        for p in pts.iter_mut().skip(200).take(400) {
-            *p = (20.0 * unit() - 10.0, 0.6 * unit() - 0.3);
+        let half = (robots / 2) as u32;
+        let mut pairs: Vec<(u32, u32)> = (0..40_000).map(|_| (next(robots), next(robots))).collect();
+        // A crowd around slot 7, and pairs of the robots either side of
+        // the cut (their slots are where the shuffle put them).
+        let at = |id: u32| ids.iter().position(|&i| i == id).unwrap() as u32;
+        let cut = [at(half - 1), at(half), at(half + 1)];
+        pairs.extend((0..300).map(|k| (7, k)));
+        pairs.extend((0..300).map(|k| (cut[k % 3], cut[(k + 1) % 3])));
+        let (upper, lower) = pairs.split_at(25_000);
+        let mut by_hand = vec![Vec::new(); robots];
+        for &(a, b) in &pairs {
+            by_hand[ids[a as usize] as usize].push(b);
+            by_hand[ids[b as usize] as usize].push(a);
         }
-        let (x, y): (Vec<f64>, Vec<f64>) = pts.iter().copied().unzip();
-        let alive: Vec<bool> = (0..robots).map(|i| i % 17 != 5).collect();
         let pool = rayon::ThreadPoolBuilder::new().num_threads(2).build().unwrap();
-        // Warm scratch, from one case to the next.
-        let (mut pairs, mut near) = (Default::default(), NearLists::default());
-        for reach in [Some(0.32), Some(2.5), None] {
-            let mut grid = Grid::new(half, cell);
-            assert_eq!(grid.dim(), dim);
-            for parallel in [false, true] {
-                grid.clear();
-                grid.push_alive(&x, &y, &alive);
-                grid.finish((&x, &y));
-                // By hand: every other slot within reach, in slot order.
-                let slots = grid.ids().len();
-                let mut by_hand = vec![Vec::new(); robots];
-                for a in 0..slots as u32 {
-                    let (id, xa, ya) = grid.slot(a);
-                    for b in (0..slots as u32).filter(|&b| b != a) {
-                        let (_, xb, yb) = grid.slot(b);
-                        let (lo, hi) = if a < b { ((xa, ya), (xb, yb)) } else { ((xb, yb), (xa, ya)) };
-                        let (dx, dy) = (hi.0 - lo.0, hi.1 - lo.1);
-                        if reach.is_some_and(|r| dx * dx + dy * dy <= r * r) {
-                            by_hand[id as usize].push(b);
-                        }
-                    }
-                }
-                pool.install(|| find_near(&grid, reach, (robots, parallel), &mut pairs, &mut near, false));
-                assert_eq!(near.by_range, parallel && reach.is_some());
-                let lists = near.by_robot();
-                for (i, hand) in by_hand.iter().enumerate().filter(|&(i, _)| alive[i]) {
-                    assert_eq!(lists.of(i), &hand[..], "robot {i}, reach {reach:?}, parallel {parallel}");
-                }
-                let listed: usize = by_hand.iter().map(Vec::len).sum();
-                assert!(reach.is_none() || listed > 2 * robots, "{listed}");
-                if parallel && reach.is_some() {
-                    // Both bands hold lists, and some pairs cross the cut.
-                    let [a, b] = &near.bands;
-                    assert!(!a.list.is_empty() && !b.list.is_empty());
-                    let cut = grid.row_start(dim / 2) as u32;
-                    assert!(
-                        (0..cut).any(|g| by_hand[grid.ids()[g as usize] as usize].iter().any(|&h| h >= cut))
-                    );
-                }
+        for parallel in [false, true] {
+            let (mut start, mut neighbours) = (Vec::new(), Vec::new());
+            pool.install(|| {
+                list_neighbours([upper, lower], &ids, robots, parallel, &mut start, &mut neighbours)
+            });
+            assert_eq!(neighbours.len(), 2 * pairs.len());
+            for (i, hand) in by_hand.iter().enumerate() {
+                let list = &neighbours[start[i] as usize..start[i + 1] as usize];
+                assert_eq!(list, &hand[..], "robot {i}, parallel {parallel}");
             }
         }
     }
