@@ -6,7 +6,7 @@ use crate::error::{bad_input, Result};
 use crate::scenario::{check, pool};
 use agent_sim::{presets, CheckedScenario, PhaseTimes, Scenario, Stepper, SwarmState};
 use serde::Serialize;
-use std::time::Instant;
+use std::time::{Duration, Instant};
 
 /// What to time.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -44,6 +44,10 @@ pub struct Report {
     pub ns_per_robot_step: f64,
     /// Peak resident set size (Linux VmHWM), if known.
     pub peak_rss_bytes: Option<u64>,
+    /// How long the pool's threads were kept busy right before the timed
+    /// steps ([`WARM_UP`]; 0 with --paper, which times the set as a run
+    /// of it takes).
+    pub warm_up_seconds: f64,
     /// One repeat (and --preset): `ns_per_robot_step` split by the phases
     /// of a step, from the clock read at each phase boundary.
     #[serde(skip_serializing_if = "Option::is_none")]
@@ -221,8 +225,29 @@ fn preset_params(name: &str, args: &BenchOptions) -> Result<CheckedScenario> {
     check(s)
 }
 
+/// How long every thread of the pool spins right before a benchmark's
+/// timed steps. On this project's 2-core VM a core that has been idle runs
+/// slow for the first tenth of a second or so: the first of four rounds of
+/// 10^4 robots on two threads in one process took 85 ns a robot-step, the
+/// other three 63-66, and runs with the threads first kept busy for 200 ms
+/// took 57-61 ns where runs without took 72-80, in the same minutes
+/// (2026-12-21). A sweep's threads are busy for minutes, so the warm
+/// figure is the one that counts.
+pub const WARM_UP: Duration = Duration::from_millis(200);
+
+/// Keeps every thread of the current pool busy for `time`.
+fn warm_up(time: Duration) {
+    let until = Instant::now() + time;
+    rayon::broadcast(|_| {
+        while Instant::now() < until {
+            std::hint::spin_loop();
+        }
+    });
+}
+
 /// The wall seconds of `steps` steps of repeat 0 after one warm-up step,
-/// on the current thread pool, and the phase times if `clock`.
+/// on the current thread pool with its threads warmed up ([`WARM_UP`])
+/// first, and the phase times if `clock`.
 fn timed_steps(
     params: &CheckedScenario,
     steps: u64,
@@ -236,6 +261,7 @@ fn timed_steps(
     if clock {
         stepper = stepper.with_phase_clock();
     }
+    warm_up(WARM_UP);
     ready();
     let start = Instant::now();
     for _ in 0..steps {
@@ -260,6 +286,7 @@ fn time_one_repeat(params: &CheckedScenario, args: &BenchOptions, what: String) 
         robot_steps_per_second: rs / wall,
         ns_per_robot_step: wall * 1e9 / rs,
         peak_rss_bytes: peak_rss_bytes(),
+        warm_up_seconds: WARM_UP.as_secs_f64(),
         ns_per_robot_step_by_phase: phases.map(|t| PhaseNs::of(t, rs)),
         presets: None,
         rounds_ns_per_robot_step: None,
@@ -337,6 +364,7 @@ pub fn ceiling(preset: Option<&str>, args: &BenchOptions, rounds: u32) -> Result
         robot_steps_per_second: total / wall,
         ns_per_robot_step: wall * 1e9 / total,
         peak_rss_bytes: peak_rss_bytes(),
+        warm_up_seconds: WARM_UP.as_secs_f64(),
         ns_per_robot_step_by_phase: None,
         presets: None,
         rounds_ns_per_robot_step: None,
@@ -421,6 +449,7 @@ pub fn paper_set(args: &BenchOptions) -> Result<Report> {
         robot_steps_per_second: rs / wall,
         ns_per_robot_step: wall * 1e9 / rs,
         peak_rss_bytes: peak_rss_bytes(),
+        warm_up_seconds: 0.0,
         ns_per_robot_step_by_phase: None,
         rounds_ns_per_robot_step: None,
         ceiling: None,

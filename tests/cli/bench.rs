@@ -26,6 +26,8 @@ fn one_run_reports_the_contract_keys() {
     assert!(wall > 0.0 && (rate * wall - 4000.0).abs() < 1e-6 * 4000.0, "{v}");
     assert!((v["ns_per_robot_step"].as_f64().unwrap() - wall * 1e9 / 4000.0).abs() < 1e-6 * wall * 1e9);
     assert!(v["peak_rss_bytes"].is_null() || v["peak_rss_bytes"].as_u64().unwrap() > 0);
+    // The pool's threads are kept busy before the timed steps.
+    assert_eq!(v["warm_up_seconds"].as_f64(), Some(forager::bench::WARM_UP.as_secs_f64()), "{v}");
     assert!(v.get("presets").is_none());
     // The phases of a step, each a share of the whole.
     let phases = v["ns_per_robot_step_by_phase"].as_object().expect("a phase split");
@@ -64,6 +66,8 @@ fn the_paper_set_reports_every_preset() {
     let v = bench(&["--paper", "--jobs", "2"]);
     let presets = v["presets"].as_array().unwrap();
     assert!(v.get("ns_per_robot_step_by_phase").is_none(), "{v}");
+    // The set is timed as a run of it takes, from cold threads.
+    assert_eq!(v["warm_up_seconds"].as_f64(), Some(0.0), "{v}");
     let names: Vec<&str> = presets.iter().map(|p| p["name"].as_str().unwrap()).collect();
     assert_eq!(names.len(), 10);
     assert!(names.contains(&"baseline") && names.contains(&"kidnap-1000"));
