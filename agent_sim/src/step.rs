@@ -40,7 +40,7 @@ use std::sync::atomic::{
     AtomicBool, AtomicU64, AtomicUsize,
     Ordering::{Acquire, Relaxed, Release},
 };
-use std::sync::{Mutex, PoisonError};
+use std::sync::{Mutex, OnceLock, PoisonError};
 use std::time::{Duration, Instant};
 
 /// A task change, as written to `transitions.csv`.
@@ -663,6 +663,8 @@ const RESORT_EVERY: u64 = 16;
 /// holds no stepper). Field by field:
 /// - `consts` and `parallel_min` are fixed at construction (from the
 ///   parameters; the threshold only picks the thread layout, not results);
+/// - `band_row` carries from step to step where two threads cut the robot
+///   grid's rows for the pairs, which are the same for any row;
 /// - the grids (robots, and the items of each ring) and the counts
 ///   `lying` and `in_ring` are cleared and refilled from the state at the
 ///   start of every step (`rebuild_grids`; `Grid::finish` rewrites every
@@ -725,6 +727,11 @@ pub struct Stepper {
     /// Whether `in_ring` and `of_stage` are counted (known-target only;
     /// otherwise they stay 0 and are never read).
     count_workers: bool,
+    /// On two threads, the first row of the robot grid's lower band of
+    /// pairs (0: not yet set, half the rows), moved each step towards the
+    /// row at which the two sides of the grids' fork end together
+    /// ([`Stepper::grids_and_neighbours`]); any row finds the same pairs.
+    band_row: usize,
 }
 
 /// What the plan phase reads: the previous state, the grids, the constants.
@@ -885,6 +892,7 @@ impl Stepper {
             near_start: Vec::with_capacity(s.swarm.robots as usize + 2),
             neighbours: Vec::with_capacity(2 * s.swarm.robots as usize),
             clock: None,
+            band_row: 0,
         }
     }
 
@@ -982,16 +990,22 @@ impl Stepper {
         // This step's grids phase split into its parts (the phase clock's
         // sample of steps).
         let split = timed && state.step % GRID_SAMPLE_EVERY == 2;
-        self.rebuild_grids(state, parallel);
-        let rebuilt = split.then(Instant::now);
-        if robots >= self.spatial_min && state.step.is_multiple_of(RESORT_EVERY) {
-            let from = tick();
-            self.put_in_spatial_order(&mut state.robots);
-            if let (Some(times), Some(from)) = (&mut self.clock, from) {
-                times.spatial_order += from.elapsed();
-            }
-        }
-        let paired = self.find_neighbours(robots, parallel, split);
+        let resort = robots >= self.spatial_min && state.step.is_multiple_of(RESORT_EVERY);
+        let (rebuilt, paired) =
+            if parallel && !resort && self.consts.ir_range > 0.0 && rayon::current_num_threads() > 1 {
+                self.grids_and_neighbours(state, robots, split)
+            } else {
+                self.rebuild_grids(state, parallel);
+                let rebuilt = split.then(Instant::now);
+                if resort {
+                    let from = tick();
+                    self.put_in_spatial_order(&mut state.robots);
+                    if let (Some(times), Some(from)) = (&mut self.clock, from) {
+                        times.spatial_order += from.elapsed();
+                    }
+                }
+                (rebuilt, self.find_neighbours(robots, parallel, split))
+            };
         let t1 = tick();
         if let (Some(times), Some(t0), Some(rebuilt), Some(paired), Some(t1)) =
             (&mut self.clock, t0, rebuilt, paired, t1)
@@ -1127,6 +1141,88 @@ impl Stepper {
         paired
     }
 
+    /// [`Stepper::rebuild_grids`] and [`Stepper::find_neighbours`] of a
+    /// parallel step on more than one thread that does not move the robots
+    /// into spatial order, with one fork for the grids and the pairs: the
+    /// robot grid and then the upper band's pairs on one side, the item
+    /// grids and then, once the robot grid is built, the lower band's on
+    /// the other, the bands cut at `band_row`, which follows the two sides'
+    /// times ([`balanced_row`]; at 10^4 robots it stays at rows 72-84 of
+    /// 142). Forked apart, the robot grid's side waited for the item grids'
+    /// at every step: at 10^4 robots on 2 threads the step went from 59.0 to
+    /// 57.1 ns (min; median 63.1 to 61.6, 20 interleaved runs), and `bench
+    /// --ceiling`'s stepper from 56.4-59.6 to 55.4-56.3 (4 rounds); at 10^5
+    /// and 10^6 equal within the noise. With `split`, the times at which the
+    /// later of the grids was built and the pairs were found.
+    fn grids_and_neighbours(
+        &mut self,
+        state: &SwarmState,
+        robots: usize,
+        split: bool,
+    ) -> (Option<Instant>, Option<Instant>) {
+        let Self {
+            consts: c,
+            robots_grid,
+            items,
+            lying,
+            in_ring,
+            of_stage,
+            count_workers,
+            pairs,
+            near_start: start,
+            neighbours,
+            band_row,
+            ..
+        } = self;
+        let (c, count_workers, reach) = (&*c, *count_workers, c.ir_reach);
+        // The grid's size does not change with its points.
+        let row = band_row_of(*band_row, robots_grid.dim());
+        let from = Instant::now();
+        let (mut upper_end, mut lower_end) = (from, from);
+        let [upper, lower] = pairs;
+        // The robot grid once built, and whether its side has ended (so
+        // that the other does not wait for a side that panicked).
+        let (built, over) = (OnceLock::new(), AtomicBool::new(false));
+        let ((mut robots_built, mut items_built), mut ends) = ((None, None), [0, 0]);
+        let [u, l] = &mut ends;
+        fork(
+            || {
+                let _over = Raised(&over);
+                rebuild_robot_grid(c, state, robots_grid, in_ring, of_stage, count_workers);
+                robots_built = split.then(Instant::now);
+                let grid: &Grid = robots_grid;
+                built.get_or_init(|| grid);
+                *u = grid.close_pairs(reach, 0..row, upper, 0);
+                upper_end = Instant::now();
+            },
+            || {
+                rebuild_item_grids(c, state, items, lying);
+                items_built = split.then(Instant::now);
+                let grid = loop {
+                    if let Some(&grid) = built.get() {
+                        break grid;
+                    }
+                    if over.load(Acquire) {
+                        // Ended, having built the grid (seen now) or not
+                        // (it panicked, and the fork passes that on).
+                        match built.get() {
+                            Some(&grid) => break grid,
+                            None => return,
+                        }
+                    }
+                    std::hint::spin_loop();
+                };
+                *l = grid.close_pairs(reach, row..grid.dim(), lower, 0);
+                lower_end = Instant::now();
+            },
+        );
+        *band_row = balanced_row(row, robots_grid.dim(), (upper_end - from, lower_end - from));
+        let paired = split.then(Instant::now);
+        let found = [&upper[..ends[0]], &lower[..ends[1]]];
+        list_neighbours(found, robots_grid.ids(), robots, true, start, neighbours);
+        (robots_built.max(items_built), paired)
+    }
+
     /// Moves the robots into the robot grid's order (the removed ones after
     /// them, as they were) and renames the grid's points by their new slots.
     fn put_in_spatial_order(&mut self, r: &mut Robots) {
@@ -1182,6 +1278,35 @@ impl Stepper {
         }
         self.reaching = reaching;
     }
+}
+
+/// The row that starts the lower band of pairs, from the stepper's
+/// `band_row` (0: not yet set, half the rows) on a grid of `dim` rows.
+fn band_row_of(band_row: usize, dim: usize) -> usize {
+    if band_row == 0 {
+        dim / 2
+    } else {
+        band_row.min(dim)
+    }
+}
+
+/// The next step's `band_row`, from this step's `row` and the times at
+/// which the upper and the lower side of the grids' fork ended: the side
+/// that ended first takes more rows, about a quarter of its lead's share
+/// of the rows (at least one), so that the row settles where they end
+/// together and follows the swarm's moves.
+fn balanced_row(row: usize, dim: usize, (upper, lower): (Duration, Duration)) -> usize {
+    let total = (upper + lower).as_secs_f64();
+    if total <= 0.0 || dim < 2 {
+        return row.max(1);
+    }
+    let lead = (lower.as_secs_f64() - upper.as_secs_f64()) / total;
+    if lead == 0.0 {
+        return row.clamp(1, dim - 1);
+    }
+    let shift = ((lead.abs() * dim as f64 / 4.0) as usize).max(1);
+    let row = if lead > 0.0 { row + shift } else { row.saturating_sub(shift) };
+    row.clamp(1, dim - 1)
 }
 
 /// Lists the robots of the `pairs` (robot grid slots; the grid's `ids`
@@ -2418,6 +2543,27 @@ mod tests {
                 assert_eq!(list, &hand[..], "robot {i}, parallel {parallel}");
             }
         }
+    }
+
+    /// The pairs' lower band starts a row further towards the side that
+    /// ended last, by a quarter of its lead's share of the rows and at least
+    /// one, and stays within the grid's inner rows.
+    #[test]
+    fn the_band_row_moves_towards_the_later_side() {
+        let ms = Duration::from_millis;
+        // Lead (3 - 1) / 4 = 0.5 of the time: 0.5 x 100 / 4 = 12 rows.
+        assert_eq!(balanced_row(50, 100, (ms(1), ms(3))), 62);
+        assert_eq!(balanced_row(50, 100, (ms(3), ms(1))), 38);
+        // A small lead moves one row; none, none.
+        assert_eq!(balanced_row(50, 100, (ms(100), ms(101))), 51);
+        assert_eq!(balanced_row(50, 100, (ms(101), ms(100))), 49);
+        assert_eq!(balanced_row(50, 100, (ms(2), ms(2))), 50);
+        // Kept within rows 1..dim - 1.
+        assert_eq!(balanced_row(98, 100, (ms(1), ms(3))), 99);
+        assert_eq!(balanced_row(3, 100, (ms(3), ms(1))), 1);
+        assert_eq!(balanced_row(0, 100, (Duration::ZERO, Duration::ZERO)), 1);
+        // Not yet set: half the rows.
+        assert_eq!((band_row_of(0, 141), band_row_of(70, 141), band_row_of(500, 141)), (70, 70, 141));
     }
 
     /// The plan phase's parts, taken from either end in any order, are the
