@@ -121,7 +121,10 @@ pub struct PhaseTimes {
     /// a large swarm), every time.
     pub spatial_order: Duration,
     /// Of `grids`, finding the pairs of robots within IR reach (in bands of
-    /// rows on a parallel step), estimated as `grid_rebuild` is.
+    /// rows on a parallel step), estimated as `grid_rebuild` is. On more
+    /// than one thread the robot grid's side starts its band while the item
+    /// grids are still being built, so this is from the later grid built to
+    /// the later band's end.
     pub pairs: Duration,
     /// Of `grids`, listing the pairs under both their robots (a counting
     /// sort, on one thread), estimated as `grid_rebuild` is.
