@@ -716,27 +716,18 @@ impl Grid {
             }
             return;
         }
-        // Each point as one integer key, (d2, id, slot) from the high bits
-        // down: d2 >= 0, whose bits order as its values do, then the id
-        // (unique, so the slot never decides). The least key is the least
-        // (d2, id); an integer min is a pair of conditional moves, where
-        // the float compare-and-select became a branch that mispredicted
-        // twice a query (callgrind --branch-sim), at the few random points
-        // where a closer item turns up.
-        let key = |d2: f64, id: u32, slot: usize| {
-            (u128::from(d2.to_bits()) << 64) | (u128::from(id) << 32) | slot as u128
-        };
-        let mut least = key(best.0, best.1, 0) | u128::from(u32::MAX);
+        // Each point as one integer key ([`nearest_key`]): an integer min
+        // is a pair of conditional moves, where the float compare-and-select
+        // became a branch that mispredicted twice a query (callgrind
+        // --branch-sim), at the few random points where a closer item
+        // turns up.
+        let mut least = start_key(best);
         for (k, (&id, p)) in self.ids().iter().zip(&self.pos).enumerate() {
             let dx = p[0] - x;
             let dy = p[1] - y;
-            least = least.min(key(dx * dx + dy * dy, id, k));
+            least = least.min(nearest_key(dx * dx + dy * dy, id, k));
         }
-        let (d2, id, slot) =
-            (f64::from_bits((least >> 64) as u64), (least >> 32) as u32, least as u32 as usize);
-        if (d2, id) != (best.0, best.1) {
-            *best = (d2, id, slot);
-        }
+        offer_least(least, best);
     }
 
     /// Offers every point of the cells (x0..=x1, y0..=y1) to `best`.
@@ -748,8 +739,8 @@ impl Grid {
         (x0, x1, y0, y1): (usize, usize, usize, usize),
         best: &mut (f64, u32, usize),
     ) {
-        // As `scan_all`'s keys: (d2, id, slot) from the high bits down, the
-        // least kept by an integer min (conditional moves). A branch on
+        // As `scan_all`: the least key ([`nearest_key`]) kept by an integer
+        // min (conditional moves). A branch on
         // "closer" mispredicted at each new best, about ln k times a query
         // of k points in no order. That showed in the early steps of a large
         // swarm, with every item still lying in the harvest ring (20 and more
@@ -760,29 +751,47 @@ impl Grid {
         // (p25 103.4, 105.3; 10 runs), `bench --paper` 1.395 against 1.401 s.
         // (Rows of six points or more by keys, the rest by the branch, was
         // slower at 10^6: 172.8 against 165.1.)
-        let key = |d2: f64, id: u32, slot: usize| {
-            (u128::from(d2.to_bits()) << 64) | (u128::from(id) << 32) | slot as u32 as u128
-        };
-        // The best so far, if any, is the start; with none, the start admits
-        // exactly the points with (d2, id) below (r2, MAX).
-        let mut least = if best.2 == usize::MAX {
-            key(best.0, best.1, 0) | u128::from(u32::MAX)
-        } else {
-            key(best.0, best.1, best.2)
-        };
+        let mut least = start_key(best);
         for gy in y0..=y1 {
             let (a, ids, pos) = self.run(gy, x0, x1);
             for (k, (&id, p)) in ids.iter().zip(pos).enumerate() {
                 let dx = p[0] - x;
                 let dy = p[1] - y;
-                least = least.min(key(dx * dx + dy * dy, id, a + k));
+                least = least.min(nearest_key(dx * dx + dy * dy, id, a + k));
             }
         }
-        let (d2, id, slot) =
-            (f64::from_bits((least >> 64) as u64), (least >> 32) as u32, least as u32 as usize);
-        if (d2, id) != (best.0, best.1) {
-            *best = (d2, id, slot);
-        }
+        offer_least(least, best);
+    }
+}
+
+/// A point offered to a nearest-point scan as one integer key, (d2, id,
+/// slot) from the high bits down: d2 >= 0, whose bits order as its values
+/// do, then the id (unique, so the slot never decides). The least key is
+/// the least (d2, id).
+#[inline(always)]
+fn nearest_key(d2: f64, id: u32, slot: usize) -> u128 {
+    (u128::from(d2.to_bits()) << 64) | (u128::from(id) << 32) | u128::from(slot as u32)
+}
+
+/// The key a scan starts from: the best point so far, or with none (slot
+/// `usize::MAX`) the key that admits exactly the points with (d2, id)
+/// below (r2, MAX).
+#[inline(always)]
+fn start_key(&(d2, id, slot): &(f64, u32, usize)) -> u128 {
+    if slot == usize::MAX {
+        nearest_key(d2, id, 0) | u128::from(u32::MAX)
+    } else {
+        nearest_key(d2, id, slot)
+    }
+}
+
+/// Makes the point of the scan's `least` key `best`, unless it is the one
+/// `best` already holds (or the start that admits none).
+#[inline(always)]
+fn offer_least(least: u128, best: &mut (f64, u32, usize)) {
+    let (d2, id, slot) = (f64::from_bits((least >> 64) as u64), (least >> 32) as u32, least as u32 as usize);
+    if (d2, id) != (best.0, best.1) {
+        *best = (d2, id, slot);
     }
 }
 
