@@ -21,6 +21,19 @@ const BUCKETED_MIN: usize = 1 << 16;
 /// bucket's slots (24 bytes a point) then sit well inside a core's L2.
 const BUCKET_POINTS: usize = 4096;
 
+/// A counting sort's prefix sums: each count in `counts` becomes `from`
+/// plus the sum of it and the counts before it; returns the last sum
+/// (`from` for none).
+#[inline]
+pub(crate) fn running_sums(counts: &mut [u32], from: u32) -> u32 {
+    let mut acc = from;
+    for v in counts {
+        acc += *v;
+        *v = acc;
+    }
+    acc
+}
+
 /// Lengthens [`Grid::close_pairs`]' output to `len`, out of its loop's
 /// way: inline, the rare growth's code took registers the loop needed.
 #[cold]
@@ -315,11 +328,7 @@ impl Grid {
                 start[s.cell as usize + 2] += 1;
             }
         }
-        let mut acc = 0;
-        for v in &mut start[2..] {
-            acc += *v;
-            *v = acc;
-        }
+        running_sums(&mut start[2..], 0);
         self.ids.resize(n, 0);
         self.cells.resize(n, 0);
         self.pos.resize(n, [0.0; 2]);
@@ -371,11 +380,7 @@ impl Grid {
         for s in &self.staged {
             next[(s.cell >> shift) as usize + 1] += 1;
         }
-        let mut acc = 0;
-        for v in next.iter_mut() {
-            acc += *v;
-            *v = acc;
-        }
+        running_sums(next, 0);
         let (ids, kept, pos) = (&mut self.ids[..n], &mut self.cells[..n], &mut self.pos[..n]);
         for s in &self.staged {
             let cursor = &mut next[(s.cell >> shift) as usize];
@@ -397,11 +402,7 @@ impl Grid {
             for &cell in &kept[from..end] {
                 start[cell as usize + 2] += 1;
             }
-            let mut acc = from as u32;
-            for v in &mut start[c0 + 2..c1 + 2] {
-                acc += *v;
-                *v = acc;
-            }
+            running_sums(&mut start[c0 + 2..c1 + 2], from as u32);
             let copy = &mut self.bucket;
             copy.clear();
             copy.extend((from..end).map(|slot| (Staged { cell: kept[slot], id: ids[slot] }, pos[slot])));

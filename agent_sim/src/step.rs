@@ -27,7 +27,7 @@ use crate::geometry::{
     bearing, dir_from, larger, norm, ring_of, ring_of_square, root_exceeds, root_reaches, rotate, rotate_by,
     sin_cos, smaller, uniform_in_ring, Dir,
 };
-use crate::grid::Grid;
+use crate::grid::{running_sums, Grid};
 use crate::params::{CheckedScenario, DropRule, Eq19Count, PolicyKind, SpeedReading};
 use crate::policy::{respond, switches, Observation};
 use crate::state::{id_of, Robots, SwarmState, NONE};
@@ -1344,12 +1344,8 @@ fn list_neighbours(
             start[ids[a as usize] as usize + 2] += 1;
             start[ids[b as usize] as usize + 2] += 1;
         }
-        let mut acc = 0;
-        for v in &mut start[2..] {
-            acc += *v;
-            *v = acc;
-        }
-        neighbours.resize(acc as usize, 0);
+        let total = running_sums(&mut start[2..], 0);
+        neighbours.resize(total as usize, 0);
         for &(a, b) in found() {
             for (me, other) in [(a, b), (b, a)] {
                 let cursor = &mut start[ids[me as usize] as usize + 1];
@@ -1398,12 +1394,7 @@ fn count_ends(pairs: [&[(u32, u32)]; 2], ids: &[u32], part: &mut [u32], (lo, hi)
             }
         }
     }
-    let mut acc = 0;
-    for v in part.iter_mut() {
-        acc += *v;
-        *v = acc;
-    }
-    acc
+    running_sums(part, 0)
 }
 
 /// [`list_neighbours`]' placing of the robots `lo..hi`: robot i's cursor
