@@ -1122,17 +1122,19 @@ impl Stepper {
     /// left to right, met them. With `split`, the time at which the pairs
     /// were found and their listing began (the phase clock).
     fn find_neighbours(&mut self, robots: usize, parallel: bool, split: bool) -> Option<Instant> {
-        let Self { consts: c, robots_grid: grid, pairs, near_start: start, neighbours, .. } = self;
+        let Self { consts: c, robots_grid: grid, pairs, near_start: start, neighbours, band_row, .. } = self;
         let [upper, lower] = pairs;
         let (mut ends, dim) = ([0, 0], grid.dim());
         if c.ir_range > 0.0 {
             let reach = c.ir_reach;
             if parallel {
-                let half = dim / 2;
+                // Cut where `grids_and_neighbours` cuts (any row finds the
+                // same pairs).
+                let row = band_row_of(*band_row, dim);
                 let [u, l] = &mut ends;
                 fork(
-                    || *u = grid.close_pairs(reach, 0..half, upper, 0),
-                    || *l = grid.close_pairs(reach, half..dim, lower, 0),
+                    || *u = grid.close_pairs(reach, 0..row, upper, 0),
+                    || *l = grid.close_pairs(reach, row..dim, lower, 0),
                 );
             } else {
                 ends = [grid.close_pairs(reach, 0..dim, upper, 0), 0];
